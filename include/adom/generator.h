@@ -1,0 +1,40 @@
+#pragma once
+// The paper's random piles (Section IV-A): 5-25 concrete boxes of 0.01-0.09 m^3 dropped into a
+// bounded region, settled, then left standing on their own. docs/generator.md has the details.
+
+#include <cstdint>
+
+#include "adom/physics.h"
+#include "adom/result.h"
+#include "adom/scene.h"
+
+namespace adom {
+
+struct PileSpec {
+  uint64_t seed = 1;
+  int objects = 0;             // 0: uniform in [min_objects, max_objects]
+  int min_objects = 5, max_objects = 25;
+  double min_volume = 0.01;    // m^3
+  double max_volume = 0.09;    // m^3
+  double max_stretch = 1.41421356237309515;  // each of two edges is V^(1/3) times a factor in [1/s, s]
+  double density = 2300.0;     // kg/m^3, concrete
+  double friction = kDefaultFriction;
+  double layers = 2.0;         // the drop region's floor holds about total footprint / layers
+
+  std::string invalid_reason() const;
+};
+
+/// The boxes placed at random poses inside the drop region, none overlapping, with the region's
+/// four walls; not yet settled.
+Scene drop_boxes(const PileSpec& spec);
+
+struct GeneratedPile {
+  Scene pile;         // settled without walls
+  bool rest = false;  // both settles reached rest
+  double settle_time = 0.0;  // simulated s, both settles
+};
+
+/// Drops, settles inside the walls, removes them and settles again.
+Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& params);
+
+}  // namespace adom

@@ -1,0 +1,33 @@
+#pragma once
+// The one boundary between generated protobuf types and the core's plain structs. Used by the
+// scene files, the CLI's JSON output and the gRPC server.
+
+#include <google/protobuf/message.h>
+
+#include <string>
+
+#include "adom/contacts.h"
+#include "adom/physics.h"
+#include "adom/removal.h"
+#include "adom/result.h"
+#include "adom/scene.h"
+#include "adom/v1/results.pb.h"
+#include "adom/v1/scene.pb.h"
+
+namespace adom::io {
+
+/// Reports the first missing field; does not check physics (see invalid_scene_reason).
+Result<Scene> from_proto(const v1::Scene& msg);
+v1::Scene to_proto(const Scene& scene);
+v1::Vec3 to_proto(const Eigen::Vector3d& v);
+
+v1::RemoveResult to_proto(const Removal& removal);
+v1::SettleResult to_proto(const SettleOutcome& outcome, double max_speed);
+v1::ContactsResult to_proto(const std::vector<BoxContacts>& contacts);
+
+/// Protobuf JSON, indented, with zero-valued fields printed so scripts always find their keys.
+std::string to_json(const google::protobuf::Message& msg);
+/// Strict protobuf JSON parse: unknown fields are errors.
+Result<bool> parse_json(std::string_view json, google::protobuf::Message& msg);
+
+}  // namespace adom::io

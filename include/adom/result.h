@@ -1,0 +1,36 @@
+#pragma once
+// A value or the sentence that says why there is none. Factories and boundary parsers return
+// this instead of throwing or half-constructing (the MuJoCo `Create()` habit).
+
+#include <string>
+#include <utility>
+#include <variant>
+
+namespace adom {
+
+struct Error {
+  std::string message;
+};
+
+template <class T>
+class Result {
+ public:
+  Result(T value) : v_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  Result(Error error) : v_(std::move(error)) {}  // NOLINT(google-explicit-constructor)
+
+  bool ok() const { return std::holds_alternative<T>(v_); }
+  explicit operator bool() const { return ok(); }
+  const T& value() const& { return std::get<T>(v_); }
+  T& value() & { return std::get<T>(v_); }
+  T&& value() && { return std::get<T>(std::move(v_)); }
+  const T& operator*() const& { return value(); }
+  T& operator*() & { return value(); }
+  const T* operator->() const { return &value(); }
+  T* operator->() { return &value(); }
+  const std::string& error() const { return std::get<Error>(v_).message; }
+
+ private:
+  std::variant<T, Error> v_;
+};
+
+}  // namespace adom

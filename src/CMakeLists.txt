@@ -1,0 +1,36 @@
+# Debian's Simbody 3.7 headers do not compile as C++20 (ambiguous rewritten operator==), so the
+# one translation unit that includes them is built as C++17 and talks to the rest through the
+# plain structs of physics/body_state.h.
+add_library(adom_simbody OBJECT physics/rigid_system.cc)
+set_target_properties(adom_simbody PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDENT_CODE ON)
+target_include_directories(adom_simbody PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(adom_simbody SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+target_compile_options(adom_simbody PRIVATE -Wall -Wextra)
+
+add_library(adom
+  scene/scene.cc
+  geometry/box_collision.cc
+  physics/contact_forces.cc
+  physics/simulation.cc
+  physics/removal.cc
+  contacts/contacts.cc
+  metrics/disturbance.cc
+  generator/random.cc
+  generator/pile_generator.cc
+  io/proto.cc
+  io/scene_io.cc
+  $<TARGET_OBJECTS:adom_simbody>
+)
+target_include_directories(adom
+  PUBLIC ${PROJECT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(adom
+  PUBLIC Eigen3::Eigen adom_proto spdlog::spdlog Threads::Threads
+  PRIVATE ${Simbody_LIBRARIES} fcl)
+target_compile_options(adom PRIVATE -Wall -Wextra)
+set_target_properties(adom PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_executable(adom_cli cli/main.cc)
+set_target_properties(adom_cli PROPERTIES OUTPUT_NAME adom)
+target_link_libraries(adom_cli PRIVATE adom CLI11::CLI11)
+target_compile_options(adom_cli PRIVATE -Wall -Wextra)

@@ -1,0 +1,137 @@
+// `adom`: the core library from the command line. Results go to stdout as protobuf JSON, logs to
+// stderr. Exit codes: 0 success, 1 a failure while running, 2 bad input.
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "adom/contacts.h"
+#include "adom/generator.h"
+#include "adom/io/proto.h"
+#include "adom/removal.h"
+#include "adom/scene_io.h"
+
+namespace {
+
+struct BadInput {
+  std::string message;
+};
+
+template <class T>
+T need(adom::Result<T> r) {
+  if (!r) throw BadInput{r.error()};
+  return std::move(r).value();
+}
+
+void write_or_print(const std::string& path, const std::string& text) {
+  if (path.empty()) {
+    std::cout << text << "\n";
+    return;
+  }
+  need(adom::write_text_file(path, text));
+}
+
+void add_physics_options(CLI::App* cmd, adom::PhysicsParams& p) {
+  cmd->add_option("--max-time", p.max_time, "simulated seconds before a settle gives up")->capture_default_str();
+  cmd->add_option("--integrator", p.integrator, "rkmerson|rk3|rk2|semiexplicit2|verlet")->capture_default_str();
+  cmd->add_option("--accuracy", p.accuracy, "integrator relative accuracy")->capture_default_str();
+  cmd->add_option("--stiffness", p.stiffness, "contact stiffness, N/m per point")->capture_default_str();
+  cmd->add_option("--slip-speed", p.slip_speed, "friction regularisation speed, m/s")->capture_default_str();
+}
+
+void check(const adom::PhysicsParams& p) {
+  if (auto e = p.invalid_reason(); !e.empty()) throw BadInput{e};
+}
+
+adom::v1::GenerateResult summary_of(const adom::GeneratedPile& g) {
+  adom::v1::GenerateResult m;
+  m.set_seed(g.pile.seed.value_or(0));
+  m.set_objects(static_cast<int>(g.pile.boxes.size()));
+  m.set_rest(g.rest);
+  m.set_settle_time(g.settle_time);
+  m.set_height(g.pile.boxes.empty() ? 0.0 : g.pile.bounds().max().z());
+  m.set_potential_energy(g.pile.potential_energy());
+  m.set_max_penetration(adom::max_penetration(g.pile));
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("adom"));
+  CLI::App app{"adom: disassembling randomly piled objects with minimal perturbation"};
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")->capture_default_str();
+
+  adom::PhysicsParams physics;
+  adom::PileSpec spec;
+  std::string scene_path, out_path;
+  double tolerance = adom::kDefaultContactTolerance;
+  int object = 0;
+
+  auto* gen = app.add_subcommand("generate", "generate and settle a random pile (the paper's distribution)");
+  gen->add_option("--objects", spec.objects, "number of boxes (0: uniform in [5, 25])")->capture_default_str();
+  gen->add_option("--seed", spec.seed, "random seed")->capture_default_str();
+  gen->add_option("--out", out_path, "scene file to write (default: print the scene)");
+  add_physics_options(gen, physics);
+
+  auto* run = app.add_subcommand("run", "the main job: generate the default pile and print its summary");
+  run->add_option("--seed", spec.seed, "random seed")->capture_default_str();
+
+  auto* set = app.add_subcommand("settle", "let a scene come to rest");
+  set->add_option("--scene", scene_path, "scene file")->required();
+  set->add_option("--out", out_path, "scene file to write the settled scene to");
+  add_physics_options(set, physics);
+
+  auto* rem = app.add_subcommand("remove", "remove one box, settle, report the disturbance");
+  rem->add_option("--scene", scene_path, "scene file")->required();
+  rem->add_option("--object", object, "id of the box to remove")->required();
+  rem->add_option("--out", out_path, "scene file to write the pile after removal to");
+  add_physics_options(rem, physics);
+
+  auto* con = app.add_subcommand("contacts", "list every box's contacts in a scene as given");
+  con->add_option("--scene", scene_path, "scene file")->required();
+  con->add_option("--tolerance", tolerance, "bodies closer than this (m) touch")->capture_default_str();
+
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+
+  try {
+    check(physics);
+    if (gen->parsed() || run->parsed()) {
+      const auto pile = need(adom::generate_pile(spec, physics));
+      spdlog::info("generated {} boxes from seed {} (rest: {}, {:.2f} s simulated)",
+                   pile.pile.boxes.size(), spec.seed, pile.rest, pile.settle_time);
+      if (gen->parsed() && !out_path.empty()) write_or_print(out_path, adom::scene_to_json(pile.pile));
+      if (gen->parsed() && out_path.empty()) write_or_print("", adom::scene_to_json(pile.pile));
+      else write_or_print("", adom::io::to_json(summary_of(pile)));
+    } else if (set->parsed()) {
+      const auto scene = need(adom::load_scene(scene_path));
+      const auto settled = adom::settle(scene, physics);
+      adom::Simulation probe(settled.scene, physics);
+      if (!out_path.empty()) write_or_print(out_path, adom::scene_to_json(settled.scene));
+      write_or_print("", adom::io::to_json(adom::io::to_proto(settled, probe.max_speed())));
+    } else if (rem->parsed()) {
+      const auto scene = need(adom::load_scene(scene_path));
+      const auto removal = need(adom::remove_box(scene, object, physics));
+      if (!out_path.empty()) write_or_print(out_path, adom::scene_to_json(removal.after));
+      write_or_print("", adom::io::to_json(adom::io::to_proto(removal)));
+    } else if (con->parsed()) {
+      if (!(tolerance >= 0.0) || tolerance > 0.1) throw BadInput{"--tolerance must be in [0, 0.1] m"};
+      adom::SceneLimits limits;
+      limits.overlap_tolerance = std::max(limits.overlap_tolerance, tolerance);
+      const auto scene = need(adom::load_scene(scene_path, limits));
+      write_or_print("", adom::io::to_json(adom::io::to_proto(adom::find_contacts(scene, tolerance))));
+    }
+  } catch (const BadInput& e) {
+    std::cerr << "adom: " << e.message << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "adom: failed: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

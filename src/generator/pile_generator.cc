@@ -1,0 +1,108 @@
+#include <algorithm>
+#include <cmath>
+
+#include "adom/generator.h"
+#include "adom/random.h"
+#include "geometry/box_collision.h"
+
+namespace adom {
+namespace {
+
+constexpr double kClearance = 2e-3;  // m between dropped boxes
+constexpr double kLiftStep = 0.02;   // m, height search resolution when stacking the drop
+
+// Cube root by Newton's method: libm's cbrt is not guaranteed identical across machines.
+double cube_root(double v) {
+  double x = 1.0;
+  for (int i = 0; i < 60; ++i) x = (2.0 * x + v / (x * x)) / 3.0;
+  return x;
+}
+
+// A factor log-symmetric in [1/s, s] from division only.
+double stretch(Rng& rng, double s) {
+  const double f = rng.uniform(1.0, s);
+  return rng.uniform() < 0.5 ? f : 1.0 / f;
+}
+
+Eigen::Vector3d sample_size(Rng& rng, const PileSpec& spec) {
+  const double v = rng.uniform(spec.min_volume, spec.max_volume);
+  const double e = cube_root(v);
+  const double a = stretch(rng, spec.max_stretch);
+  const double b = stretch(rng, spec.max_stretch);
+  return {e * a, e * b, v / (e * a * e * b)};
+}
+
+geometry::BoxGeom geom_of(const Box& b) { return {b.half_size(), b.rotation(), b.position}; }
+
+bool clashes(const Box& box, const std::vector<Box>& placed) {
+  geometry::PairContact pc;
+  const geometry::BoxGeom g = geom_of(box);
+  return std::any_of(placed.begin(), placed.end(), [&](const Box& other) {
+    return geometry::box_box_contact(g, geom_of(other), pc, kClearance);
+  });
+}
+
+}  // namespace
+
+std::string PileSpec::invalid_reason() const {
+  if (objects < 0 || objects > 1000) return "objects must be in [0, 1000] (0: random)";
+  if (objects == 0 && (min_objects < 1 || max_objects < min_objects || max_objects > 1000))
+    return "object count range must satisfy 1 <= min <= max <= 1000";
+  if (!(min_volume > 0.0) || !(max_volume >= min_volume) || max_volume > 1000.0)
+    return "volumes must satisfy 0 < min <= max <= 1000 m^3";
+  if (!(max_stretch >= 1.0) || max_stretch > 10.0) return "max_stretch must be in [1, 10]";
+  if (!(density > 0.0) || density > 1e5) return "density must be in (0, 1e5] kg/m^3";
+  if (!(friction >= 0.0) || friction > 10.0) return "friction must be in [0, 10]";
+  if (!(layers >= 0.5) || layers > 100.0) return "layers must be in [0.5, 100]";
+  return {};
+}
+
+Scene drop_boxes(const PileSpec& spec) {
+  Rng rng(spec.seed);
+  const int n = spec.objects > 0 ? spec.objects
+                                 : static_cast<int>(rng.uniform_int(spec.min_objects, spec.max_objects));
+  std::vector<Eigen::Vector3d> sizes;
+  double footprint = 0.0, longest = 0.0;
+  for (int i = 0; i < n; ++i) {
+    sizes.push_back(sample_size(rng, spec));
+    const double e = cube_root(sizes.back().prod());
+    footprint += e * e;
+    longest = std::max(longest, sizes.back().norm());
+  }
+  // Wide enough for the pile to spread over ~`layers` layers and for any box at any attitude.
+  const double side = std::max(std::sqrt(footprint / spec.layers), longest * 1.05);
+  const double half = 0.5 * side;
+
+  Scene scene;
+  scene.seed = spec.seed;
+  scene.friction = spec.friction;
+  for (const Eigen::Vector3d& normal : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0),
+                                        Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, -1, 0)})
+    scene.walls.push_back(Plane{normal, -half});  // solid beyond |x| or |y| = half
+
+  for (int i = 0; i < n; ++i) {
+    Box b;
+    b.id = i + 1;
+    b.size = sizes[i];
+    b.density = spec.density;
+    b.orientation = rng.rotation();
+    const Eigen::Vector3d extent = b.rotation().cwiseAbs() * b.half_size();
+    b.position = {rng.uniform(-half + extent.x(), half - extent.x()),
+                  rng.uniform(-half + extent.y(), half - extent.y()), extent.z() + kClearance};
+    while (clashes(b, scene.boxes)) b.position.z() += kLiftStep;
+    scene.boxes.push_back(b);
+  }
+  return scene;
+}
+
+Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& params) {
+  if (auto e = spec.invalid_reason(); !e.empty()) return Error{e};
+  if (auto e = params.invalid_reason(); !e.empty()) return Error{e};
+  const SettleOutcome boxed = settle(drop_boxes(spec), params);
+  Scene freed = boxed.scene;
+  freed.walls.clear();
+  const SettleOutcome standing = settle(freed, params);
+  return GeneratedPile{standing.scene, boxed.rest && standing.rest, boxed.time + standing.time};
+}
+
+}  // namespace adom

@@ -1,0 +1,153 @@
+#include "adom/io/proto.h"
+
+#include <google/protobuf/util/json_util.h>
+
+namespace adom::io {
+namespace {
+
+// Reads a Vec3 whose every coordinate must be present; `what` names it in the error.
+std::string read_vec3(const v1::Vec3& v, const std::string& what, Eigen::Vector3d& out) {
+  if (!v.has_x()) return what + ".x is missing";
+  if (!v.has_y()) return what + ".y is missing";
+  if (!v.has_z()) return what + ".z is missing";
+  out = {v.x(), v.y(), v.z()};
+  return {};
+}
+
+std::string read_box(const v1::Box& m, Box& b) {
+  if (!m.has_id()) return "id is missing";
+  b.id = m.id();
+  if (!m.has_size()) return "size is missing";
+  if (auto e = read_vec3(m.size(), "size", b.size); !e.empty()) return e;
+  if (!m.has_pose()) return "pose is missing";
+  if (!m.pose().has_position()) return "pose.position is missing";
+  if (auto e = read_vec3(m.pose().position(), "pose.position", b.position); !e.empty()) return e;
+  if (!m.pose().has_orientation()) return "pose.orientation is missing";
+  const v1::Quaternion& q = m.pose().orientation();
+  if (!q.has_w() || !q.has_x() || !q.has_y() || !q.has_z())
+    return "pose.orientation needs all of w, x, y, z";
+  b.orientation = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
+  if (!m.has_density()) return "density is missing";
+  b.density = m.density();
+  return {};
+}
+
+}  // namespace
+
+Result<Scene> from_proto(const v1::Scene& msg) {
+  Scene scene;
+  for (int i = 0; i < msg.objects_size(); ++i) {
+    Box b;
+    if (auto e = read_box(msg.objects(i), b); !e.empty())
+      return Error{"objects[" + std::to_string(i) + "]: " + e};
+    scene.boxes.push_back(b);
+  }
+  for (int i = 0; i < msg.walls_size(); ++i) {
+    Plane p;
+    const std::string where = "walls[" + std::to_string(i) + "]";
+    if (!msg.walls(i).has_normal()) return Error{where + ": normal is missing"};
+    if (auto e = read_vec3(msg.walls(i).normal(), where + ".normal", p.normal); !e.empty())
+      return Error{e};
+    if (!msg.walls(i).has_offset()) return Error{where + ": offset is missing"};
+    p.offset = msg.walls(i).offset();
+    scene.walls.push_back(p);
+  }
+  if (msg.has_friction()) scene.friction = msg.friction();
+  if (msg.has_seed()) scene.seed = msg.seed();
+  return scene;
+}
+
+v1::Vec3 to_proto(const Eigen::Vector3d& v) {
+  v1::Vec3 m;
+  m.set_x(v.x());
+  m.set_y(v.y());
+  m.set_z(v.z());
+  return m;
+}
+
+v1::Scene to_proto(const Scene& scene) {
+  v1::Scene msg;
+  for (const Box& b : scene.boxes) {
+    v1::Box* m = msg.add_objects();
+    m->set_id(b.id);
+    *m->mutable_size() = to_proto(b.size);
+    *m->mutable_pose()->mutable_position() = to_proto(b.position);
+    v1::Quaternion* q = m->mutable_pose()->mutable_orientation();
+    q->set_w(b.orientation.w());
+    q->set_x(b.orientation.x());
+    q->set_y(b.orientation.y());
+    q->set_z(b.orientation.z());
+    m->set_density(b.density);
+  }
+  for (const Plane& p : scene.walls) {
+    v1::Plane* m = msg.add_walls();
+    *m->mutable_normal() = to_proto(p.normal);
+    m->set_offset(p.offset);
+  }
+  msg.set_friction(scene.friction);
+  if (scene.seed) msg.set_seed(*scene.seed);
+  return msg;
+}
+
+v1::RemoveResult to_proto(const Removal& r) {
+  v1::RemoveResult m;
+  m.set_removed(r.removed);
+  m.set_rest(r.rest);
+  m.set_max_du(r.disturbance.max_dU);
+  m.set_sum_du(r.disturbance.sum_dU);
+  m.set_max_ds(r.disturbance.max_dS);
+  m.set_sum_ds(r.disturbance.sum_dS);
+  m.set_settle_time(r.settle_time);
+  for (const BoxDisturbance& b : r.disturbance.boxes) {
+    v1::BoxDisturbance* o = m.add_objects();
+    o->set_id(b.id);
+    o->set_du(b.dU);
+    o->set_ds(b.dS);
+  }
+  return m;
+}
+
+v1::SettleResult to_proto(const SettleOutcome& outcome, double max_speed) {
+  v1::SettleResult m;
+  m.set_rest(outcome.rest);
+  m.set_settle_time(outcome.time);
+  m.set_max_speed(max_speed);
+  return m;
+}
+
+v1::ContactsResult to_proto(const std::vector<BoxContacts>& contacts) {
+  v1::ContactsResult m;
+  for (const BoxContacts& bc : contacts) {
+    v1::BoxContacts* o = m.add_objects();
+    o->set_id(bc.id);
+    for (const Contact& c : bc.contacts) {
+      v1::Contact* k = o->add_contacts();
+      k->set_other(c.other);
+      *k->mutable_normal() = to_proto(c.normal);
+      *k->mutable_point() = to_proto(c.point);
+      k->set_depth(c.depth);
+      for (const Eigen::Vector3d& p : c.points) *k->add_points() = to_proto(p);
+    }
+  }
+  return m;
+}
+
+std::string to_json(const google::protobuf::Message& msg) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.add_whitespace = true;
+  options.always_print_primitive_fields = true;
+  std::string out;
+  (void)google::protobuf::util::MessageToJsonString(msg, &out, options);
+  return out;
+}
+
+Result<bool> parse_json(std::string_view json, google::protobuf::Message& msg) {
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = false;
+  const auto status = google::protobuf::util::JsonStringToMessage(
+      google::protobuf::StringPiece(json.data(), json.size()), &msg, options);
+  if (!status.ok()) return Error{"not valid " + msg.GetTypeName() + " JSON: " + std::string(status.message())};
+  return true;
+}
+
+}  // namespace adom::io

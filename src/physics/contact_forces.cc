@@ -1,0 +1,81 @@
+#include "physics/contact_forces.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+
+#include "geometry/box_collision.h"
+
+namespace adom::physics {
+namespace {
+
+using Eigen::Vector3d;
+
+geometry::BoxGeom geom_of(const BodyState& s, const Vector3d& half) {
+  return {half, Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(s.R),
+          Eigen::Map<const Vector3d>(s.p)};
+}
+
+Vector3d point_velocity(const BodyState& s, const Vector3d& x) {
+  return Eigen::Map<const Vector3d>(s.v) +
+         Eigen::Map<const Vector3d>(s.w).cross(x - Eigen::Map<const Vector3d>(s.p));
+}
+
+void add_wrench(BodyWrench& w, const BodyState& s, const Vector3d& x, const Vector3d& f) {
+  Eigen::Map<Vector3d>(w.f) += f;
+  Eigen::Map<Vector3d>(w.t) += (x - Eigen::Map<const Vector3d>(s.p)).cross(f);
+}
+
+}  // namespace
+
+ContactForces::ContactForces(std::vector<Vector3d> half_sizes, std::vector<Plane> planes,
+                             ContactLaw law)
+    : half_sizes_(std::move(half_sizes)), planes_(std::move(planes)), law_(law) {}
+
+// Calls visit(a, b, point, normal a->b) for every penetrating contact point; b < 0 is a plane.
+template <class Visit>
+void ContactForces::for_each_point(const std::vector<BodyState>& states, Visit&& visit) const {
+  const int n = static_cast<int>(states.size());
+  geometry::PairContact pc;
+  for (int a = 0; a < n; ++a) {
+    const geometry::BoxGeom ga = geom_of(states[a], half_sizes_[a]);
+    for (const Plane& plane : planes_) {
+      if (!geometry::box_plane_contact(ga, plane.normal, plane.offset, pc)) continue;
+      for (const auto& p : pc.points) visit(a, -1, p, pc.normal);
+    }
+    for (int b = a + 1; b < n; ++b) {
+      if (!geometry::box_box_contact(ga, geom_of(states[b], half_sizes_[b]), pc)) continue;
+      for (const auto& p : pc.points)
+        if (p.depth > 0.0) visit(a, b, p, pc.normal);
+    }
+  }
+}
+
+void ContactForces::compute(const std::vector<BodyState>& states,
+                            std::vector<BodyWrench>& wrenches) const {
+  wrenches.assign(states.size(), BodyWrench{{0, 0, 0}, {0, 0, 0}});
+  for_each_point(states, [&](int a, int b, const geometry::ContactPoint& p, const Vector3d& n) {
+    const Vector3d va = point_velocity(states[a], p.position);
+    const Vector3d vb = b >= 0 ? point_velocity(states[b], p.position) : Vector3d::Zero();
+    const Vector3d rel = vb - va;  // of the other body, seen from a
+    const double closing = -rel.dot(n);
+    const double fn = std::max(0.0, law_.stiffness * p.depth * (1.0 + law_.dissipation * closing));
+    if (fn == 0.0) return;
+    const Vector3d slip = rel + closing * n;
+    const double speed = slip.norm();
+    const double scale = law_.friction * fn / std::max(speed, law_.slip_speed);
+    // Force on b: pushed along +n, dragged against its slip; a gets the opposite.
+    const Vector3d fb = fn * n - scale * slip;
+    add_wrench(wrenches[a], states[a], p.position, -fb);
+    if (b >= 0) add_wrench(wrenches[b], states[b], p.position, fb);
+  });
+}
+
+double ContactForces::elastic_energy(const std::vector<BodyState>& states) const {
+  double e = 0.0;
+  for_each_point(states, [&](int, int, const geometry::ContactPoint& p, const Vector3d&) {
+    e += 0.5 * law_.stiffness * p.depth * p.depth;
+  });
+  return e;
+}
+
+}  // namespace adom::physics

@@ -1,0 +1,41 @@
+#pragma once
+// Compliant contact between boxes, the ground and fixed walls: per contact point a Hunt-Crossley
+// normal force k d (1 + c d') and regularised Coulomb friction. See docs/physics.md.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "adom/scene.h"
+#include "physics/body_state.h"
+
+namespace adom::physics {
+
+struct ContactLaw {
+  double stiffness;    // N/m per contact point
+  double dissipation;  // s/m, Hunt-Crossley c
+  double friction;     // Coulomb coefficient
+  double slip_speed;   // m/s, below it friction grows linearly with slip
+};
+
+class ContactForces final : public ForceField {
+ public:
+  /// `half_sizes[i]` is body i's half edge lengths (m); `planes` are the fixed supports,
+  /// the ground among them.
+  ContactForces(std::vector<Eigen::Vector3d> half_sizes, std::vector<Plane> planes, ContactLaw law);
+
+  void compute(const std::vector<BodyState>& states,
+               std::vector<BodyWrench>& wrenches) const override;
+
+  /// Energy stored in the contact springs, sum of k d^2 / 2 over contact points, J.
+  double elastic_energy(const std::vector<BodyState>& states) const;
+
+ private:
+  template <class Visit>
+  void for_each_point(const std::vector<BodyState>& states, Visit&& visit) const;
+
+  std::vector<Eigen::Vector3d> half_sizes_;
+  std::vector<Plane> planes_;
+  ContactLaw law_;
+};
+
+}  // namespace adom::physics

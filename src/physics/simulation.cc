@@ -1,0 +1,155 @@
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "adom/physics.h"
+#include "physics/contact_forces.h"
+#include "physics/rigid_system.h"
+
+namespace adom {
+namespace {
+
+using physics::BodyState;
+
+BodyState state_of(const Box& b) {
+  BodyState s{};
+  const Eigen::Matrix3d r = b.rotation();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) s.R[3 * i + j] = r(i, j);
+    s.p[i] = b.position[i];
+  }
+  return s;
+}
+
+physics::RigidBodyInit body_of(const Box& b) {
+  const double m = b.mass();
+  const Eigen::Vector3d s2 = b.size.cwiseProduct(b.size);
+  return {m, {m * (s2.y() + s2.z()) / 12.0, m * (s2.x() + s2.z()) / 12.0,
+              m * (s2.x() + s2.y()) / 12.0}, state_of(b)};
+}
+
+}  // namespace
+
+std::string PhysicsParams::invalid_reason() const {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(stiffness)) return "stiffness must be a positive number of N/m";
+  if (!std::isfinite(dissipation) || dissipation < 0.0) return "dissipation must be >= 0 s/m";
+  if (!positive(slip_speed)) return "slip_speed must be a positive number of m/s";
+  if (!physics::RigidSystem::knows_method(integrator))
+    return "integrator must be one of rkmerson, rk3, rk2, semiexplicit2, verlet";
+  if (!positive(accuracy) || accuracy >= 1.0) return "accuracy must be in (0, 1)";
+  if (!positive(rest_speed) || !positive(rest_spin)) return "rest thresholds must be positive";
+  if (!std::isfinite(rest_hold) || rest_hold < 0.0) return "rest_hold must be >= 0 s";
+  if (!positive(max_time) || max_time > 3600.0) return "max_time must be in (0, 3600] s";
+  if (!positive(check_interval)) return "check_interval must be positive";
+  return {};
+}
+
+struct Simulation::Impl {
+  Scene scene;  // initial boxes: ids, sizes, densities
+  std::shared_ptr<physics::ContactForces> forces;
+  std::unique_ptr<physics::RigidSystem> system;  // null for an empty scene
+  double empty_time = 0.0;
+};
+
+Simulation::Simulation(const Scene& scene, const PhysicsParams& params)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->scene = scene;
+  if (scene.boxes.empty()) return;
+  std::vector<Eigen::Vector3d> halves;
+  std::vector<physics::RigidBodyInit> bodies;
+  for (const Box& b : scene.boxes) {
+    halves.push_back(b.half_size());
+    bodies.push_back(body_of(b));
+  }
+  impl_->forces = std::make_shared<physics::ContactForces>(
+      std::move(halves), scene.supports(),
+      physics::ContactLaw{params.stiffness, params.dissipation, scene.friction, params.slip_speed});
+  impl_->system = std::make_unique<physics::RigidSystem>(
+      bodies, impl_->forces, physics::IntegratorSettings{params.integrator, params.accuracy});
+}
+
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+void Simulation::advance(double dt) {
+  if (impl_->system) impl_->system->advance_to(impl_->system->time() + dt);
+  else impl_->empty_time += dt;
+}
+
+double Simulation::time() const {
+  return impl_->system ? impl_->system->time() : impl_->empty_time;
+}
+
+Scene Simulation::scene() const {
+  Scene out = impl_->scene;
+  if (!impl_->system) return out;
+  const std::vector<BodyState> states = impl_->system->states();
+  for (size_t i = 0; i < states.size(); ++i) {
+    const Eigen::Matrix3d r = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(states[i].R);
+    out.boxes[i].position = Eigen::Map<const Eigen::Vector3d>(states[i].p);
+    out.boxes[i].orientation = Eigen::Quaterniond(r).normalized();
+  }
+  return out;
+}
+
+double Simulation::max_speed() const {
+  double v = 0.0;
+  if (impl_->system)
+    for (const BodyState& s : impl_->system->states())
+      v = std::max(v, Eigen::Map<const Eigen::Vector3d>(s.v).norm());
+  return v;
+}
+
+double Simulation::max_spin() const {
+  double w = 0.0;
+  if (impl_->system)
+    for (const BodyState& s : impl_->system->states())
+      w = std::max(w, Eigen::Map<const Eigen::Vector3d>(s.w).norm());
+  return w;
+}
+
+double Simulation::energy() const {
+  if (!impl_->system) return 0.0;
+  const std::vector<BodyState> states = impl_->system->states();
+  double e = impl_->forces->elastic_energy(states);
+  for (size_t i = 0; i < states.size(); ++i) {
+    const physics::RigidBodyInit body = body_of(impl_->scene.boxes[i]);
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> r(states[i].R);
+    const Eigen::Vector3d w_body = r.transpose() * Eigen::Map<const Eigen::Vector3d>(states[i].w);
+    const Eigen::Vector3d inertia(body.inertia[0], body.inertia[1], body.inertia[2]);
+    e += 0.5 * body.mass * Eigen::Map<const Eigen::Vector3d>(states[i].v).squaredNorm();
+    e += 0.5 * w_body.dot(inertia.cwiseProduct(w_body));
+    e += body.mass * kGravity * states[i].p[2];
+  }
+  return e;
+}
+
+long Simulation::force_evaluations() const {
+  return impl_->system ? impl_->system->force_evaluations() : 0;
+}
+
+SettleOutcome settle(const Scene& scene, const PhysicsParams& params, const SettleMonitor& monitor) {
+  Simulation sim(scene, params);
+  SettleOutcome out;
+  double calm_since = 0.0;
+  while (sim.time() < params.max_time - 1e-12) {
+    sim.advance(params.check_interval);
+    if (monitor && !monitor(sim)) {
+      out.stopped = true;
+      break;
+    }
+    const bool calm = sim.max_speed() < params.rest_speed && sim.max_spin() < params.rest_spin;
+    if (!calm) calm_since = sim.time();
+    if (calm && sim.time() - calm_since >= params.rest_hold - 1e-12) {
+      out.rest = true;
+      break;
+    }
+  }
+  out.scene = sim.scene();
+  out.time = sim.time();
+  out.force_evaluations = sim.force_evaluations();
+  return out;
+}
+
+}  // namespace adom
