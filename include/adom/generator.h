@@ -19,7 +19,7 @@ struct PileSpec {
   double max_stretch = 1.41421356237309515;  // each of two edges is V^(1/3) times a factor in [1/s, s]
   double density = 2300.0;     // kg/m^3, concrete
   double friction = kDefaultFriction;
-  double layers = 2.0;         // the drop region's floor holds about total footprint / layers
+  double layers = 1.0;         // the drop region's floor holds about total footprint / layers
 
   std::string invalid_reason() const;
 };

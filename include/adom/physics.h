@@ -17,6 +17,7 @@ struct PhysicsParams {
   double slip_speed = 1e-3;    // m/s, friction regularisation
   std::string integrator = "rkmerson";
   double accuracy = 1e-3;      // integrator's relative accuracy
+  double fixed_step = 0.0;     // s; > 0 replaces error control by steps of exactly this size
   double rest_speed = 0.01;    // m/s, every box slower than this ...
   double rest_spin = 0.05;     // rad/s, ... and turning slower than this ...
   double rest_hold = 0.2;      // s, ... for this long counts as rest

@@ -96,7 +96,12 @@ int main(int argc, char** argv) {
   con->add_option("--scene", scene_path, "scene file")->required();
   con->add_option("--tolerance", tolerance, "bodies closer than this (m) touch")->capture_default_str();
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help, or the parse error as a sentence
+    return code == 0 ? 0 : 2;
+  }
   spdlog::set_level(spdlog::level::from_str(log_level));
 
   try {

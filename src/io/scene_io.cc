@@ -78,7 +78,9 @@ Result<Scene> scene_from_json(std::string_view json, const SceneLimits& limits) 
   Result<Scene> scene = io::from_proto(msg);
   if (!scene) return scene;
   if (auto e = invalid_scene_reason(*scene, limits); !e.empty()) return Error{e};
-  for (Box& b : scene->boxes) b.orientation.normalize();
+  // Renormalise only what is visibly off unit length, so written scenes read back bit for bit.
+  for (Box& b : scene->boxes)
+    if (std::abs(b.orientation.squaredNorm() - 1.0) > 1e-14) b.orientation.normalize();
   return scene;
 }
 

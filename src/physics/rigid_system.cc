@@ -2,6 +2,8 @@
 
 #include <Simbody.h>
 
+#include <stdexcept>
+
 namespace adom::physics {
 namespace {
 
@@ -53,6 +55,7 @@ std::unique_ptr<SimTK::Integrator> make_integrator(const std::string& method,
   if (method == "rk3") return std::make_unique<SimTK::RungeKutta3Integrator>(system);
   if (method == "rk2") return std::make_unique<SimTK::RungeKutta2Integrator>(system);
   if (method == "semiexplicit2") return std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
+  if (method == "semiexplicit") return std::make_unique<SimTK::SemiExplicitEulerIntegrator>(system, 1e-4);
   if (method == "verlet") return std::make_unique<SimTK::VerletIntegrator>(system);
   return std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
 }
@@ -95,6 +98,7 @@ RigidSystem::RigidSystem(const std::vector<RigidBodyInit>& bodies,
   }
   m.integrator = make_integrator(settings.method, m.system);
   m.integrator->setAccuracy(settings.accuracy);
+  if (settings.fixed_step > 0) m.integrator->setFixedStepSize(settings.fixed_step);
   m.integrator->initialize(state);
 }
 
@@ -102,10 +106,14 @@ RigidSystem::~RigidSystem() = default;
 
 void RigidSystem::advance_to(double time) {
   SimTK::Integrator& integ = *impl_->integrator;
-  while (integ.getTime() < time) {
-    const auto status = integ.stepTo(time);
-    if (status == SimTK::Integrator::EndOfSimulation || status == SimTK::Integrator::InvalidSuccessfulStepStatus)
-      break;
+  try {
+    while (integ.getTime() < time) {
+      const auto status = integ.stepTo(time);
+      if (status == SimTK::Integrator::EndOfSimulation) break;
+    }
+  } catch (const std::exception& e) {
+    // Simbody's exception types stay inside this translation unit.
+    throw std::runtime_error(std::string("the physics integration failed: ") + e.what());
   }
 }
 
@@ -124,7 +132,7 @@ long RigidSystem::force_evaluations() const { return impl_->evaluations; }
 long RigidSystem::steps() const { return impl_->integrator->getNumStepsTaken(); }
 
 bool RigidSystem::knows_method(const std::string& method) {
-  return method == "rkmerson" || method == "rk3" || method == "rk2" ||
+  return method == "rkmerson" || method == "semiexplicit" || method == "rk3" || method == "rk2" ||
          method == "semiexplicit2" || method == "verlet";
 }
 

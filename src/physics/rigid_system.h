@@ -13,6 +13,7 @@ namespace adom::physics {
 struct IntegratorSettings {
   std::string method;  // "rkmerson", "rk3", "rk2", "semiexplicit2", "verlet"
   double accuracy;     // Simbody's relative accuracy
+  double fixed_step;   // s; > 0 turns error control off and steps by exactly this
 };
 
 class RigidSystem {

@@ -37,6 +37,8 @@ std::string PhysicsParams::invalid_reason() const {
   if (!physics::RigidSystem::knows_method(integrator))
     return "integrator must be one of rkmerson, rk3, rk2, semiexplicit2, verlet";
   if (!positive(accuracy) || accuracy >= 1.0) return "accuracy must be in (0, 1)";
+  if (!std::isfinite(fixed_step) || fixed_step < 0.0 || fixed_step > 0.01)
+    return "fixed_step must be in [0, 0.01] s (0: adaptive)";
   if (!positive(rest_speed) || !positive(rest_spin)) return "rest thresholds must be positive";
   if (!std::isfinite(rest_hold) || rest_hold < 0.0) return "rest_hold must be >= 0 s";
   if (!positive(max_time) || max_time > 3600.0) return "max_time must be in (0, 3600] s";
@@ -65,7 +67,7 @@ Simulation::Simulation(const Scene& scene, const PhysicsParams& params)
       std::move(halves), scene.supports(),
       physics::ContactLaw{params.stiffness, params.dissipation, scene.friction, params.slip_speed});
   impl_->system = std::make_unique<physics::RigidSystem>(
-      bodies, impl_->forces, physics::IntegratorSettings{params.integrator, params.accuracy});
+      bodies, impl_->forces, physics::IntegratorSettings{params.integrator, params.accuracy, params.fixed_step});
 }
 
 Simulation::~Simulation() = default;

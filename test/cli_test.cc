@@ -1,0 +1,115 @@
+// The `adom` command line as scripts use it: exit codes, error sentences and output keys.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "adom/io/proto.h"
+#include "adom/scene_io.h"
+#include "test_utilities/scenes.h"
+
+namespace adom {
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+std::filesystem::path scratch() {
+  auto dir = std::filesystem::temp_directory_path() / ("adom_cli_test_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+CliRun adom(const std::string& args) {
+  const auto err_file = scratch() / "stderr.txt";
+  const std::string cmd = std::string(ADOM_CLI) + " " + args + " 2>" + err_file.string();
+  CliRun r{0, "", ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = *read_text_file(err_file.string());
+  return r;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const auto path = scratch() / name;
+  EXPECT_TRUE(write_text_file(path.string(), text));
+  return path.string();
+}
+
+std::string support_scene() {
+  Scene s;
+  s.boxes.push_back(testing::aligned_box(1, {0.4, 0.4, 0.4}, 0, 0, 0));
+  s.boxes.push_back(testing::aligned_box(2, {0.3, 0.3, 0.2}, 0, 0, 0.4));
+  return write("support.json", scene_to_json(s));
+}
+
+TEST(Cli, RemoveReportsTheDocumentedKeys) {
+  const CliRun r = adom("remove --scene " + support_scene() + " --object 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* key : {"\"removed\": 1", "\"rest\"", "\"maxDU\"", "\"sumDU\"", "\"objects\"", "\"dU\"", "\"dS\""})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << " missing from " << r.out;
+  v1::RemoveResult parsed;
+  ASSERT_TRUE(io::parse_json(r.out, parsed));
+  EXPECT_GT(parsed.max_du(), 100.0);  // box 2 (41.4 kg) falls 0.4 m: 162 J
+}
+
+TEST(Cli, ContactsReportsTheDocumentedKeys) {
+  const CliRun r = adom("contacts --scene " + support_scene());
+  ASSERT_EQ(r.code, 0) << r.err;
+  v1::ContactsResult parsed;
+  ASSERT_TRUE(io::parse_json(r.out, parsed));
+  ASSERT_EQ(parsed.objects_size(), 2);
+  EXPECT_EQ(parsed.objects(1).id(), 2);
+  ASSERT_EQ(parsed.objects(1).contacts_size(), 1);
+  EXPECT_EQ(parsed.objects(1).contacts(0).other(), 1);
+  EXPECT_NEAR(parsed.objects(1).contacts(0).normal().z(), -1.0, 1e-6);
+  EXPECT_NE(r.out.find("\"depth\""), std::string::npos);
+}
+
+TEST(Cli, SameSeedTwiceWritesIdenticalFiles) {
+  const std::string a = (scratch() / "a.json").string(), b = (scratch() / "b.json").string();
+  ASSERT_EQ(adom("generate --objects 5 --seed 99 --out " + a).code, 0);
+  ASSERT_EQ(adom("generate --objects 5 --seed 99 --out " + b).code, 0);
+  EXPECT_EQ(*read_text_file(a), *read_text_file(b));
+  EXPECT_TRUE(load_scene(a));
+}
+
+struct BadArgs {
+  const char* name;
+  std::string args;
+  int code;
+  const char* says;
+};
+
+class CliRejects : public ::testing::TestWithParam<BadArgs> {};
+
+TEST_P(CliRejects, WithAnExitCodeAndASentence) {
+  const CliRun r = adom(GetParam().args);
+  EXPECT_EQ(r.code, GetParam().code) << r.err;
+  EXPECT_NE(r.err.find(GetParam().says), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadInput, CliRejects,
+    ::testing::Values(
+        BadArgs{"malformed_json", "settle --scene " + write("bad.json", "{\"objects\": ["), 2, "JSON"},
+        BadArgs{"missing_file", "contacts --scene /nonexistent.json", 2, "cannot read"},
+        BadArgs{"unknown_object", "remove --scene " + support_scene() + " --object 42", 2, "no box with id 42"},
+        BadArgs{"bad_number", "generate --objects lots", 2, "lots"},
+        BadArgs{"bad_integrator", "generate --objects 5 --integrator euler", 2, "integrator"},
+        BadArgs{"negative_tolerance", "contacts --scene " + support_scene() + " --tolerance -1", 2, "tolerance"},
+        BadArgs{"unwritable_out", "settle --scene " + support_scene() + " --max-time 0.1 --out /nonexistent/x.json", 2, "cannot write"}),
+    [](const ::testing::TestParamInfo<BadArgs>& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace adom

@@ -1,0 +1,126 @@
+#include <gtest/gtest.h>
+
+#include "adom/contacts.h"
+#include "adom/generator.h"
+#include "adom/random.h"
+#include "adom/scene_io.h"
+
+namespace adom {
+namespace {
+
+TEST(Random, SameSeedSameStreamAndUniformInRange) {
+  Rng a(42), b(42);
+  for (int i = 0; i < 1000; ++i) {
+    const double x = a.uniform();
+    EXPECT_EQ(x, b.uniform());
+    EXPECT_GE(x, 0.0);
+    EXPECT_LT(x, 1.0);
+  }
+}
+
+TEST(Random, FirstValueOfTheStandardEngineIsFixed) {
+  // std::mt19937_64 seeded with the default 5489 has a 10000th output fixed by the standard.
+  std::mt19937_64 e;
+  e.discard(9999);
+  EXPECT_EQ(e(), 9981545732273789042ULL);
+  Rng r(5489);
+  EXPECT_EQ(r.next(), std::mt19937_64{}());
+}
+
+TEST(Random, IntegersCoverTheirRangeEvenly) {
+  Rng r(7);
+  std::vector<int> counts(21, 0);
+  for (int i = 0; i < 21000; ++i) ++counts[r.uniform_int(5, 25) - 5];
+  for (int c : counts) EXPECT_NEAR(c, 1000, 150);
+}
+
+TEST(Random, RotationsAreUnitAndUnbiased) {
+  Rng r(9);
+  Eigen::Vector3d mean_z = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 4000; ++i) {
+    const Eigen::Quaterniond q = r.rotation();
+    EXPECT_NEAR(q.norm(), 1.0, 1e-12);
+    mean_z += q.toRotationMatrix().col(2);
+  }
+  EXPECT_LT((mean_z / 4000).norm(), 0.05);  // a uniform axis averages to zero
+}
+
+TEST(Random, DerivedSeedsDifferPerIndex) {
+  EXPECT_NE(derive_seed(1, 0), derive_seed(1, 1));
+  EXPECT_NE(derive_seed(1, 0), derive_seed(2, 0));
+  EXPECT_EQ(derive_seed(5, 3), derive_seed(5, 3));
+}
+
+TEST(Generator, DropFollowsThePapersDistributionWithoutOverlap) {
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    PileSpec spec;
+    spec.seed = seed;
+    const Scene s = drop_boxes(spec);
+    EXPECT_GE(s.boxes.size(), 5u);
+    EXPECT_LE(s.boxes.size(), 25u);
+    EXPECT_EQ(s.walls.size(), 4u);
+    for (const Box& b : s.boxes) {
+      EXPECT_GE(b.volume(), 0.01 - 1e-12);
+      EXPECT_LE(b.volume(), 0.09 + 1e-12);
+      EXPECT_DOUBLE_EQ(b.density, 2300.0);
+      EXPECT_LE(b.size.maxCoeff() / b.size.minCoeff(), 2.0 * std::sqrt(2.0) + 1e-9);
+    }
+    EXPECT_EQ(invalid_scene_reason(s, SceneLimits{.overlap_tolerance = 0.0}), "") << "seed " << seed;
+    EXPECT_EQ(max_penetration(s), 0.0) << "seed " << seed;
+  }
+}
+
+TEST(Generator, ObjectCountFlagIsHonoured) {
+  PileSpec spec;
+  spec.objects = 11;
+  EXPECT_EQ(drop_boxes(spec).boxes.size(), 11u);
+}
+
+TEST(Generator, SameSeedGivesTheSamePileBitForBit) {
+  PileSpec spec;
+  spec.seed = 12345;
+  spec.objects = 6;
+  const auto a = generate_pile(spec, PhysicsParams{});
+  const auto b = generate_pile(spec, PhysicsParams{});
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(scene_to_json(a->pile), scene_to_json(b->pile));
+  spec.seed = 12346;
+  EXPECT_NE(scene_to_json(generate_pile(spec, PhysicsParams{})->pile), scene_to_json(a->pile));
+}
+
+TEST(Generator, PileStandsOnItsOwnAfterTheWallsGo) {
+  PileSpec spec;
+  spec.seed = 77;
+  spec.objects = 8;
+  const auto g = generate_pile(spec, PhysicsParams{});
+  ASSERT_TRUE(g) << g.error();
+  EXPECT_TRUE(g->rest);
+  EXPECT_TRUE(g->pile.walls.empty());
+  EXPECT_EQ(invalid_scene_reason(g->pile), "");
+  EXPECT_LT(max_penetration(g->pile), 1e-3);
+  // Standing: another second of simulation moves nothing by more than a centimetre.
+  Simulation sim(g->pile, PhysicsParams{});
+  sim.advance(1.0);
+  const Scene later = sim.scene();
+  for (size_t i = 0; i < later.boxes.size(); ++i)
+    EXPECT_LT((later.boxes[i].position - g->pile.boxes[i].position).norm(), 1e-2);
+  // A pile: some box carries another (a contact normal pointing up to a box).
+  int carrying = 0;
+  for (const BoxContacts& bc : find_contacts(g->pile))
+    carrying += std::any_of(bc.contacts.begin(), bc.contacts.end(), [](const Contact& c) {
+      return c.other != kGroundId && c.normal.z() > 0.5;
+    });
+  EXPECT_GT(carrying, 0);
+}
+
+TEST(Generator, BadSpecsAreRefused) {
+  PileSpec spec;
+  spec.objects = -1;
+  EXPECT_FALSE(generate_pile(spec, PhysicsParams{}));
+  spec = {};
+  spec.min_volume = 0;
+  EXPECT_FALSE(generate_pile(spec, PhysicsParams{}));
+}
+
+}  // namespace
+}  // namespace adom

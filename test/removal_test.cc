@@ -1,0 +1,49 @@
+#include <gtest/gtest.h>
+
+#include "adom/removal.h"
+#include "test_utilities/scenes.h"
+
+namespace adom {
+namespace {
+
+using testing::aligned_box;
+
+// A support (1) carrying a box (2), and a lone box (3) beside them.
+Scene support_and_lone_box() {
+  Scene s;
+  s.boxes.push_back(aligned_box(1, {0.4, 0.4, 0.4}, 0, 0, 0));
+  s.boxes.push_back(aligned_box(2, {0.3, 0.3, 0.2}, 0, 0, 0.4));
+  s.boxes.push_back(aligned_box(3, {0.3, 0.3, 0.3}, 1.0, 0, 0));
+  return s;
+}
+
+TEST(Removal, RemovingABoxThatSupportsNothingBarelyDisturbs) {
+  const auto r = remove_box(support_and_lone_box(), 3, PhysicsParams{});
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_TRUE(r->rest);
+  EXPECT_EQ(r->removed, 3);
+  ASSERT_EQ(r->disturbance.boxes.size(), 2u);
+  EXPECT_LT(r->disturbance.max_dU, 0.5);
+  EXPECT_LT(r->disturbance.max_dS, 1e-3);
+  EXPECT_EQ(r->after.find(3), nullptr);
+}
+
+TEST(Removal, RemovingASupportDropsWhatItCarried) {
+  const Scene s = support_and_lone_box();
+  const auto r = remove_box(s, 1, PhysicsParams{});
+  ASSERT_TRUE(r) << r.error();
+  const double carried = s.find(2)->mass();
+  // Box 2 falls 0.4 m to the ground: dU = m g 0.4 (about 162 J).
+  EXPECT_NEAR(r->disturbance.max_dU, carried * kGravity * 0.4, 0.05 * carried * kGravity * 0.4);
+  EXPECT_NEAR(r->disturbance.sum_dU, r->disturbance.max_dU, 0.5);
+  EXPECT_GT(r->disturbance.max_dS, 0.39);
+}
+
+TEST(Removal, UnknownIdIsAnError) {
+  const auto r = remove_box(support_and_lone_box(), 99, PhysicsParams{});
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().find("99"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace adom

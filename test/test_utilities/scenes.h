@@ -1,0 +1,63 @@
+#pragma once
+// Hand-built scenes for tests: every pose below is computed by hand, so tests can compare the
+// library with independent expectations.
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "adom/scene.h"
+
+namespace adom::testing {
+
+inline constexpr double kPi = 3.14159265358979323846;
+
+inline double deg(double d) { return d * kPi / 180.0; }
+
+/// A concrete box resting with its faces aligned to the world axes (z the bottom at `bottom`).
+inline Box aligned_box(int id, Eigen::Vector3d size, double x, double y, double bottom,
+                       double density = 2300.0) {
+  Box b;
+  b.id = id;
+  b.size = size;
+  b.position = {x, y, bottom + 0.5 * size.z()};
+  b.density = density;
+  return b;
+}
+
+/// Rotation about the world y axis by `angle` (rad).
+inline Eigen::Quaterniond about_y(double angle) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()));
+}
+
+/// Angle (rad) between two directions.
+inline double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+/// The paper's Fig. 2: a plank leaning from the ground onto the top edge of a cube support, the
+/// support (id 1, 0.4 m cube at the origin) and the plank (id 2, 1.2 x 0.3 x 0.05 m at
+/// `tilt` rad). The plank's centroid lies below the support's.
+struct LeaningPlank {
+  Scene scene;
+  double tilt;
+  Eigen::Vector3d plank_up;  // unit normal of the plank's upper face
+};
+
+inline LeaningPlank leaning_plank(double tilt = deg(30)) {
+  const double edge = 0.4, length = 1.2, thickness = 0.05;
+  const Eigen::Vector3d along(std::cos(tilt), 0, std::sin(tilt));
+  const Eigen::Vector3d up(-std::sin(tilt), 0, std::cos(tilt));
+  // The plank's underside runs from the ground through the support's top edge (x = -edge/2).
+  const Eigen::Vector3d foot(-0.5 * edge - edge / std::tan(tilt), 0, 0);
+  LeaningPlank p{{}, tilt, up};
+  p.scene.boxes.push_back(aligned_box(1, Eigen::Vector3d::Constant(edge), 0, 0, 0));
+  Box plank;
+  plank.id = 2;
+  plank.size = {length, 0.3, thickness};
+  plank.orientation = about_y(-tilt);
+  plank.position = foot + 0.5 * length * along + 0.5 * thickness * up;
+  p.scene.boxes.push_back(plank);
+  return p;
+}
+
+}  // namespace adom::testing
