@@ -1,0 +1,8 @@
+# Figures, not pass/fail: run by hand (see README's performance section).
+add_executable(adom_bench_physics physics_bench.cc)
+target_link_libraries(adom_bench_physics PRIVATE adom CLI11::CLI11)
+target_include_directories(adom_bench_physics PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+add_executable(adom_bench_forces force_bench.cc)
+target_link_libraries(adom_bench_forces PRIVATE adom benchmark::benchmark)
+target_include_directories(adom_bench_forces PRIVATE ${PROJECT_SOURCE_DIR}/src)

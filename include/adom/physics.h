@@ -22,7 +22,11 @@ struct PhysicsParams {
   double rest_spin = 0.05;     // rad/s, ... and turning slower than this ...
   double rest_hold = 0.2;      // s, ... for this long counts as rest
   double max_time = 20.0;      // s of simulated time before settle gives up
-  double check_interval = 0.01;  // s between rest checks (and callbacks)
+  double check_interval = 0.01;  // s between rest checks, sleep decisions and callbacks
+  /// Bodies calm for rest_hold fall asleep (held still, see docs/physics.md) and wake when the
+  /// non-friction contact force on them changes by more than wake_fraction of their weight.
+  bool sleep = true;
+  double wake_fraction = 0.25;
 
   /// Why these parameters cannot be used, or an empty string.
   std::string invalid_reason() const;
@@ -31,8 +35,10 @@ struct PhysicsParams {
 /// A running simulation of a scene. Not thread-safe; make one per thread.
 class Simulation {
  public:
-  /// The scene must be valid (scene_io validates files); params must be valid.
-  Simulation(const Scene& scene, const PhysicsParams& params);
+  /// The scene must be valid (scene_io validates files); params must be valid. With
+  /// `rested_from`, a pile at rest that held `scene`'s boxes (and maybe more), every box starts
+  /// asleep with the contact forces it had there, so only those whose support changed wake.
+  Simulation(const Scene& scene, const PhysicsParams& params, const Scene* rested_from = nullptr);
   ~Simulation();
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;
@@ -45,6 +51,7 @@ class Simulation {
   /// Kinetic + gravitational + contact-spring energy, J.
   double energy() const;
   long force_evaluations() const;
+  int awake_count() const;
 
  private:
   struct Impl;
@@ -64,6 +71,6 @@ using SettleMonitor = std::function<bool(const Simulation&)>;
 
 /// Integrates until every box is at rest (params' criterion) or max_time passes.
 SettleOutcome settle(const Scene& scene, const PhysicsParams& params,
-                     const SettleMonitor& monitor = {});
+                     const SettleMonitor& monitor = {}, const Scene* rested_from = nullptr);
 
 }  // namespace adom

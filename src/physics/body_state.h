@@ -26,8 +26,9 @@ struct BodyWrench {
 class ForceField {
  public:
   virtual ~ForceField() = default;
-  virtual void compute(const std::vector<BodyState>& states,
-                       std::vector<BodyWrench>& wrenches) const = 0;
+  /// `wrenches` gets the total force on each body; `normal_part`, the part that is not friction.
+  virtual void compute(const std::vector<BodyState>& states, std::vector<BodyWrench>& wrenches,
+                       std::vector<BodyWrench>& normal_part) const = 0;
 };
 
 struct RigidBodyInit {

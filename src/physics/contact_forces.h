@@ -23,8 +23,8 @@ class ContactForces final : public ForceField {
   /// the ground among them.
   ContactForces(std::vector<Eigen::Vector3d> half_sizes, std::vector<Plane> planes, ContactLaw law);
 
-  void compute(const std::vector<BodyState>& states,
-               std::vector<BodyWrench>& wrenches) const override;
+  void compute(const std::vector<BodyState>& states, std::vector<BodyWrench>& wrenches,
+               std::vector<BodyWrench>& normal_part) const override;
 
   /// Energy stored in the contact springs, sum of k d^2 / 2 over contact points, J.
   double elastic_energy(const std::vector<BodyState>& states) const;

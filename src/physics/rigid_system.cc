@@ -24,17 +24,22 @@ BodyState read_state(const SimTK::MobilizedBody& mob, const SimTK::State& s) {
 // torques apply about the body origin as Simbody expects.
 class FieldForce : public SimTK::Force::Custom::Implementation {
  public:
-  FieldForce(const std::vector<SimTK::MobilizedBody>& mobs, std::shared_ptr<const ForceField> f,
-             long& evaluations)
-      : mobs_(mobs), field_(std::move(f)), evaluations_(evaluations) {}
+  FieldForce(const std::vector<SimTK::MobilizedBody>& mobs, const std::vector<double>& masses,
+             const std::vector<char>& asleep, std::shared_ptr<const ForceField> f, long& evaluations)
+      : mobs_(mobs), masses_(masses), asleep_(asleep), field_(std::move(f)), evaluations_(evaluations) {}
 
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
     ++evaluations_;
     states_.resize(mobs_.size());
     for (size_t i = 0; i < mobs_.size(); ++i) states_[i] = read_state(mobs_[i], s);
-    field_->compute(states_, wrenches_);
+    field_->compute(states_, wrenches_, normal_part_);
     for (size_t i = 0; i < mobs_.size(); ++i) {
+      if (asleep_[i]) {
+        body_forces[mobs_[i].getMobilizedBodyIndex()] +=
+            SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0, 0, masses_[i] * 9.81));
+        continue;
+      }
       const BodyWrench& w = wrenches_[i];
       body_forces[mobs_[i].getMobilizedBodyIndex()] +=
           SimTK::SpatialVec(SimTK::Vec3(w.t[0], w.t[1], w.t[2]), SimTK::Vec3(w.f[0], w.f[1], w.f[2]));
@@ -44,10 +49,13 @@ class FieldForce : public SimTK::Force::Custom::Implementation {
 
  private:
   const std::vector<SimTK::MobilizedBody>& mobs_;
+  const std::vector<double>& masses_;
+  const std::vector<char>& asleep_;
   std::shared_ptr<const ForceField> field_;
   long& evaluations_;
   mutable std::vector<BodyState> states_;
   mutable std::vector<BodyWrench> wrenches_;
+  mutable std::vector<BodyWrench> normal_part_;
 };
 
 std::unique_ptr<SimTK::Integrator> make_integrator(const std::string& method,
@@ -67,6 +75,8 @@ struct RigidSystem::Impl {
   SimTK::SimbodyMatterSubsystem matter{system};
   SimTK::GeneralForceSubsystem forces{system};
   std::vector<SimTK::MobilizedBody> mobs;
+  std::vector<double> masses;
+  std::vector<char> asleep;
   std::unique_ptr<SimTK::Integrator> integrator;
   long evaluations = 0;
 };
@@ -78,13 +88,15 @@ RigidSystem::RigidSystem(const std::vector<RigidBodyInit>& bodies,
   Impl& m = *impl_;
   SimTK::Force::UniformGravity(m.forces, m.matter, SimTK::Vec3(0, 0, -9.81));
   m.mobs.reserve(bodies.size());
+  m.asleep.assign(bodies.size(), 0);
   for (const RigidBodyInit& b : bodies) {
+    m.masses.push_back(b.mass);
     const SimTK::Body::Rigid body(SimTK::MassProperties(
         b.mass, SimTK::Vec3(0), SimTK::Inertia(b.inertia[0], b.inertia[1], b.inertia[2])));
     m.mobs.push_back(SimTK::MobilizedBody::Free(m.matter.Ground(), SimTK::Transform(), body,
                                                 SimTK::Transform()));
   }
-  SimTK::Force::Custom(m.forces, new FieldForce(m.mobs, std::move(field), m.evaluations));
+  SimTK::Force::Custom(m.forces, new FieldForce(m.mobs, m.masses, m.asleep, std::move(field), m.evaluations));
   m.system.realizeTopology();
 
   SimTK::State state = m.system.getDefaultState();
@@ -115,6 +127,20 @@ void RigidSystem::advance_to(double time) {
     // Simbody's exception types stay inside this translation unit.
     throw std::runtime_error(std::string("the physics integration failed: ") + e.what());
   }
+}
+
+void RigidSystem::set_asleep(const std::vector<char>& asleep) {
+  Impl& m = *impl_;
+  if (asleep == m.asleep) return;
+  SimTK::State& s = m.integrator->updAdvancedState();
+  for (size_t i = 0; i < m.mobs.size(); ++i) {
+    if (asleep[i] == m.asleep[i]) continue;
+    // A sleeping body is still, so both directions set u = 0; setting it also invalidates the
+    // cached forces, which now follow the new mask.
+    m.mobs[i].setUToFitVelocity(s, SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
+  }
+  m.asleep = asleep;
+  m.integrator->reinitialize(SimTK::Stage::Velocity, false);
 }
 
 double RigidSystem::time() const { return impl_->integrator->getTime(); }

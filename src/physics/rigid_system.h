@@ -26,6 +26,10 @@ class RigidSystem {
   RigidSystem& operator=(const RigidSystem&) = delete;
 
   void advance_to(double time);  // s
+  /// Puts bodies to sleep (nonzero entries) or wakes them. A sleeping body is held still: its
+  /// velocity is zeroed and gravity and contact forces on it are cancelled, while the bodies
+  /// awake still collide with it.
+  void set_asleep(const std::vector<char>& asleep);
   double time() const;           // s
   std::vector<BodyState> states() const;
   long force_evaluations() const;
