@@ -17,6 +17,14 @@ add_library(adom
   metrics/disturbance.cc
   generator/random.cc
   generator/pile_generator.cc
+  observe/observe.cc
+  observe/visibility.cc
+  selectors/selector_registry.cc
+  selectors/spherical_polygon.cc
+  selectors/builtin.cc
+  selectors/cha.cc
+  selectors/dba.cc
+  selectors/kba.cc
   io/proto.cc
   io/scene_io.cc
   $<TARGET_OBJECTS:adom_simbody>
@@ -32,5 +40,5 @@ set_target_properties(adom PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(adom_cli cli/main.cc)
 set_target_properties(adom_cli PROPERTIES OUTPUT_NAME adom)
-target_link_libraries(adom_cli PRIVATE adom CLI11::CLI11)
+target_link_libraries(adom_cli PRIVATE adom CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(adom_cli PRIVATE -Wall -Wextra)

@@ -6,6 +6,10 @@ add_executable(adom_tests
   generator_test.cc
   removal_test.cc
   cli_test.cc
+  kba_area_test.cc
+  observe_test.cc
+  selectors_test.cc
+  selector_conformance_test.cc
 )
 target_link_libraries(adom_tests PRIVATE adom GTest::gtest_main)
 target_include_directories(adom_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})

@@ -6,11 +6,13 @@
 
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "adom/contacts.h"
 #include "adom/generator.h"
 #include "adom/io/proto.h"
 #include "adom/removal.h"
+#include "adom/selector_registry.h"
 #include "adom/scene_io.h"
 
 namespace {
@@ -57,6 +59,24 @@ adom::v1::GenerateResult summary_of(const adom::GeneratedPile& g) {
   return m;
 }
 
+// Protobuf JSON omits an unset optional; scripts expect "selected": null for a refusal.
+std::string select_json(const adom::v1::SelectResult& msg) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(adom::io::to_json(msg));
+  if (!msg.has_selected()) j["selected"] = nullptr;
+  return j.dump(1);
+}
+
+adom::Observation observe_or_throw(const adom::Scene& scene, const std::string& knowledge,
+                                   const std::vector<double>& viewpoint) {
+  adom::ObserveOptions options;
+  options.knowledge = need(adom::knowledge_from_string(knowledge));
+  if (!viewpoint.empty()) {
+    if (viewpoint.size() != 3) throw BadInput{"--viewpoint takes x,y,z"};
+    options.viewpoint = Eigen::Vector3d(viewpoint[0], viewpoint[1], viewpoint[2]);
+  }
+  return need(adom::observe(scene, options));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -96,6 +116,18 @@ int main(int argc, char** argv) {
   con->add_option("--scene", scene_path, "scene file")->required();
   con->add_option("--tolerance", tolerance, "bodies closer than this (m) touch")->capture_default_str();
 
+  std::string selector_name, knowledge = "full";
+  std::vector<double> viewpoint;
+  std::vector<std::string> param_texts;
+  auto* sel = app.add_subcommand("select", "rank the observed boxes with a selector and choose one");
+  sel->add_option("--scene", scene_path, "scene file (at rest)")->required();
+  sel->add_option("--selector", selector_name, "a name from `adom selectors`")->required();
+  sel->add_option("--knowledge", knowledge, "full|partial")->capture_default_str();
+  sel->add_option("--viewpoint", viewpoint, "camera position x,y,z (m) for partial knowledge")->delimiter(',');
+  sel->add_option("--param", param_texts, "selector parameter key=value (repeatable)");
+
+  auto* list = app.add_subcommand("selectors", "list the registered selectors and their parameters");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -124,6 +156,16 @@ int main(int argc, char** argv) {
       const auto removal = need(adom::remove_box(scene, object, physics));
       if (!out_path.empty()) write_or_print(out_path, adom::scene_to_json(removal.after));
       write_or_print("", adom::io::to_json(adom::io::to_proto(removal)));
+    } else if (sel->parsed()) {
+      adom::ParamValues values;
+      for (const std::string& t : param_texts) need(adom::parse_param(t, values));
+      const auto selector = need(adom::default_registry().create(selector_name, values));
+      const auto scene = need(adom::load_scene(scene_path));
+      const adom::Observation obs = observe_or_throw(scene, knowledge, viewpoint);
+      const adom::Selection selection = selector->rank(obs, adom::StopCondition{});
+      write_or_print("", select_json(adom::io::to_proto(selector_name, obs, selection)));
+    } else if (list->parsed()) {
+      write_or_print("", adom::io::to_json(adom::io::to_proto(adom::default_registry().list())));
     } else if (con->parsed()) {
       if (!(tolerance >= 0.0) || tolerance > 0.1) throw BadInput{"--tolerance must be in [0, 0.1] m"};
       adom::SceneLimits limits;

@@ -132,6 +132,43 @@ v1::ContactsResult to_proto(const std::vector<BoxContacts>& contacts) {
   return m;
 }
 
+v1::SelectResult to_proto(const std::string& selector, const Observation& obs, const Selection& sel) {
+  v1::SelectResult m;
+  m.set_selector(selector);
+  if (sel.selected) m.set_selected(*sel.selected);
+  for (const ObservedBox& b : obs.boxes) m.add_observed(b.box.id);
+  for (const Rank& r : sel.ranks) {
+    v1::SelectorRank* o = m.add_ranks();
+    o->set_id(r.id);
+    o->set_rank(r.rank);
+    o->set_exact(r.exact);
+  }
+  if (sel.direction) *m.mutable_direction() = to_proto(*sel.direction);
+  m.set_seconds(sel.seconds);
+  m.set_knowledge(to_string(obs.knowledge));
+  if (obs.knowledge == Knowledge::kPartial) *m.mutable_viewpoint() = to_proto(obs.viewpoint);
+  m.set_stopped(sel.stopped);
+  return m;
+}
+
+v1::SelectorList to_proto(const std::vector<SelectorInfo>& selectors) {
+  v1::SelectorList m;
+  for (const SelectorInfo& info : selectors) {
+    v1::SelectorDescription* d = m.add_selectors();
+    d->set_name(info.name);
+    d->set_description(info.description);
+    for (const ParamSpec& p : info.params) {
+      v1::SelectorParam* o = d->add_params();
+      o->set_name(p.name);
+      o->set_description(p.description);
+      o->set_default_value(p.default_value);
+      o->set_min(p.min);
+      o->set_max(p.max);
+    }
+  }
+  return m;
+}
+
 std::string to_json(const google::protobuf::Message& msg) {
   google::protobuf::util::JsonPrintOptions options;
   options.add_whitespace = true;

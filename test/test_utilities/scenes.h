@@ -61,3 +61,38 @@ inline LeaningPlank leaning_plank(double tilt = deg(30)) {
 }
 
 }  // namespace adom::testing
+
+namespace adom::testing {
+
+/// The paper's Fig. 2, built by hand: a support (1, 0.4 m cube on the ground), a box (2, 0.4 m
+/// cube) resting on it, and a plank (3, 1.45 x 0.3 x 0.05 m) leaning at 35 deg from the ground
+/// onto the box's top edge at x = -0.2, z = 0.8. The box's centroid (z 0.6) is higher than the
+/// plank's (about 0.44), and the box holds the plank up.
+inline Scene fig2_scene() {
+  const double tilt = deg(35), edge_z = 0.8, length = 1.45, thickness = 0.05;
+  const Eigen::Vector3d along(std::cos(tilt), 0, std::sin(tilt));
+  const Eigen::Vector3d up(-std::sin(tilt), 0, std::cos(tilt));
+  const Eigen::Vector3d foot(-0.2 - edge_z / std::tan(tilt), 0, 0);
+  Scene s;
+  s.boxes.push_back(aligned_box(1, Eigen::Vector3d::Constant(0.4), 0, 0, 0));
+  s.boxes.push_back(aligned_box(2, Eigen::Vector3d::Constant(0.4), 0, 0, 0.4));
+  Box plank;
+  plank.id = 3;
+  plank.size = {length, 0.3, thickness};
+  plank.orientation = about_y(-tilt);
+  plank.position = foot + 0.5 * length * along + 0.5 * thickness * up;
+  s.boxes.push_back(plank);
+  return s;
+}
+
+/// A 0.4 m cube (1) in front of the camera at (5, 0, 1) and a 0.2 m cube (2) behind it,
+/// touching its back face, hidden from that camera.
+inline Scene hidden_behind() {
+  Scene s;
+  s.boxes.push_back(aligned_box(1, Eigen::Vector3d::Constant(0.4), 0, 0, 0));
+  s.boxes.push_back(aligned_box(2, Eigen::Vector3d::Constant(0.2), -0.3, 0, 0));
+  return s;
+}
+inline const Eigen::Vector3d kHiddenBehindCamera(5, 0, 1);
+
+}  // namespace adom::testing

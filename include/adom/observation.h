@@ -1,0 +1,62 @@
+#pragma once
+// What a robot's sensor can know about a pile. A selector sees only an Observation, never the
+// Scene it came from.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "adom/contacts.h"
+#include "adom/result.h"
+#include "adom/scene.h"
+
+namespace adom {
+
+enum class Knowledge {
+  kFull,     // every box, its true pose, size, density and contacts
+  kPartial,  // one viewpoint: only boxes with >= min_visible_vertices visible vertices
+};
+
+const char* to_string(Knowledge k);
+Result<Knowledge> knowledge_from_string(const std::string& name);
+
+struct ObserveOptions {
+  Knowledge knowledge = Knowledge::kFull;
+  std::optional<Eigen::Vector3d> viewpoint;  // camera position, m; default_viewpoint() if empty
+  int min_visible_vertices = 5;              // of 8; the paper's observability rule
+  double contact_tolerance = kDefaultContactTolerance;  // m
+};
+
+/// One box as the sensor knows it. `contacts` holds only contacts with the ground and with other
+/// observed boxes (in partial knowledge a contact with a hidden box is unknown).
+struct ObservedBox {
+  Box box;
+  int visible_vertices = 8;
+  std::vector<Contact> contacts;
+};
+
+struct Observation {
+  Knowledge knowledge = Knowledge::kFull;
+  Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero();  // m (meaningful in partial knowledge)
+  double friction = kDefaultFriction;
+  std::vector<Plane> walls;  // the fixed environment is known
+  std::vector<ObservedBox> boxes;
+
+  const ObservedBox* find(int id) const;
+  /// The observed boxes as a scene (for a selector that simulates what it sees).
+  Scene as_scene() const;
+};
+
+/// The default camera: from the +x side, 30 deg above the horizon, three bounding radii (at least
+/// 2 m) from the centre of the scene's bounding box, looking at that centre.
+Eigen::Vector3d default_viewpoint(const Scene& scene);
+
+/// How many of the box's 8 vertices the camera at `eye` sees: the segment from the eye to the
+/// vertex crosses no box's interior (the box's own included).
+int visible_vertices(const Scene& scene, size_t box_index, const Eigen::Vector3d& eye);
+
+/// Fails on an invalid viewpoint (not finite, or at or below the ground, or inside a box).
+Result<Observation> observe(const Scene& truth, const ObserveOptions& options);
+
+}  // namespace adom

@@ -1,0 +1,72 @@
+#pragma once
+// Object selectors: given an Observation, rank every observed box's removability and choose
+// one (or refuse). A selector is a small class behind this interface, registered by name in a
+// SelectorRegistry (selector_registry.h).
+
+#include <Eigen/Core>
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "adom/observation.h"
+
+namespace adom {
+
+/// A tunable number with its default and admissible range.
+struct ParamSpec {
+  std::string name;
+  std::string description;
+  double default_value;
+  double min, max;
+};
+
+using ParamValues = std::map<std::string, double>;
+
+/// When a selection must give up: a deadline, a cancel flag, or both. Selectors poll it.
+class StopCondition {
+ public:
+  StopCondition() = default;
+  explicit StopCondition(std::chrono::steady_clock::time_point deadline,
+                         const std::atomic<bool>* cancelled = nullptr)
+      : deadline_(deadline), cancelled_(cancelled) {}
+  bool should_stop() const {
+    return (cancelled_ && cancelled_->load(std::memory_order_relaxed)) ||
+           (deadline_ && std::chrono::steady_clock::now() >= *deadline_);
+  }
+
+ private:
+  std::optional<std::chrono::steady_clock::time_point> deadline_;
+  const std::atomic<bool>* cancelled_ = nullptr;
+};
+
+struct Rank {
+  int id = 0;
+  double rank = 0.0;
+  bool exact = true;  // false: a lower bound (DBA stopped a rollout that could no longer win)
+};
+
+struct Selection {
+  std::optional<int> selected;  // empty: no safe option (or stopped)
+  std::vector<Rank> ranks;      // one per observed box, in observation order
+  std::optional<Eigen::Vector3d> direction;  // suggested unit removal direction (KBA)
+  double seconds = 0.0;         // wall time of rank()
+  bool stopped = false;         // the StopCondition fired before the selection finished
+};
+
+class Selector {
+ public:
+  virtual ~Selector() = default;
+  virtual std::string name() const = 0;
+  /// Ranks every observed box and chooses one. Ties go to the lowest id.
+  virtual Selection rank(const Observation& observation, const StopCondition& stop) const = 0;
+};
+
+/// Picks the best-ranked box: highest rank when `higher_is_better`, else lowest; ties to the
+/// lowest id. Ignores inexact ranks (they cannot win).
+std::optional<int> best_of(const std::vector<Rank>& ranks, bool higher_is_better);
+
+}  // namespace adom

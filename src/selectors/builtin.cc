@@ -1,0 +1,18 @@
+// The one list of built-in selectors. A new selector is a new file with its register_*()
+// function and one line here.
+
+#include "adom/selector_registry.h"
+
+namespace adom {
+
+void register_cha(SelectorRegistry& registry);
+void register_dba(SelectorRegistry& registry);
+void register_kba(SelectorRegistry& registry);
+
+void register_builtin_selectors(SelectorRegistry& registry) {
+  register_cha(registry);
+  register_dba(registry);
+  register_kba(registry);
+}
+
+}  // namespace adom

@@ -1,0 +1,124 @@
+// Dynamics-Based Algorithm (paper III-B): simulate the observed pile without each candidate; its
+// rank is the largest individual |dU| of the other observed boxes; choose the lowest.
+//
+// Rollouts are independent and run in parallel, one Simulation per thread. Two optional shortcuts
+// leave the choice unchanged: candidates likely to be safe (carrying nothing, high up) run first,
+// and a rollout stops once its running peak |dU| exceeds the best finished rank, because the rank
+// is the peak and can only grow. Candidates run in waves of `threads`, and a wave is compared only
+// with the waves before it, so which rollouts stop (and the bounds they report) does not depend
+// on thread timing.
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include "adom/physics.h"
+#include "adom/selector_registry.h"
+#include "selectors/timer.h"
+
+namespace adom {
+namespace {
+
+struct DbaParams {
+  double horizon;  // s
+  int threads;
+  bool shortcuts;
+  bool peak;  // rank by the peak |dU| during the rollout (else the final one)
+};
+
+double max_du(const Scene& before, const Scene& after) {
+  double m = 0.0;
+  for (const Box& b : after.boxes)
+    if (const Box* was = before.find(b.id))
+      m = std::max(m, b.mass() * kGravity * std::abs(b.position.z() - was->position.z()));
+  return m;
+}
+
+int carried_count(const ObservedBox& b) {
+  return static_cast<int>(std::count_if(b.contacts.begin(), b.contacts.end(), [](const Contact& c) {
+    return c.other > 0 && c.normal.z() > 0.5;
+  }));
+}
+
+class Dba final : public Selector {
+ public:
+  explicit Dba(DbaParams p) : p_(p) {}
+  std::string name() const override { return "dba"; }
+
+  Selection rank(const Observation& obs, const StopCondition& stop) const override {
+    Stopwatch clock;
+    const Scene observed = obs.as_scene();
+    std::vector<size_t> order(obs.boxes.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    if (p_.shortcuts)
+      std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+        const int ca = carried_count(obs.boxes[a]), cb = carried_count(obs.boxes[b]);
+        return ca != cb ? ca < cb : obs.boxes[a].box.position.z() > obs.boxes[b].box.position.z();
+      });
+
+    Selection s;
+    s.ranks.resize(obs.boxes.size());
+    const int threads = p_.threads > 0 ? p_.threads
+                                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    double best = INFINITY;
+    std::atomic<bool> stopped{false};
+    for (size_t wave = 0; wave < order.size() && !stopped; wave += threads) {
+      const size_t end = std::min(order.size(), wave + threads);
+      const double bound = p_.shortcuts ? best : INFINITY;
+      std::vector<std::jthread> workers;
+      for (size_t k = wave; k < end; ++k)
+        workers.emplace_back([&, k] { s.ranks[order[k]] = rollout(observed, obs.boxes[order[k]].box.id, bound, stop, stopped); });
+      workers.clear();  // joins
+      for (size_t k = wave; k < end; ++k)
+        if (s.ranks[order[k]].exact) best = std::min(best, s.ranks[order[k]].rank);
+    }
+    s.stopped = stopped || stop.should_stop();
+    if (!s.stopped) s.selected = best_of(s.ranks, /*higher_is_better=*/false);
+    s.seconds = clock.seconds();
+    return s;
+  }
+
+ private:
+  Rank rollout(const Scene& observed, int candidate, double bound, const StopCondition& stop,
+               std::atomic<bool>& stopped) const {
+    PhysicsParams physics;
+    physics.max_time = p_.horizon;
+    double peak = 0.0;
+    bool beaten = false;
+    const SettleOutcome out = settle(
+        without_box(observed, candidate), physics,
+        [&](const Simulation& sim) {
+          if (stopped || stop.should_stop()) return !(stopped = true);
+          if (!p_.peak) return true;
+          peak = std::max(peak, max_du(observed, sim.scene()));
+          beaten = peak > bound;
+          return !beaten;
+        },
+        &observed);
+    const double final_du = max_du(observed, out.scene);
+    const double rank = p_.peak ? std::max(peak, final_du) : final_du;
+    return {candidate, rank, !beaten && !out.stopped};
+  }
+
+  DbaParams p_;
+};
+
+}  // namespace
+
+void register_dba(SelectorRegistry& registry) {
+  (void)registry.add(
+      {"dba",
+       "Dynamics-Based: simulate the observed pile without each candidate; rank: the largest "
+       "individual |dU| of the other observed boxes (J); the lowest wins",
+       {{"horizon", "simulated seconds per rollout (it stops earlier at rest)", 1.0, 0.05, 20.0},
+        {"threads", "parallel rollouts (0: one per core)", 0, 0, 64},
+        {"shortcuts", "1: order candidates and stop hopeless rollouts (same choice), 0: off", 1, 0, 1},
+        {"peak", "1: rank by the peak |dU| during the rollout, 0: by the final |dU| (no early stop)", 1, 0, 1}},
+       [](const ParamValues& p) {
+         return std::make_unique<Dba>(DbaParams{p.at("horizon"), static_cast<int>(p.at("threads")),
+                                                p.at("shortcuts") != 0.0 && p.at("peak") != 0.0,
+                                                p.at("peak") != 0.0});
+       }});
+}
+
+}  // namespace adom

@@ -1,0 +1,101 @@
+// One suite run over every registered selector: a new selector gets it for free.
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "adom/selector_registry.h"
+#include "test_utilities/scenes.h"
+
+namespace adom {
+namespace {
+
+using testing::aligned_box;
+
+class Conformance : public ::testing::TestWithParam<std::string> {
+ protected:
+  std::unique_ptr<Selector> make() {
+    auto s = default_registry().create(GetParam());
+    EXPECT_TRUE(s) << s.error();
+    return std::move(s).value();
+  }
+  static Observation full(const Scene& s) { return *observe(s, {}); }
+};
+
+Scene three_boxes() {
+  Scene s;
+  s.boxes.push_back(aligned_box(4, {0.4, 0.4, 0.4}, 0, 0, 0));
+  s.boxes.push_back(aligned_box(9, {0.3, 0.3, 0.2}, 0, 0, 0.4));
+  s.boxes.push_back(aligned_box(2, {0.3, 0.3, 0.3}, 1.0, 0, 0));
+  return s;
+}
+
+TEST_P(Conformance, IsDeterministic) {
+  const auto sel = make();
+  const Observation obs = full(three_boxes());
+  const Selection a = sel->rank(obs, StopCondition{});
+  const Selection b = sel->rank(obs, StopCondition{});
+  EXPECT_EQ(a.selected, b.selected);
+  ASSERT_EQ(a.ranks.size(), b.ranks.size());
+  for (size_t i = 0; i < a.ranks.size(); ++i) {
+    EXPECT_EQ(a.ranks[i].id, b.ranks[i].id);
+    EXPECT_EQ(a.ranks[i].rank, b.ranks[i].rank);
+    EXPECT_EQ(a.ranks[i].exact, b.ranks[i].exact);
+  }
+}
+
+TEST_P(Conformance, UsesOnlyObservedIds) {
+  ObserveOptions opt;
+  opt.knowledge = Knowledge::kPartial;
+  opt.viewpoint = testing::kHiddenBehindCamera;
+  const Observation obs = *observe(testing::hidden_behind(), opt);
+  ASSERT_EQ(obs.boxes.size(), 1u);
+  const Selection s = make()->rank(obs, StopCondition{});
+  ASSERT_EQ(s.ranks.size(), 1u);
+  EXPECT_EQ(s.ranks[0].id, 1);
+  if (s.selected) EXPECT_EQ(*s.selected, 1);
+}
+
+TEST_P(Conformance, RanksOnePerObservedBoxInOrder) {
+  const Observation obs = full(three_boxes());
+  const Selection s = make()->rank(obs, StopCondition{});
+  ASSERT_EQ(s.ranks.size(), obs.boxes.size());
+  for (size_t i = 0; i < s.ranks.size(); ++i) EXPECT_EQ(s.ranks[i].id, obs.boxes[i].box.id);
+  ASSERT_TRUE(s.selected);
+  EXPECT_TRUE(std::set<int>({4, 9, 2}).count(*s.selected));
+  EXPECT_GE(s.seconds, 0.0);
+}
+
+TEST_P(Conformance, PicksALoneBox) {
+  Scene s;
+  s.boxes.push_back(aligned_box(17, {0.3, 0.2, 0.1}, 0.5, 0.5, 0));
+  EXPECT_EQ(make()->rank(full(s), StopCondition{}).selected, 17);
+}
+
+TEST_P(Conformance, HandlesAnEmptyObservation) {
+  const Selection s = make()->rank(Observation{}, StopCondition{});
+  EXPECT_FALSE(s.selected);
+  EXPECT_TRUE(s.ranks.empty());
+}
+
+TEST_P(Conformance, BreaksTiesByTheLowestId) {
+  Scene s;  // two identical lone boxes far apart, the higher id first
+  s.boxes.push_back(aligned_box(8, {0.3, 0.3, 0.3}, -1, 0, 0));
+  s.boxes.push_back(aligned_box(3, {0.3, 0.3, 0.3}, 1, 0, 0));
+  const Selection sel = make()->rank(full(s), StopCondition{});
+  ASSERT_EQ(sel.ranks.size(), 2u);
+  EXPECT_EQ(sel.ranks[0].rank, sel.ranks[1].rank);
+  EXPECT_EQ(sel.selected, 3);
+}
+
+std::vector<std::string> registered() {
+  std::vector<std::string> names;
+  for (const SelectorInfo& i : default_registry().list()) names.push_back(i.name);
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(EverySelector, Conformance, ::testing::ValuesIn(registered()),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
+
+}  // namespace
+}  // namespace adom

@@ -1,0 +1,126 @@
+// The paper's selectors on scenes whose right answer is known by hand.
+
+#include <gtest/gtest.h>
+
+#include "adom/generator.h"
+#include "adom/removal.h"
+#include "adom/selector_registry.h"
+#include "test_utilities/scenes.h"
+
+namespace adom {
+namespace {
+
+Selection select(const std::string& name, const Scene& s, const ParamValues& p = {}) {
+  auto selector = default_registry().create(name, p);
+  EXPECT_TRUE(selector) << selector.error();
+  return (*selector)->rank(*observe(s, {}), StopCondition{});
+}
+
+double rank_of(const Selection& s, int id) {
+  for (const Rank& r : s.ranks)
+    if (r.id == id) return r.rank;
+  return NAN;
+}
+
+TEST(Fig2, ChaPicksTheHigherBoxAndThePlankFalls) {
+  const Scene s = testing::fig2_scene();
+  const Selection cha = select("cha", s);
+  ASSERT_EQ(cha.selected, 2);
+  const auto removal = remove_box(s, 2, PhysicsParams{});
+  ASSERT_TRUE(removal);
+  double plank_du = 0;
+  for (const BoxDisturbance& d : removal->disturbance.boxes)
+    if (d.id == 3) plank_du = d.dU;
+  EXPECT_GT(plank_du, 50.0);  // about 50 kg falling some 0.3 m
+}
+
+TEST(Fig2, KbaPicksThePlankAndSaysWhichWayToLiftIt) {
+  const Selection kba = select("kba", testing::fig2_scene());
+  ASSERT_EQ(kba.selected, 3);
+  EXPECT_EQ(rank_of(kba, 1), 0.0);  // carries box 2
+  EXPECT_EQ(rank_of(kba, 2), 0.0);  // carries the plank
+  // Plank: ground (0, 0, -1) and the box edge (sin 35, 0, -cos 35): a lune 2 (pi - 35 deg).
+  EXPECT_NEAR(rank_of(kba, 3), 2 * (testing::kPi - testing::deg(35)), 1e-3);
+  ASSERT_TRUE(kba.direction);
+  EXPECT_GT(kba.direction->z(), 0.5);
+  EXPECT_LT(kba.direction->x(), 0.0);  // away from the box it leans on
+}
+
+TEST(Fig2, DbaPicksThePlank) {
+  const Selection dba = select("dba", testing::fig2_scene());
+  ASSERT_EQ(dba.selected, 3);
+  EXPECT_LT(rank_of(dba, 3), 0.5);
+}
+
+TEST(Kba, GravityRuleMakesACarryingBoxImmovableAndMayRefuse) {
+  Scene s;
+  s.boxes.push_back(testing::aligned_box(1, {0.4, 0.4, 0.4}, 0, 0, 0));
+  s.boxes.push_back(testing::aligned_box(2, {0.3, 0.3, 0.2}, 0, 0, 0.4));
+  const Selection kba = select("kba", s);
+  EXPECT_EQ(rank_of(kba, 1), 0.0);
+  EXPECT_NEAR(rank_of(kba, 2), 2 * testing::kPi, 1e-9);
+  EXPECT_EQ(kba.selected, 2);
+}
+
+TEST(Kba, RefusesWhenEveryRankIsZero) {
+  // A box on the ground carrying another (an observation built by hand): nothing is free.
+  Observation obs;
+  ObservedBox b;
+  b.box = testing::aligned_box(1, {0.3, 0.3, 0.3}, 0, 0, 0);
+  b.contacts.push_back({kGroundId, {0, 0, -1}, {0, 0, 0}, 0, {}});
+  b.contacts.push_back({2, {0, 0, 1}, {0, 0, 0.3}, 0, {}});
+  obs.boxes.push_back(b);
+  const auto kba = default_registry().create("kba");
+  const Selection s = (*kba)->rank(obs, StopCondition{});
+  EXPECT_FALSE(s.selected);
+  ASSERT_EQ(s.ranks.size(), 1u);
+  EXPECT_EQ(s.ranks[0].rank, 0.0);
+}
+
+TEST(Dba, ShortcutsDoNotChangeTheChoiceOnGeneratedPiles) {
+  int piles = 0;
+  for (uint64_t seed = 1; piles < 20; ++seed) {
+    PileSpec spec;
+    spec.seed = seed;
+    spec.objects = 5;
+    const auto pile = generate_pile(spec, PhysicsParams{});
+    ASSERT_TRUE(pile);
+    const Observation obs = *observe(pile->pile, {});
+    const auto fast = default_registry().create("dba", {{"horizon", 0.5}});
+    const auto slow = default_registry().create("dba", {{"horizon", 0.5}, {"shortcuts", 0}});
+    const Selection a = (*fast)->rank(obs, StopCondition{});
+    const Selection b = (*slow)->rank(obs, StopCondition{});
+    EXPECT_EQ(a.selected, b.selected) << "seed " << seed;
+    for (size_t i = 0; i < b.ranks.size(); ++i) {
+      EXPECT_TRUE(b.ranks[i].exact);
+      if (a.ranks[i].exact) EXPECT_EQ(a.ranks[i].rank, b.ranks[i].rank) << "seed " << seed;
+      else EXPECT_LE(a.ranks[i].rank, b.ranks[i].rank) << "a bound above the true rank, seed " << seed;
+    }
+    ++piles;
+  }
+}
+
+TEST(Dba, HonoursTheStopCondition) {
+  std::atomic<bool> cancelled{true};
+  const auto dba = default_registry().create("dba");
+  const Selection s = (*dba)->rank(*observe(testing::fig2_scene(), {}),
+                                   StopCondition{std::chrono::steady_clock::time_point::max(), &cancelled});
+  EXPECT_TRUE(s.stopped);
+  EXPECT_FALSE(s.selected);
+  EXPECT_LT(s.seconds, 1.0);
+}
+
+TEST(Registry, RejectsUnknownSelectorsAndParameters) {
+  EXPECT_FALSE(default_registry().create("random"));
+  EXPECT_FALSE(default_registry().create("kba", {{"colour", 1}}));
+  EXPECT_FALSE(default_registry().create("dba", {{"horizon", -1}}));
+  EXPECT_FALSE(default_registry().add({"kba", "again", {}, [](const ParamValues&) { return nullptr; }}));
+  ParamValues v;
+  EXPECT_TRUE(parse_param("horizon=0.5", v));
+  EXPECT_EQ(v["horizon"], 0.5);
+  EXPECT_FALSE(parse_param("horizon", v));
+  EXPECT_FALSE(parse_param("horizon=soon", v));
+}
+
+}  // namespace
+}  // namespace adom
