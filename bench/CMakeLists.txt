@@ -6,3 +6,6 @@ target_include_directories(adom_bench_physics PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_executable(adom_bench_forces force_bench.cc)
 target_link_libraries(adom_bench_forces PRIVATE adom benchmark::benchmark)
 target_include_directories(adom_bench_forces PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+add_executable(adom_bench_selectors selector_bench.cc)
+target_link_libraries(adom_bench_selectors PRIVATE adom CLI11::CLI11)

@@ -84,7 +84,7 @@ TEST_P(Conformance, BreaksTiesByTheLowestId) {
   s.boxes.push_back(aligned_box(3, {0.3, 0.3, 0.3}, 1, 0, 0));
   const Selection sel = make()->rank(full(s), StopCondition{});
   ASSERT_EQ(sel.ranks.size(), 2u);
-  EXPECT_EQ(sel.ranks[0].rank, sel.ranks[1].rank);
+  EXPECT_NEAR(sel.ranks[0].rank, sel.ranks[1].rank, 1e-9 * std::max(1.0, sel.ranks[0].rank));
   EXPECT_EQ(sel.selected, 3);
 }
 

@@ -77,9 +77,11 @@ TEST(Kba, RefusesWhenEveryRankIsZero) {
   EXPECT_EQ(s.ranks[0].rank, 0.0);
 }
 
-TEST(Dba, ShortcutsDoNotChangeTheChoiceOnGeneratedPiles) {
-  int piles = 0;
-  for (uint64_t seed = 1; piles < 20; ++seed) {
+// 20 generated piles in four blocks of five, so that CTest can run the blocks in parallel.
+class DbaShortcuts : public ::testing::TestWithParam<int> {};
+
+TEST_P(DbaShortcuts, DoNotChangeTheChoiceOnGeneratedPiles) {
+  for (uint64_t seed = 5 * GetParam() + 1; seed <= 5 * GetParam() + 5; ++seed) {
     PileSpec spec;
     spec.seed = seed;
     spec.objects = 5;
@@ -96,9 +98,10 @@ TEST(Dba, ShortcutsDoNotChangeTheChoiceOnGeneratedPiles) {
       if (a.ranks[i].exact) EXPECT_EQ(a.ranks[i].rank, b.ranks[i].rank) << "seed " << seed;
       else EXPECT_LE(a.ranks[i].rank, b.ranks[i].rank) << "a bound above the true rank, seed " << seed;
     }
-    ++piles;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(TwentyPiles, DbaShortcuts, ::testing::Range(0, 4));
 
 TEST(Dba, HonoursTheStopCondition) {
   std::atomic<bool> cancelled{true};

@@ -23,10 +23,11 @@ struct PhysicsParams {
   double rest_hold = 0.2;      // s, ... for this long counts as rest
   double max_time = 20.0;      // s of simulated time before settle gives up
   double check_interval = 0.01;  // s between rest checks, sleep decisions and callbacks
-  /// Bodies calm for rest_hold fall asleep (held still, see docs/physics.md) and wake when the
-  /// non-friction contact force on them changes by more than wake_fraction of their weight.
+  /// Bodies calm for rest_hold that their contacts hold up (Coulomb friction can balance their
+  /// weight and normal forces to within support_slack of their weight) fall asleep: held still,
+  /// see docs/physics.md. They wake when that no longer holds (with 25% hysteresis).
   bool sleep = true;
-  double wake_fraction = 0.25;
+  double support_slack = 0.3;
 
   /// Why these parameters cannot be used, or an empty string.
   std::string invalid_reason() const;
@@ -36,9 +37,9 @@ struct PhysicsParams {
 class Simulation {
  public:
   /// The scene must be valid (scene_io validates files); params must be valid. With
-  /// `rested_from`, a pile at rest that held `scene`'s boxes (and maybe more), every box starts
-  /// asleep with the contact forces it had there, so only those whose support changed wake.
-  Simulation(const Scene& scene, const PhysicsParams& params, const Scene* rested_from = nullptr);
+  /// `start_asleep`, every box that its contacts hold up starts asleep (a pile known to be at
+  /// rest, after a removal: only what lost its support moves).
+  Simulation(const Scene& scene, const PhysicsParams& params, bool start_asleep = false);
   ~Simulation();
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;
@@ -71,6 +72,6 @@ using SettleMonitor = std::function<bool(const Simulation&)>;
 
 /// Integrates until every box is at rest (params' criterion) or max_time passes.
 SettleOutcome settle(const Scene& scene, const PhysicsParams& params,
-                     const SettleMonitor& monitor = {}, const Scene* rested_from = nullptr);
+                     const SettleMonitor& monitor = {}, bool start_asleep = false);
 
 }  // namespace adom

@@ -101,7 +101,8 @@ Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& p
   const SettleOutcome boxed = settle(drop_boxes(spec), params);
   Scene freed = boxed.scene;
   freed.walls.clear();
-  const SettleOutcome standing = settle(freed, params);
+  // Only boxes that leaned on a wall lose support; the rest start asleep.
+  const SettleOutcome standing = settle(freed, params, {}, /*start_asleep=*/true);
   return GeneratedPile{standing.scene, boxed.rest && standing.rest, boxed.time + standing.time};
 }
 

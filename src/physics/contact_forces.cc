@@ -75,6 +75,73 @@ void ContactForces::compute(const std::vector<BodyState>& states,
   });
 }
 
+namespace {
+
+struct Push {
+  Vector3d point;
+  Vector3d direction;  // unit, of the normal force on the body
+  double force;        // N, elastic part k d
+};
+
+bool balanced(const std::vector<Push>& pushes, const Vector3d& centre, double mass,
+              double reach, double mu, double slack) {
+  const double weight = mass * kGravity;
+  if (pushes.empty()) return false;
+  Vector3d f = Vector3d(0, 0, -weight), t = Vector3d::Zero();
+  for (const Push& p : pushes) {
+    f += p.force * p.direction;
+    t += (p.point - centre).cross(p.force * p.direction);
+  }
+  // Find friction x (two tangents per point) inside the cones |x_k| <= mu fn_k that best cancels
+  // (f, t), residuals measured in units of the weight (and weight * reach): a convex problem,
+  // solved by accelerated projected gradient from x = 0.
+  const int k = static_cast<int>(pushes.size());
+  Eigen::MatrixXd a(6, 2 * k);
+  for (int i = 0; i < k; ++i) {
+    const Vector3d t1 = pushes[i].direction.unitOrthogonal();
+    const Vector3d t2 = pushes[i].direction.cross(t1);
+    const Vector3d r = pushes[i].point - centre;
+    a.col(2 * i) << t1 / weight, r.cross(t1) / (weight * reach);
+    a.col(2 * i + 1) << t2 / weight, r.cross(t2) / (weight * reach);
+  }
+  Eigen::VectorXd b(6);
+  b << -f / weight, -t / (weight * reach);
+  const double step = 1.0 / std::max(1e-30, a.squaredNorm());
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * k), y = x, previous = x;
+  auto project = [&](Eigen::VectorXd& v) {
+    for (int i = 0; i < k; ++i) {
+      const double cap = mu * pushes[i].force, len = std::hypot(v(2 * i), v(2 * i + 1));
+      if (len > cap) v.segment<2>(2 * i) *= cap / len;
+    }
+  };
+  for (int it = 0; it < 200; ++it) {
+    previous = x;
+    x = y - step * (a.transpose() * (a * y - b));
+    project(x);
+    y = x + (static_cast<double>(it) / (it + 3)) * (x - previous);
+  }
+  const Eigen::VectorXd miss = a * x - b;
+  return miss.head<3>().norm() <= slack && miss.tail<3>().norm() <= slack;
+}
+
+}  // namespace
+
+std::vector<char> ContactForces::held(const std::vector<BodyState>& states,
+                                      const std::vector<double>& masses, double cone_scale,
+                                      double slack) const {
+  std::vector<std::vector<Push>> pushes(states.size());
+  for_each_point(states, [&](int a, int b, const geometry::ContactPoint& p, const Vector3d& n) {
+    const double fn = law_.stiffness * p.depth;
+    pushes[a].push_back({p.position, -n, fn});
+    if (b >= 0) pushes[b].push_back({p.position, n, fn});
+  });
+  std::vector<char> out(states.size());
+  for (size_t i = 0; i < states.size(); ++i)
+    out[i] = balanced(pushes[i], Eigen::Map<const Vector3d>(states[i].p), masses[i],
+                      half_sizes_[i].norm(), cone_scale * law_.friction, slack);
+  return out;
+}
+
 double ContactForces::elastic_energy(const std::vector<BodyState>& states) const {
   double e = 0.0;
   for_each_point(states, [&](int, int, const geometry::ContactPoint& p, const Vector3d&) {

@@ -26,6 +26,14 @@ class ContactForces final : public ForceField {
   void compute(const std::vector<BodyState>& states, std::vector<BodyWrench>& wrenches,
                std::vector<BodyWrench>& normal_part) const override;
 
+  /// For each body, whether friction within `cone_scale` times its Coulomb cones at the body's
+  /// contact points could balance gravity and the (elastic) normal contact forces on it, up to
+  /// `slack` times its weight (and weight times half-diagonal for torques): resting boxes are
+  /// frozen mid micro-oscillation, 10-20% off equilibrium. One-sided: the friction tried is the
+  /// normal-force-weighted least-norm one, so "false" can be conservative.
+  std::vector<char> held(const std::vector<BodyState>& states, const std::vector<double>& masses,
+                         double cone_scale, double slack) const;
+
   /// Energy stored in the contact springs, sum of k d^2 / 2 over contact points, J.
   double elastic_energy(const std::vector<BodyState>& states) const;
 

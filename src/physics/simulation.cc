@@ -44,6 +44,7 @@ std::string PhysicsParams::invalid_reason() const {
   if (!std::isfinite(rest_hold) || rest_hold < 0.0) return "rest_hold must be >= 0 s";
   if (!positive(max_time) || max_time > 3600.0) return "max_time must be in (0, 3600] s";
   if (!positive(check_interval)) return "check_interval must be positive";
+  if (!positive(support_slack) || support_slack > 1.0) return "support_slack must be in (0, 1]";
   return {};
 }
 
@@ -53,60 +54,50 @@ struct Simulation::Impl {
   std::shared_ptr<physics::ContactForces> forces;
   std::unique_ptr<physics::RigidSystem> system;  // null for an empty scene
   double empty_time = 0.0;
+  std::vector<double> masses;
   std::vector<char> asleep;
-  std::vector<double> calm_for;                 // s each body has been calm
-  std::vector<physics::BodyWrench> reference;   // non-friction contact wrench when it fell asleep
+  std::vector<double> calm_for;  // s each body has been calm
 
   void update_sleep(double dt);
-  bool disturbed(size_t i, const physics::BodyWrench& now) const {
-    return disturbed_from(reference[i], i, now);
-  }
-  bool disturbed_from(const physics::BodyWrench& ref, size_t i, const physics::BodyWrench& now) const;
 };
 
 namespace {
-
 using Vec3Map = Eigen::Map<const Eigen::Vector3d>;
-
-std::vector<physics::BodyWrench> normal_wrenches(const physics::ContactForces& forces,
-                                                 const std::vector<BodyState>& states) {
-  std::vector<physics::BodyWrench> total, normal;
-  forces.compute(states, total, normal);
-  return normal;
-}
-
 }  // namespace
 
-bool Simulation::Impl::disturbed_from(const physics::BodyWrench& ref, size_t i,
-                                      const physics::BodyWrench& now) const {
-  const Box& b = scene.boxes[i];
-  const double weight = b.mass() * kGravity;
-  const double df = (Vec3Map(now.f) - Vec3Map(ref.f)).norm();
-  const double dt = (Vec3Map(now.t) - Vec3Map(ref.t)).norm();
-  return df > params.wake_fraction * weight ||
-         dt > params.wake_fraction * weight * b.half_size().norm();
-}
-
-// Wakes sleeping bodies whose contact forces changed and puts calm ones to sleep.
+// Wakes sleeping bodies that friction can no longer hold and puts calm, held ones to sleep. The
+// wake test is looser than the sleep test so that a body does not flicker.
 void Simulation::Impl::update_sleep(double dt) {
   const std::vector<BodyState> states = system->states();
-  const std::vector<physics::BodyWrench> now = normal_wrenches(*forces, states);
-  std::vector<char> next = asleep;
+  std::vector<char> calm_enough(states.size(), 0);
+  bool any_asleep = false, any_ready = false;
   for (size_t i = 0; i < states.size(); ++i) {
     if (asleep[i]) {
-      if (disturbed(i, now[i])) next[i] = 0, calm_for[i] = 0.0;
+      any_asleep = true;
       continue;
     }
     const bool calm = Vec3Map(states[i].v).norm() < params.rest_speed &&
                       Vec3Map(states[i].w).norm() < params.rest_spin;
     calm_for[i] = calm ? calm_for[i] + dt : 0.0;
-    if (calm_for[i] >= params.rest_hold - 1e-12) next[i] = 1, reference[i] = now[i];
+    calm_enough[i] = calm_for[i] >= params.rest_hold - 1e-12;
+    any_ready |= calm_enough[i];
+  }
+  std::vector<char> next = asleep;
+  if (any_asleep) {
+    const std::vector<char> held = forces->held(states, masses, 1.25, 1.25 * params.support_slack);
+    for (size_t i = 0; i < states.size(); ++i)
+      if (asleep[i] && !held[i]) next[i] = 0, calm_for[i] = 0.0;
+  }
+  if (any_ready) {
+    const std::vector<char> held = forces->held(states, masses, 1.0, params.support_slack);
+    for (size_t i = 0; i < states.size(); ++i)
+      if (calm_enough[i] && held[i]) next[i] = 1;
   }
   asleep = next;
   system->set_asleep(asleep);
 }
 
-Simulation::Simulation(const Scene& scene, const PhysicsParams& params, const Scene* rested_from)
+Simulation::Simulation(const Scene& scene, const PhysicsParams& params, bool start_asleep)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.scene = scene;
@@ -117,6 +108,7 @@ Simulation::Simulation(const Scene& scene, const PhysicsParams& params, const Sc
   for (const Box& b : scene.boxes) {
     halves.push_back(b.half_size());
     bodies.push_back(body_of(b));
+    m.masses.push_back(b.mass());
   }
   const physics::ContactLaw law{params.stiffness, params.dissipation, scene.friction, params.slip_speed};
   m.forces = std::make_shared<physics::ContactForces>(std::move(halves), scene.supports(), law);
@@ -124,31 +116,10 @@ Simulation::Simulation(const Scene& scene, const PhysicsParams& params, const Sc
       bodies, m.forces, physics::IntegratorSettings{params.integrator, params.accuracy, params.fixed_step});
   m.asleep.assign(scene.boxes.size(), 0);
   m.calm_for.assign(scene.boxes.size(), 0.0);
-  m.reference.assign(scene.boxes.size(), physics::BodyWrench{{0, 0, 0}, {0, 0, 0}});
-  if (!params.sleep || !rested_from) return;
-
-  // The wrenches each box felt in the rested pile are its references; start all asleep and let
-  // the first check wake the boxes that lost (or gained) a contact.
-  std::vector<Eigen::Vector3d> all_halves;
-  std::vector<BodyState> all_states;
-  for (const Box& b : rested_from->boxes) {
-    all_halves.push_back(b.half_size());
-    all_states.push_back(state_of(b));
+  if (params.sleep && start_asleep) {
+    m.asleep = m.forces->held(m.system->states(), m.masses, 1.0, params.support_slack);
+    m.system->set_asleep(m.asleep);
   }
-  const physics::ContactForces before(std::move(all_halves), rested_from->supports(), law);
-  const std::vector<physics::BodyWrench> felt = normal_wrenches(before, all_states);
-  for (size_t i = 0; i < scene.boxes.size(); ++i) {
-    for (size_t j = 0; j < rested_from->boxes.size(); ++j) {
-      if (rested_from->boxes[j].id != scene.boxes[i].id) continue;
-      m.reference[i] = felt[j];
-      // Only a box whose contact pressure alone held up its weight was at rest for sure; one
-      // leaning on friction, or a scene that merely touches, starts awake.
-      const physics::BodyWrench weight{{0, 0, scene.boxes[i].mass() * kGravity}, {0, 0, 0}};
-      m.asleep[i] = !m.disturbed_from(weight, i, felt[j]);
-    }
-  }
-  m.system->set_asleep(m.asleep);
-  m.update_sleep(0.0);
 }
 
 Simulation::~Simulation() = default;
@@ -226,8 +197,8 @@ long Simulation::force_evaluations() const {
 }
 
 SettleOutcome settle(const Scene& scene, const PhysicsParams& params, const SettleMonitor& monitor,
-                     const Scene* rested_from) {
-  Simulation sim(scene, params, rested_from);
+                     bool start_asleep) {
+  Simulation sim(scene, params, start_asleep);
   SettleOutcome out;
   double calm_since = 0.0;
   while (sim.time() < params.max_time - 1e-12) {

@@ -91,10 +91,10 @@ class Dba final : public Selector {
           if (stopped || stop.should_stop()) return !(stopped = true);
           if (!p_.peak) return true;
           peak = std::max(peak, max_du(observed, sim.scene()));
-          beaten = peak > bound;
+          beaten = peak > bound && !ranks_tied(peak, bound);
           return !beaten;
         },
-        &observed);
+        /*start_asleep=*/true);
     const double final_du = max_du(observed, out.scene);
     const double rank = p_.peak ? std::max(peak, final_du) : final_du;
     return {candidate, rank, !beaten && !out.stopped};

@@ -6,12 +6,18 @@
 
 namespace adom {
 
+bool ranks_tied(double a, double b) {
+  return std::abs(a - b) <= 1e-9 * std::max({1.0, std::abs(a), std::abs(b)});
+}
+
 std::optional<int> best_of(const std::vector<Rank>& ranks, bool higher_is_better) {
+  const auto tied = ranks_tied;
   const Rank* best = nullptr;
   for (const Rank& r : ranks) {
     if (!r.exact) continue;
-    const bool better = !best || (higher_is_better ? r.rank > best->rank : r.rank < best->rank) ||
-                        (r.rank == best->rank && r.id < best->id);
+    const bool better =
+        !best || (tied(r.rank, best->rank) ? r.id < best->id
+                                           : (higher_is_better ? r.rank > best->rank : r.rank < best->rank));
     if (better) best = &r;
   }
   if (!best) return std::nullopt;
