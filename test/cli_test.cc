@@ -46,10 +46,7 @@ std::string write(const std::string& name, const std::string& text) {
 }
 
 std::string support_scene() {
-  Scene s;
-  s.boxes.push_back(testing::aligned_box(1, {0.4, 0.4, 0.4}, 0, 0, 0));
-  s.boxes.push_back(testing::aligned_box(2, {0.3, 0.3, 0.2}, 0, 0, 0.4));
-  return write("support.json", scene_to_json(s));
+  return write("support.json", scene_to_json(testing::support_and_lone_box()));
 }
 
 TEST(Cli, RemoveReportsTheDocumentedKeys) {
@@ -67,7 +64,7 @@ TEST(Cli, ContactsReportsTheDocumentedKeys) {
   ASSERT_EQ(r.code, 0) << r.err;
   v1::ContactsResult parsed;
   ASSERT_TRUE(io::parse_json(r.out, parsed));
-  ASSERT_EQ(parsed.objects_size(), 2);
+  ASSERT_EQ(parsed.objects_size(), 3);
   EXPECT_EQ(parsed.objects(1).id(), 2);
   ASSERT_EQ(parsed.objects(1).contacts_size(), 1);
   EXPECT_EQ(parsed.objects(1).contacts(0).other(), 1);

@@ -6,16 +6,7 @@
 namespace adom {
 namespace {
 
-using testing::aligned_box;
-
-// A support (1) carrying a box (2), and a lone box (3) beside them.
-Scene support_and_lone_box() {
-  Scene s;
-  s.boxes.push_back(aligned_box(1, {0.4, 0.4, 0.4}, 0, 0, 0));
-  s.boxes.push_back(aligned_box(2, {0.3, 0.3, 0.2}, 0, 0, 0.4));
-  s.boxes.push_back(aligned_box(3, {0.3, 0.3, 0.3}, 1.0, 0, 0));
-  return s;
-}
+using testing::support_and_lone_box;
 
 TEST(Removal, RemovingABoxThatSupportsNothingBarelyDisturbs) {
   const auto r = remove_box(support_and_lone_box(), 3, PhysicsParams{});

@@ -22,13 +22,8 @@ class Conformance : public ::testing::TestWithParam<std::string> {
   static Observation full(const Scene& s) { return *observe(s, {}); }
 };
 
-Scene three_boxes() {
-  Scene s;
-  s.boxes.push_back(aligned_box(4, {0.4, 0.4, 0.4}, 0, 0, 0));
-  s.boxes.push_back(aligned_box(9, {0.3, 0.3, 0.2}, 0, 0, 0.4));
-  s.boxes.push_back(aligned_box(2, {0.3, 0.3, 0.3}, 1.0, 0, 0));
-  return s;
-}
+// Ids out of order and not dense.
+Scene three_boxes() { return testing::support_and_lone_box(4, 9, 2); }
 
 TEST_P(Conformance, IsDeterministic) {
   const auto sel = make();

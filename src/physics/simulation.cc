@@ -160,21 +160,20 @@ int Simulation::awake_count() const {
   return static_cast<int>(std::count(impl_->asleep.begin(), impl_->asleep.end(), 0));
 }
 
-double Simulation::max_speed() const {
-  double v = 0.0;
-  if (impl_->system)
-    for (const BodyState& s : impl_->system->states())
-      v = std::max(v, Eigen::Map<const Eigen::Vector3d>(s.v).norm());
-  return v;
+namespace {
+
+// The largest |v| (m/s) or |w| (rad/s) over all bodies.
+double fastest(const physics::RigidSystem* system, double (BodyState::*field)[3]) {
+  double m = 0.0;
+  if (system)
+    for (const BodyState& s : system->states()) m = std::max(m, Vec3Map(s.*field).norm());
+  return m;
 }
 
-double Simulation::max_spin() const {
-  double w = 0.0;
-  if (impl_->system)
-    for (const BodyState& s : impl_->system->states())
-      w = std::max(w, Eigen::Map<const Eigen::Vector3d>(s.w).norm());
-  return w;
-}
+}  // namespace
+
+double Simulation::max_speed() const { return fastest(impl_->system.get(), &BodyState::v); }
+double Simulation::max_spin() const { return fastest(impl_->system.get(), &BodyState::w); }
 
 double Simulation::energy() const {
   if (!impl_->system) return 0.0;

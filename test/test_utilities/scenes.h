@@ -64,6 +64,16 @@ inline LeaningPlank leaning_plank(double tilt = deg(30)) {
 
 namespace adom::testing {
 
+/// A support (0.4 m cube) carrying a box (0.3 x 0.3 x 0.2 m), and a lone box (0.3 m cube) 1 m
+/// away on the ground, with the given ids.
+inline Scene support_and_lone_box(int support = 1, int carried = 2, int lone = 3) {
+  Scene s;
+  s.boxes.push_back(aligned_box(support, {0.4, 0.4, 0.4}, 0, 0, 0));
+  s.boxes.push_back(aligned_box(carried, {0.3, 0.3, 0.2}, 0, 0, 0.4));
+  s.boxes.push_back(aligned_box(lone, {0.3, 0.3, 0.3}, 1.0, 0, 0));
+  return s;
+}
+
 /// The paper's Fig. 2, built by hand: a support (1, 0.4 m cube on the ground), a box (2, 0.4 m
 /// cube) resting on it, and a plank (3, 1.45 x 0.3 x 0.05 m) leaning at 35 deg from the ground
 /// onto the box's top edge at x = -0.2, z = 0.8. The box's centroid (z 0.6) is higher than the
