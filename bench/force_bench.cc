@@ -3,17 +3,12 @@
 
 #include <benchmark/benchmark.h>
 
-#include "adom/generator.h"
+#include "bench_piles.h"
 #include "physics/contact_forces.h"
 
 namespace {
 
-adom::Scene settled_pile(int n) {
-  adom::PileSpec spec;
-  spec.objects = n;
-  spec.seed = 1000;
-  return adom::generate_pile(spec, adom::PhysicsParams{})->pile;
-}
+adom::Scene settled_pile(int n) { return adom::bench::cached_pile(adom::bench::pile_cache(), n, 2000); }
 
 void BM_ContactForces(benchmark::State& state) {
   const adom::Scene pile = settled_pile(static_cast<int>(state.range(0)));

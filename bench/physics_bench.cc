@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 
 #include "adom/generator.h"
 #include "adom/removal.h"
+#include "bench_piles.h"
 
 namespace {
 
@@ -27,12 +29,13 @@ int main(int argc, char** argv) {
   std::vector<int> sizes{5, 15, 25};
   int seeds = 5, removals = 5;
   adom::PhysicsParams params;
-  app.add_option("--sizes", sizes, "pile sizes")->capture_default_str();
+  app.add_option("--sizes", sizes, "pile sizes")->delimiter(',')->capture_default_str();
   app.add_option("--seeds", seeds, "seeds per size")->capture_default_str();
   app.add_option("--removals", removals, "boxes removed from the 15-box pile")->capture_default_str();
   app.add_option("--integrator", params.integrator)->capture_default_str();
   app.add_option("--accuracy", params.accuracy)->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  std::filesystem::create_directories(adom::bench::pile_cache());
 
   std::printf("generate+settle (drop, settle in walls, settle without)\n");
   std::printf("%8s %10s %10s %10s %10s %12s %10s\n", "objects", "median s", "min s", "max s",
@@ -43,7 +46,7 @@ int main(int argc, char** argv) {
     for (int k = 0; k < seeds; ++k) {
       adom::PileSpec spec;
       spec.objects = n;
-      spec.seed = 1000 + k;
+      spec.seed = 2000 + k;
       const auto t0 = std::chrono::steady_clock::now();
       const adom::Scene drop = adom::drop_boxes(spec);
       const auto boxed = adom::settle(drop, params);
@@ -54,6 +57,10 @@ int main(int argc, char** argv) {
       sim.push_back(boxed.time + standing.time);
       evals.push_back(static_cast<double>(boxed.force_evaluations + standing.force_evaluations));
       if (n == 15 && k == 0) pile15 = standing.scene;
+      // Saved for the other benchmarks (bench_piles.h naming).
+      (void)adom::write_text_file(adom::bench::pile_cache() + "/pile-" + std::to_string(n) + "-" +
+                                      std::to_string(spec.seed) + ".json",
+                                  adom::scene_to_json(standing.scene));
     }
     std::printf("%8d %10.2f %10.2f %10.2f %10.2f %12.0f %10.1f\n", n, median(wall),
                 *std::min_element(wall.begin(), wall.end()), *std::max_element(wall.begin(), wall.end()),

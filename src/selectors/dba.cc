@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <spdlog/spdlog.h>
+
 #include <thread>
 
 #include "adom/physics.h"
@@ -67,7 +69,7 @@ class Dba final : public Selector {
       const double bound = p_.shortcuts ? best : INFINITY;
       std::vector<std::jthread> workers;
       for (size_t k = wave; k < end; ++k)
-        workers.emplace_back([&, k] { s.ranks[order[k]] = rollout(observed, obs.boxes[order[k]].box.id, bound, stop, stopped); });
+        workers.emplace_back([&, k] { s.ranks[order[k]] = safe_rollout(observed, obs.boxes[order[k]].box.id, bound, stop, stopped); });
       workers.clear();  // joins
       for (size_t k = wave; k < end; ++k)
         if (s.ranks[order[k]].exact) best = std::min(best, s.ranks[order[k]].rank);
@@ -79,6 +81,18 @@ class Dba final : public Selector {
   }
 
  private:
+  // An exception must not leave a worker thread; a rollout the physics could not integrate
+  // ranks as unknown (infinite, inexact) and cannot be chosen.
+  Rank safe_rollout(const Scene& observed, int candidate, double bound, const StopCondition& stop,
+                    std::atomic<bool>& stopped) const {
+    try {
+      return rollout(observed, candidate, bound, stop, stopped);
+    } catch (const std::exception& e) {
+      spdlog::warn("dba: rollout without box {} failed: {}", candidate, e.what());
+      return {candidate, INFINITY, false};
+    }
+  }
+
   Rank rollout(const Scene& observed, int candidate, double bound, const StopCondition& stop,
                std::atomic<bool>& stopped) const {
     PhysicsParams physics;
