@@ -34,6 +34,7 @@ struct Box {
 struct Plane {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();      // unit, out of the solid
   double offset = 0.0;                                    // m
+  std::optional<double> friction;                         // the scene's friction when empty
 };
 
 struct Scene {

@@ -70,7 +70,7 @@ Scene drop_boxes(const PileSpec& spec) {
     longest = std::max(longest, sizes.back().norm());
   }
   // Wide enough for the pile to spread over ~`layers` layers and for any box at any attitude.
-  const double side = std::max(std::sqrt(footprint / spec.layers), longest * 1.05);
+  const double side = std::max(std::sqrt(footprint / spec.layers), longest * 1.5);
   const double half = 0.5 * side;
 
   Scene scene;
@@ -78,7 +78,7 @@ Scene drop_boxes(const PileSpec& spec) {
   scene.friction = spec.friction;
   for (const Eigen::Vector3d& normal : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0),
                                         Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, -1, 0)})
-    scene.walls.push_back(Plane{normal, -half});  // solid beyond |x| or |y| = half
+    scene.walls.push_back(Plane{normal, -half, {}});  // solid beyond |x| or |y| = half
 
   for (int i = 0; i < n; ++i) {
     Box b;

@@ -50,6 +50,7 @@ Result<Scene> from_proto(const v1::Scene& msg) {
       return Error{e};
     if (!msg.walls(i).has_offset()) return Error{where + ": offset is missing"};
     p.offset = msg.walls(i).offset();
+    if (msg.walls(i).has_friction()) p.friction = msg.walls(i).friction();
     scene.walls.push_back(p);
   }
   if (msg.has_friction()) scene.friction = msg.friction();
@@ -83,6 +84,7 @@ v1::Scene to_proto(const Scene& scene) {
     v1::Plane* m = msg.add_walls();
     *m->mutable_normal() = to_proto(p.normal);
     m->set_offset(p.offset);
+    if (p.friction) m->set_friction(*p.friction);
   }
   msg.set_friction(scene.friction);
   if (scene.seed) msg.set_seed(*scene.seed);

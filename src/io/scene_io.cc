@@ -51,6 +51,8 @@ std::string invalid_scene_reason(const Scene& scene, const SceneLimits& lim) {
     const Plane& p = scene.walls[k];
     if (!finite(p.normal) || !std::isfinite(p.offset) || std::abs(p.normal.norm() - 1.0) > 1e-3)
       return "walls[" + std::to_string(k) + "]: normal must be a finite unit vector and offset finite";
+    if (p.friction && !(*p.friction >= 0.0 && *p.friction <= 10.0))
+      return "walls[" + std::to_string(k) + "]: friction must be in [0, 10]";
   }
   std::set<int> ids;
   for (size_t i = 0; i < scene.boxes.size(); ++i) {

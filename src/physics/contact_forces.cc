@@ -27,20 +27,26 @@ void add_wrench(BodyWrench& w, const BodyState& s, const Vector3d& x, const Vect
 
 }  // namespace
 
+double ContactForces::friction_of(int other) const {
+  if (other >= 0) return law_.friction;
+  return planes_[-1 - other].friction.value_or(law_.friction);
+}
+
 ContactForces::ContactForces(std::vector<Vector3d> half_sizes, std::vector<Plane> planes,
                              ContactLaw law)
     : half_sizes_(std::move(half_sizes)), planes_(std::move(planes)), law_(law) {}
 
-// Calls visit(a, b, point, normal a->b) for every penetrating contact point; b < 0 is a plane.
+// Calls visit(a, b, point, normal a->b) for every penetrating contact point; b = -1 - k is plane k.
 template <class Visit>
 void ContactForces::for_each_point(const std::vector<BodyState>& states, Visit&& visit) const {
   const int n = static_cast<int>(states.size());
   geometry::PairContact pc;
   for (int a = 0; a < n; ++a) {
     const geometry::BoxGeom ga = geom_of(states[a], half_sizes_[a]);
-    for (const Plane& plane : planes_) {
+    for (size_t k = 0; k < planes_.size(); ++k) {
+      const Plane& plane = planes_[k];
       if (!geometry::box_plane_contact(ga, plane.normal, plane.offset, pc)) continue;
-      for (const auto& p : pc.points) visit(a, -1, p, pc.normal);
+      for (const auto& p : pc.points) visit(a, -1 - static_cast<int>(k), p, pc.normal);
     }
     for (int b = a + 1; b < n; ++b) {
       if (!geometry::box_box_contact(ga, geom_of(states[b], half_sizes_[b]), pc)) continue;
@@ -64,7 +70,7 @@ void ContactForces::compute(const std::vector<BodyState>& states,
     if (fn == 0.0) return;
     const Vector3d slip = rel + closing * n;
     const double speed = slip.norm();
-    const double scale = law_.friction * fn / std::max(speed, law_.slip_speed);
+    const double scale = friction_of(b) * fn / std::max(speed, law_.slip_speed);
     // Force on b: pushed along +n, dragged against its slip; a gets the opposite.
     const Vector3d fb = fn * n - scale * slip;
     add_wrench(wrenches[a], states[a], p.position, -fb);
@@ -81,10 +87,11 @@ struct Push {
   Vector3d point;
   Vector3d direction;  // unit, of the normal force on the body
   double force;        // N, elastic part k d
+  double friction;     // Coulomb coefficient of this contact
 };
 
 bool balanced(const std::vector<Push>& pushes, const Vector3d& centre, double mass,
-              double reach, double mu, double slack) {
+              double reach, double cone_scale, double slack) {
   const double weight = mass * kGravity;
   if (pushes.empty()) return false;
   Vector3d f = Vector3d(0, 0, -weight), t = Vector3d::Zero();
@@ -110,7 +117,7 @@ bool balanced(const std::vector<Push>& pushes, const Vector3d& centre, double ma
   Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * k), y = x, previous = x;
   auto project = [&](Eigen::VectorXd& v) {
     for (int i = 0; i < k; ++i) {
-      const double cap = mu * pushes[i].force, len = std::hypot(v(2 * i), v(2 * i + 1));
+      const double cap = cone_scale * pushes[i].friction * pushes[i].force, len = std::hypot(v(2 * i), v(2 * i + 1));
       if (len > cap) v.segment<2>(2 * i) *= cap / len;
     }
   };
@@ -132,13 +139,13 @@ std::vector<char> ContactForces::held(const std::vector<BodyState>& states,
   std::vector<std::vector<Push>> pushes(states.size());
   for_each_point(states, [&](int a, int b, const geometry::ContactPoint& p, const Vector3d& n) {
     const double fn = law_.stiffness * p.depth;
-    pushes[a].push_back({p.position, -n, fn});
-    if (b >= 0) pushes[b].push_back({p.position, n, fn});
+    pushes[a].push_back({p.position, -n, fn, friction_of(b)});
+    if (b >= 0) pushes[b].push_back({p.position, n, fn, friction_of(b)});
   });
   std::vector<char> out(states.size());
   for (size_t i = 0; i < states.size(); ++i)
     out[i] = balanced(pushes[i], Eigen::Map<const Vector3d>(states[i].p), masses[i],
-                      half_sizes_[i].norm(), cone_scale * law_.friction, slack);
+                      half_sizes_[i].norm(), cone_scale, slack);
   return out;
 }
 

@@ -38,6 +38,7 @@ class ContactForces final : public ForceField {
   double elastic_energy(const std::vector<BodyState>& states) const;
 
  private:
+  double friction_of(int other) const;  // other: a body index, or -1 - k for plane k
   template <class Visit>
   void for_each_point(const std::vector<BodyState>& states, Visit&& visit) const;
 
