@@ -90,6 +90,16 @@ TEST(Physics, BoxSlidesOnA35DegreeInclineAtTheCoulombRate) {
   EXPECT_NEAR(slid, expected, 0.1 * expected);
 }
 
+TEST(Physics, AFrictionlessWallLetsTheBoxSlideAtGSinTheta) {
+  const double a = deg(25), t = 0.8;
+  Incline inc = incline(a);
+  inc.scene.walls[0].friction = 0.0;
+  const Scene after = advanced(inc.scene, t);
+  const double slid = (after.boxes[0].position - inc.scene.boxes[0].position).dot(inc.downhill);
+  const double expected = 0.5 * kGravity * std::sin(a) * t * t;  // 1.33 m
+  EXPECT_NEAR(slid, expected, 0.05 * expected);
+}
+
 Scene overhang(double centroid_past_edge) {
   Scene s;
   s.boxes.push_back(aligned_box(1, {0.4, 0.4, 0.4}, 0, 0, 0));

@@ -34,7 +34,8 @@ TEST(SceneIo, RoundTripIsBitExact) {
   b.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
   b.position.z() += 0.5;  // lifted so the tilt stays above the ground
   s.boxes.push_back(b);
-  s.walls.push_back(Plane{{1, 0, 0}, -2.5});
+  s.walls.push_back(Plane{{1, 0, 0}, -2.5, {}});
+  s.walls.push_back(Plane{{0, -1, 0}, 1.5, 0.2});
   s.seed = 18446744073709551615ULL;
   s.friction = 0.45;
   auto back = scene_from_json(scene_to_json(s));
@@ -45,7 +46,9 @@ TEST(SceneIo, RoundTripIsBitExact) {
   EXPECT_EQ(r.orientation.coeffs(), b.orientation.coeffs());
   EXPECT_EQ(back->seed, s.seed);
   EXPECT_EQ(back->friction, 0.45);
-  EXPECT_EQ(back->walls.size(), 1u);
+  ASSERT_EQ(back->walls.size(), 2u);
+  EXPECT_FALSE(back->walls[0].friction);
+  EXPECT_EQ(back->walls[1].friction, 0.2);
   EXPECT_EQ(scene_to_json(*back), scene_to_json(s));
 }
 
@@ -110,7 +113,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"ground id", R"({"objects": [{"id": 0, "size": )" + kSize + R"(, "pose": )" + kPose + R"(, "density": 1}]})", "id must be > 0"},
         BadCase{"negative id", R"({"objects": [{"id": -3, "size": )" + kSize + R"(, "pose": )" + kPose + R"(, "density": 1}]})", "id must be > 0"},
         BadCase{"string for a number", one_box(R"({"x": "big", "y": 0.3, "z": 0.2})", kPose), "JSON"},
-        BadCase{"bad friction", R"({"friction": -1, "objects": []})", "friction"}),
+        BadCase{"bad friction", R"({"friction": -1, "objects": []})", "friction"},
+        BadCase{"bad wall friction", R"({"walls": [{"normal": {"x": 1, "y": 0, "z": 0}, "offset": 0, "friction": -2}]})", "friction"},
+        BadCase{"non-unit wall normal", R"({"walls": [{"normal": {"x": 2, "y": 0, "z": 0}, "offset": 0}]})", "unit vector"}),
     [](const ::testing::TestParamInfo<BadCase>& info) {
       std::string n = info.param.name;
       for (char& c : n) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
