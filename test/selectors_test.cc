@@ -62,6 +62,25 @@ TEST(Kba, GravityRuleMakesACarryingBoxImmovableAndMayRefuse) {
   EXPECT_EQ(kba.selected, 2);
 }
 
+TEST(Kba, AssumesAHiddenSupportUnlessToldNotTo) {
+  ObserveOptions opt;
+  opt.knowledge = Knowledge::kPartial;
+  opt.viewpoint = Eigen::Vector3d(3, 0.2, 3);  // the overhanging lid hides the box under it
+  Scene s;
+  s.boxes.push_back(testing::aligned_box(1, {0.5, 0.5, 0.3}, 0, 0, 0));
+  s.boxes.push_back(testing::aligned_box(2, {0.6, 0.6, 0.2}, 0, 0, 0.3));  // covers box 1
+  const Observation obs = *observe(s, opt);
+  ASSERT_EQ(obs.boxes.size(), 1u);
+  ASSERT_TRUE(obs.boxes[0].contacts.empty());
+  const Selection assumed = (*default_registry().create("kba"))->rank(obs, StopCondition{});
+  EXPECT_NEAR(assumed.ranks[0].rank, 2 * testing::kPi, 1e-9);
+  ASSERT_TRUE(assumed.direction);
+  EXPECT_LT((*assumed.direction - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+  const Selection strict =
+      (*default_registry().create("kba", {{"assume_support", 0}}))->rank(obs, StopCondition{});
+  EXPECT_NEAR(strict.ranks[0].rank, 4 * testing::kPi, 1e-9);
+}
+
 TEST(Kba, RefusesWhenEveryRankIsZero) {
   // A box on the ground carrying another (an observation built by hand): nothing is free.
   Observation obs;

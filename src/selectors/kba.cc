@@ -11,7 +11,8 @@ namespace {
 
 class Kba final : public Selector {
  public:
-  explicit Kba(double up_tolerance) : up_tolerance_(up_tolerance) {}
+  Kba(double up_tolerance, bool assume_support)
+      : up_tolerance_(up_tolerance), assume_support_(assume_support) {}
   std::string name() const override { return "kba"; }
 
   Selection rank(const Observation& obs, const StopCondition&) const override {
@@ -21,11 +22,14 @@ class Kba final : public Selector {
     std::vector<Eigen::Vector3d> normals;
     for (const ObservedBox& b : obs.boxes) {
       normals.clear();
-      bool carries = false;
+      bool carries = false, supported = false;
       for (const Contact& c : b.contacts) {
         normals.push_back(c.normal);
         carries |= c.normal.z() > up_tolerance_;
+        supported |= c.normal.z() < -up_tolerance_;
       }
+      // A box at rest rests on something: with every support hidden, assume one below it.
+      if (assume_support_ && !supported) normals.push_back(-Eigen::Vector3d::UnitZ());
       const kba::FreeDirections free = carries ? kba::FreeDirections{} : kba::free_directions(normals);
       s.ranks.push_back({b.box.id, free.area, true});
       directions.push_back(free.centroid);
@@ -42,6 +46,7 @@ class Kba final : public Selector {
 
  private:
   double up_tolerance_;
+  bool assume_support_;
 };
 
 }  // namespace
@@ -52,8 +57,11 @@ void register_kba(SelectorRegistry& registry) {
        "Kinematics-Based: the box with the largest spherical polygon of free translation "
        "directions (rank: sr in [0, 2 pi]); refuses when every rank is 0",
        {{"up_tolerance", "a contact normal with z above this means the box carries something (rank 0)",
-         0.05, 0.0, 1.0}},
-       [](const ParamValues& p) { return std::make_unique<Kba>(p.at("up_tolerance")); }});
+         0.05, 0.0, 1.0},
+        {"assume_support", "1: a box with no known downward contact (its support hidden) is taken to rest on one below; 0: no", 1, 0, 1}},
+       [](const ParamValues& p) {
+         return std::make_unique<Kba>(p.at("up_tolerance"), p.at("assume_support") != 0.0);
+       }});
 }
 
 }  // namespace adom
