@@ -7,8 +7,6 @@
 namespace adom {
 namespace {
 
-geometry::BoxGeom geom_of(const Box& b) { return {b.half_size(), b.rotation(), b.position}; }
-
 Contact patch_of(const geometry::PairContact& pc, int other, double sign) {
   Contact c;
   c.other = other;
@@ -35,12 +33,12 @@ std::vector<BoxContacts> find_contacts(const Scene& scene, double tolerance) {
   geometry::PairContact pc;
   for (size_t a = 0; a < scene.boxes.size(); ++a) {
     out[a].id = scene.boxes[a].id;
-    const geometry::BoxGeom ga = geom_of(scene.boxes[a]);
+    const geometry::BoxGeom ga = geometry::geom_of(scene.boxes[a]);
     for (size_t k = 0; k < planes.size(); ++k)
       if (geometry::box_plane_contact(ga, planes[k].normal, planes[k].offset, pc, tolerance))
         out[a].contacts.push_back(patch_of(pc, plane_id(k), 1.0));
     for (size_t b = a + 1; b < scene.boxes.size(); ++b) {
-      if (!geometry::box_box_contact(ga, geom_of(scene.boxes[b]), pc, inflate)) continue;
+      if (!geometry::box_box_contact(ga, geometry::geom_of(scene.boxes[b]), pc, inflate)) continue;
       out[a].contacts.push_back(patch_of(pc, scene.boxes[b].id, 1.0));
       out[b].contacts.push_back(patch_of(pc, scene.boxes[a].id, -1.0));
     }

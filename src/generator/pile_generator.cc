@@ -32,13 +32,11 @@ Eigen::Vector3d sample_size(Rng& rng, const PileSpec& spec) {
   return {e * a, e * b, v / (e * a * e * b)};
 }
 
-geometry::BoxGeom geom_of(const Box& b) { return {b.half_size(), b.rotation(), b.position}; }
-
 bool clashes(const Box& box, const std::vector<Box>& placed) {
   geometry::PairContact pc;
-  const geometry::BoxGeom g = geom_of(box);
+  const geometry::BoxGeom g = geometry::geom_of(box);
   return std::any_of(placed.begin(), placed.end(), [&](const Box& other) {
-    return geometry::box_box_contact(g, geom_of(other), pc, kClearance);
+    return geometry::box_box_contact(g, geometry::geom_of(other), pc, kClearance);
   });
 }
 

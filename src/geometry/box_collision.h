@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "adom/scene.h"
+
 namespace adom::geometry {
 
 /// A box placed in the world: half edge lengths (m), rotation box -> world, centroid (m).
@@ -13,6 +15,8 @@ struct BoxGeom {
   Eigen::Matrix3d rotation;
   Eigen::Vector3d center;
 };
+
+inline BoxGeom geom_of(const Box& b) { return {b.half_size(), b.rotation(), b.position}; }
 
 struct ContactPoint {
   Eigen::Vector3d position;  // m, world

@@ -62,11 +62,10 @@ std::string invalid_scene_reason(const Scene& scene, const SceneLimits& lim) {
   }
   for (size_t i = 0; i < scene.boxes.size(); ++i) {
     const Box& a = scene.boxes[i];
-    const geometry::BoxGeom ga{a.half_size(), a.rotation(), a.position};
+    const geometry::BoxGeom ga = geometry::geom_of(a);
     for (size_t j = i + 1; j < scene.boxes.size(); ++j) {
       const Box& b = scene.boxes[j];
-      if (geometry::boxes_overlap(ga, {b.half_size(), b.rotation(), b.position},
-                                  lim.overlap_tolerance))
+      if (geometry::boxes_overlap(ga, geometry::geom_of(b), lim.overlap_tolerance))
         return where(a, i) + " and " + where(b, j) + " overlap by more than " +
                std::to_string(lim.overlap_tolerance) + " m";
     }
