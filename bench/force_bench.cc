@@ -25,9 +25,9 @@ void BM_ContactForces(benchmark::State& state) {
     states.push_back(s);
   }
   const adom::physics::ContactForces forces(halves, pile.supports(), {1e7, 1.0, 0.6, 1e-3});
-  std::vector<adom::physics::BodyWrench> total, normal;
+  std::vector<adom::physics::BodyWrench> total;
   for (auto _ : state) {
-    forces.compute(states, total, normal);
+    forces.compute(states, total);
     benchmark::DoNotOptimize(total.data());
   }
 }

@@ -26,9 +26,8 @@ struct BodyWrench {
 class ForceField {
  public:
   virtual ~ForceField() = default;
-  /// `wrenches` gets the total force on each body; `normal_part`, the part that is not friction.
-  virtual void compute(const std::vector<BodyState>& states, std::vector<BodyWrench>& wrenches,
-                       std::vector<BodyWrench>& normal_part) const = 0;
+  virtual void compute(const std::vector<BodyState>& states,
+                       std::vector<BodyWrench>& wrenches) const = 0;
 };
 
 struct RigidBodyInit {

@@ -57,10 +57,8 @@ void ContactForces::for_each_point(const std::vector<BodyState>& states, Visit&&
 }
 
 void ContactForces::compute(const std::vector<BodyState>& states,
-                            std::vector<BodyWrench>& wrenches,
-                            std::vector<BodyWrench>& normal_part) const {
+                            std::vector<BodyWrench>& wrenches) const {
   wrenches.assign(states.size(), BodyWrench{{0, 0, 0}, {0, 0, 0}});
-  normal_part.assign(states.size(), BodyWrench{{0, 0, 0}, {0, 0, 0}});
   for_each_point(states, [&](int a, int b, const geometry::ContactPoint& p, const Vector3d& n) {
     const Vector3d va = point_velocity(states[a], p.position);
     const Vector3d vb = b >= 0 ? point_velocity(states[b], p.position) : Vector3d::Zero();
@@ -74,10 +72,8 @@ void ContactForces::compute(const std::vector<BodyState>& states,
     // Force on b: pushed along +n, dragged against its slip; a gets the opposite.
     const Vector3d fb = fn * n - scale * slip;
     add_wrench(wrenches[a], states[a], p.position, -fb);
-    add_wrench(normal_part[a], states[a], p.position, -fn * n);
     if (b < 0) return;
     add_wrench(wrenches[b], states[b], p.position, fb);
-    add_wrench(normal_part[b], states[b], p.position, fn * n);
   });
 }
 

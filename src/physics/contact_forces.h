@@ -23,8 +23,8 @@ class ContactForces final : public ForceField {
   /// the ground among them.
   ContactForces(std::vector<Eigen::Vector3d> half_sizes, std::vector<Plane> planes, ContactLaw law);
 
-  void compute(const std::vector<BodyState>& states, std::vector<BodyWrench>& wrenches,
-               std::vector<BodyWrench>& normal_part) const override;
+  void compute(const std::vector<BodyState>& states,
+               std::vector<BodyWrench>& wrenches) const override;
 
   /// For each body, whether friction within `cone_scale` times its Coulomb cones at the body's
   /// contact points could balance gravity and the (elastic) normal contact forces on it, up to

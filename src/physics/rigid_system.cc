@@ -33,7 +33,7 @@ class FieldForce : public SimTK::Force::Custom::Implementation {
     ++evaluations_;
     states_.resize(mobs_.size());
     for (size_t i = 0; i < mobs_.size(); ++i) states_[i] = read_state(mobs_[i], s);
-    field_->compute(states_, wrenches_, normal_part_);
+    field_->compute(states_, wrenches_);
     for (size_t i = 0; i < mobs_.size(); ++i) {
       if (asleep_[i]) {
         body_forces[mobs_[i].getMobilizedBodyIndex()] +=
@@ -55,7 +55,6 @@ class FieldForce : public SimTK::Force::Custom::Implementation {
   long& evaluations_;
   mutable std::vector<BodyState> states_;
   mutable std::vector<BodyWrench> wrenches_;
-  mutable std::vector<BodyWrench> normal_part_;
 };
 
 std::unique_ptr<SimTK::Integrator> make_integrator(const std::string& method,
