@@ -62,7 +62,6 @@ std::unique_ptr<SimTK::Integrator> make_integrator(const std::string& method,
   if (method == "rk3") return std::make_unique<SimTK::RungeKutta3Integrator>(system);
   if (method == "rk2") return std::make_unique<SimTK::RungeKutta2Integrator>(system);
   if (method == "semiexplicit2") return std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
-  if (method == "semiexplicit") return std::make_unique<SimTK::SemiExplicitEulerIntegrator>(system, 1e-4);
   if (method == "verlet") return std::make_unique<SimTK::VerletIntegrator>(system);
   return std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
 }
@@ -154,10 +153,9 @@ std::vector<BodyState> RigidSystem::states() const {
 }
 
 long RigidSystem::force_evaluations() const { return impl_->evaluations; }
-long RigidSystem::steps() const { return impl_->integrator->getNumStepsTaken(); }
 
 bool RigidSystem::knows_method(const std::string& method) {
-  return method == "rkmerson" || method == "semiexplicit" || method == "rk3" || method == "rk2" ||
+  return method == "rkmerson" || method == "rk3" || method == "rk2" ||
          method == "semiexplicit2" || method == "verlet";
 }
 

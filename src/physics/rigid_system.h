@@ -33,7 +33,6 @@ class RigidSystem {
   double time() const;           // s
   std::vector<BodyState> states() const;
   long force_evaluations() const;
-  long steps() const;
 
   static bool knows_method(const std::string& method);
 

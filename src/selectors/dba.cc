@@ -14,6 +14,7 @@
 
 #include <thread>
 
+#include "adom/metrics.h"
 #include "adom/physics.h"
 #include "adom/selector_registry.h"
 #include "selectors/timer.h"
@@ -27,14 +28,6 @@ struct DbaParams {
   bool shortcuts;
   bool peak;  // rank by the peak |dU| during the rollout (else the final one)
 };
-
-double max_du(const Scene& before, const Scene& after) {
-  double m = 0.0;
-  for (const Box& b : after.boxes)
-    if (const Box* was = before.find(b.id))
-      m = std::max(m, b.mass() * kGravity * std::abs(b.position.z() - was->position.z()));
-  return m;
-}
 
 int carried_count(const ObservedBox& b) {
   return static_cast<int>(std::count_if(b.contacts.begin(), b.contacts.end(), [](const Contact& c) {
@@ -104,12 +97,12 @@ class Dba final : public Selector {
         [&](const Simulation& sim) {
           if (stopped || stop.should_stop()) return !(stopped = true);
           if (!p_.peak) return true;
-          peak = std::max(peak, max_du(observed, sim.scene()));
+          peak = std::max(peak, measure_disturbance(observed, sim.scene()).max_dU);
           beaten = peak > bound && !ranks_tied(peak, bound);
           return !beaten;
         },
         /*start_asleep=*/true);
-    const double final_du = max_du(observed, out.scene);
+    const double final_du = measure_disturbance(observed, out.scene).max_dU;
     const double rank = p_.peak ? std::max(peak, final_du) : final_du;
     return {candidate, rank, !beaten && !out.stopped};
   }
