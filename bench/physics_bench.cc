@@ -27,13 +27,16 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   CLI::App app{"adom physics benchmark"};
   std::vector<int> sizes{5, 15, 25};
-  int seeds = 5, removals = 5;
+  int seeds = 5, removals = 5, first_seed = 2000;
   adom::PhysicsParams params;
   app.add_option("--sizes", sizes, "pile sizes")->delimiter(',')->capture_default_str();
   app.add_option("--seeds", seeds, "seeds per size")->capture_default_str();
   app.add_option("--removals", removals, "boxes removed from the 15-box pile")->capture_default_str();
   app.add_option("--integrator", params.integrator)->capture_default_str();
   app.add_option("--accuracy", params.accuracy)->capture_default_str();
+  app.add_option("--slip-speed", params.slip_speed)->capture_default_str();
+  app.add_option("--stiffness", params.stiffness)->capture_default_str();
+  app.add_option("--first-seed", first_seed)->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   std::filesystem::create_directories(adom::bench::pile_cache());
 
@@ -46,7 +49,7 @@ int main(int argc, char** argv) {
     for (int k = 0; k < seeds; ++k) {
       adom::PileSpec spec;
       spec.objects = n;
-      spec.seed = 2000 + k;
+      spec.seed = first_seed + k;
       const auto t0 = std::chrono::steady_clock::now();
       const adom::Scene drop = adom::drop_boxes(spec);
       const auto boxed = adom::settle(drop, params);

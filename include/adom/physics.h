@@ -14,7 +14,7 @@ namespace adom {
 struct PhysicsParams {
   double stiffness = 1e7;      // N/m per contact point
   double dissipation = 1.0;    // s/m, Hunt-Crossley: normal force k d (1 + c d')
-  double slip_speed = 1e-3;    // m/s, friction regularisation
+  double slip_speed = 1e-2;    // m/s, friction regularisation (Simbody HuntCrossleyForce default)
   std::string integrator = "rkmerson";
   double accuracy = 1e-3;      // integrator's relative accuracy
   double fixed_step = 0.0;     // s; > 0 replaces error control by steps of exactly this size

@@ -65,12 +65,12 @@ class Selector {
   virtual Selection rank(const Observation& observation, const StopCondition& stop) const = 0;
 };
 
-/// Ranks within a relative 1e-9 (absolute below 1) are tied: simulated ranks of mirror-image
-/// boxes differ in their last bits.
-bool ranks_tied(double a, double b);
+/// Ranks within a relative 1e-9 (absolute below 1), or within `resolution`, are tied: simulated
+/// ranks of mirror-image boxes differ in their last bits.
+bool ranks_tied(double a, double b, double resolution = 0.0);
 
-/// Picks the best-ranked box: highest rank when `higher_is_better`, else lowest; ties (ranks
-/// within a relative 1e-9) go to the lowest id. Ignores inexact ranks (they cannot win).
-std::optional<int> best_of(const std::vector<Rank>& ranks, bool higher_is_better);
+/// Picks the best-ranked box: highest rank when `higher_is_better`, else lowest; among the ranks
+/// tied with the best, the lowest id. Ignores inexact ranks (they cannot win).
+std::optional<int> best_of(const std::vector<Rank>& ranks, bool higher_is_better, double resolution = 0.0);
 
 }  // namespace adom

@@ -27,6 +27,7 @@ struct DbaParams {
   int threads;
   bool shortcuts;
   bool peak;  // rank by the peak |dU| during the rollout (else the final one)
+  double resolution;  // J; ranks closer than this are tied
 };
 
 int carried_count(const ObservedBox& b) {
@@ -68,7 +69,7 @@ class Dba final : public Selector {
         if (s.ranks[order[k]].exact) best = std::min(best, s.ranks[order[k]].rank);
     }
     s.stopped = stopped || stop.should_stop();
-    if (!s.stopped) s.selected = best_of(s.ranks, /*higher_is_better=*/false);
+    if (!s.stopped) s.selected = best_of(s.ranks, /*higher_is_better=*/false, p_.resolution);
     s.seconds = clock.seconds();
     return s;
   }
@@ -98,7 +99,7 @@ class Dba final : public Selector {
           if (stopped || stop.should_stop()) return !(stopped = true);
           if (!p_.peak) return true;
           peak = std::max(peak, measure_disturbance(observed, sim.scene()).max_dU);
-          beaten = peak > bound && !ranks_tied(peak, bound);
+          beaten = peak > bound && !ranks_tied(peak, bound, p_.resolution);
           return !beaten;
         },
         /*start_asleep=*/true);
@@ -120,11 +121,12 @@ void register_dba(SelectorRegistry& registry) {
        {{"horizon", "simulated seconds per rollout (it stops earlier at rest)", 1.0, 0.05, 20.0},
         {"threads", "parallel rollouts (0: one per core)", 0, 0, 64},
         {"shortcuts", "1: order candidates and stop hopeless rollouts (same choice), 0: off", 1, 0, 1},
-        {"peak", "1: rank by the peak |dU| during the rollout, 0: by the final |dU| (no early stop)", 1, 0, 1}},
+        {"peak", "1: rank by the peak |dU| during the rollout, 0: by the final |dU| (no early stop)", 1, 0, 1},
+        {"resolution", "J; ranks closer than this are tied (the lowest id wins): integration noise", 1e-3, 0, 1e3}},
        [](const ParamValues& p) {
          return std::make_unique<Dba>(DbaParams{p.at("horizon"), static_cast<int>(p.at("threads")),
                                                 p.at("shortcuts") != 0.0 && p.at("peak") != 0.0,
-                                                p.at("peak") != 0.0});
+                                                p.at("peak") != 0.0, p.at("resolution")});
        }});
 }
 

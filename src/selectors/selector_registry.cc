@@ -6,22 +6,21 @@
 
 namespace adom {
 
-bool ranks_tied(double a, double b) {
-  return std::abs(a - b) <= 1e-9 * std::max({1.0, std::abs(a), std::abs(b)});
+bool ranks_tied(double a, double b, double resolution) {
+  return std::abs(a - b) <= std::max(resolution, 1e-9 * std::max({1.0, std::abs(a), std::abs(b)}));
 }
 
-std::optional<int> best_of(const std::vector<Rank>& ranks, bool higher_is_better) {
-  const auto tied = ranks_tied;
-  const Rank* best = nullptr;
-  for (const Rank& r : ranks) {
-    if (!r.exact) continue;
-    const bool better =
-        !best || (tied(r.rank, best->rank) ? r.id < best->id
-                                           : (higher_is_better ? r.rank > best->rank : r.rank < best->rank));
-    if (better) best = &r;
-  }
-  if (!best) return std::nullopt;
-  return best->id;
+std::optional<int> best_of(const std::vector<Rank>& ranks, bool higher_is_better, double resolution) {
+  // Best value first, then the lowest id among the ranks tied with it: a rule that does not
+  // depend on the order of the ranks.
+  const Rank* top = nullptr;
+  for (const Rank& r : ranks)
+    if (r.exact && (!top || (higher_is_better ? r.rank > top->rank : r.rank < top->rank))) top = &r;
+  if (!top) return std::nullopt;
+  int id = top->id;
+  for (const Rank& r : ranks)
+    if (r.exact && r.id < id && ranks_tied(r.rank, top->rank, resolution)) id = r.id;
+  return id;
 }
 
 Result<bool> SelectorRegistry::add(SelectorInfo info) {
