@@ -25,6 +25,11 @@ add_library(adom
   selectors/cha.cc
   selectors/dba.cc
   selectors/kba.cc
+  experiment/trials.cc
+  experiment/results_csv.cc
+  experiment/table1.cc
+  experiment/plots.cc
+  experiment/experiment.cc
   io/proto.cc
   io/scene_io.cc
   $<TARGET_OBJECTS:adom_simbody>
@@ -38,7 +43,8 @@ target_link_libraries(adom
 target_compile_options(adom PRIVATE -Wall -Wextra)
 set_target_properties(adom PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_executable(adom_cli cli/main.cc)
+add_executable(adom_cli cli/main.cc cli/experiment_command.cc)
 set_target_properties(adom_cli PROPERTIES OUTPUT_NAME adom)
 target_link_libraries(adom_cli PRIVATE adom CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_include_directories(adom_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(adom_cli PRIVATE -Wall -Wextra)

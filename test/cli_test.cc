@@ -9,35 +9,15 @@
 
 #include "adom/io/proto.h"
 #include "adom/scene_io.h"
+#include "test_utilities/cli_run.h"
 #include "test_utilities/scenes.h"
 
 namespace adom {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-std::filesystem::path scratch() {
-  auto dir = std::filesystem::temp_directory_path() / ("adom_cli_test_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-CliRun adom(const std::string& args) {
-  const auto err_file = scratch() / "stderr.txt";
-  const std::string cmd = std::string(ADOM_CLI) + " " + args + " 2>" + err_file.string();
-  CliRun r{0, "", ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = *read_text_file(err_file.string());
-  return r;
-}
+using testing::adom;
+using testing::CliRun;
+using testing::scratch;
 
 std::string write(const std::string& name, const std::string& text) {
   const auto path = scratch() / name;

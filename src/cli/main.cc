@@ -14,18 +14,13 @@
 #include "adom/removal.h"
 #include "adom/selector_registry.h"
 #include "adom/scene_io.h"
+#include "cli/bad_input.h"
+#include "cli/experiment_command.h"
 
 namespace {
 
-struct BadInput {
-  std::string message;
-};
-
-template <class T>
-T need(adom::Result<T> r) {
-  if (!r) throw BadInput{r.error()};
-  return std::move(r).value();
-}
+using adom::cli::BadInput;
+using adom::cli::need;
 
 void write_or_print(const std::string& path, const std::string& text) {
   if (path.empty()) {
@@ -127,6 +122,8 @@ int main(int argc, char** argv) {
   sel->add_option("--param", param_texts, "selector parameter key=value (repeatable)");
 
   auto* list = app.add_subcommand("selectors", "list the registered selectors and their parameters");
+  adom::cli::ExperimentCommand experiment;
+  adom::cli::add_experiment_command(app, experiment);
 
   try {
     app.parse(argc, argv);
@@ -164,6 +161,8 @@ int main(int argc, char** argv) {
       const adom::Observation obs = observe_or_throw(scene, knowledge, viewpoint);
       const adom::Selection selection = selector->rank(obs, adom::StopCondition{});
       write_or_print("", select_json(adom::io::to_proto(selector_name, obs, selection)));
+    } else if (experiment.run->parsed()) {
+      return adom::cli::run_experiment_command(experiment);
     } else if (list->parsed()) {
       write_or_print("", adom::io::to_json(adom::io::to_proto(adom::default_registry().list())));
     } else if (con->parsed()) {

@@ -1,0 +1,100 @@
+#pragma once
+// The paper's Section IV experiment: for every pile, selector and knowledge mode, observe the true
+// pile, select, remove the chosen box from the true pile, settle and record each remaining box's
+// disturbance. docs/experiment.md describes the output directory and the statistics.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "adom/observation.h"
+#include "adom/physics.h"
+#include "adom/result.h"
+#include "adom/scene.h"
+#include "adom/selector.h"
+
+namespace adom {
+
+struct SelectorChoice {
+  std::string name;
+  ParamValues params;  // as given; the registry fills in the rest
+};
+
+struct ExperimentSpec {
+  int piles = 500;  // piles 1..piles
+  uint64_t seed = 1;
+  std::vector<SelectorChoice> selectors{{"cha", {}}, {"dba", {}}, {"kba", {}}};
+  std::vector<Knowledge> knowledge{Knowledge::kFull, Knowledge::kPartial};
+  int min_objects = 5, max_objects = 25;
+  int shard = 0, shards = 1;  // this run does piles k with (k - 1) % shards == shard
+  int threads = 0;            // piles in parallel; 0: one per core
+  bool timing = true;         // false: runtimes recorded as 0, so outputs compare byte for byte
+  std::string piles_from;     // a directory of saved piles (DIR/piles/); empty: generate
+  PhysicsParams physics;
+
+  /// Why this spec cannot run (unknown selector, bad parameter, bad shard...), or "".
+  std::string invalid_reason() const;
+};
+
+/// One remaining box after one selector-mode's removal on one pile; a refusal ("no safe
+/// option") is a single row without `object`.
+struct ResultRow {
+  int pile = 0;
+  uint64_t seed = 0;
+  int objects = 0;  // boxes in the pile before the removal
+  std::string selector;
+  Knowledge knowledge = Knowledge::kFull;
+  std::optional<int> selected;
+  double seconds = 0.0;  // the selection's wall time
+  bool rest = false;     // the pile came to rest after the removal
+  std::optional<int> object;
+  double dU = 0.0, dS = 0.0;  // J, m
+  bool refused() const { return !selected; }
+};
+
+/// Pile k's seed (k >= 1): derive_seed(seed, k).
+uint64_t pile_seed(uint64_t seed, int pile);
+
+/// Every selector x knowledge trial on one settled pile, in spec order, remaining boxes in pile
+/// order.
+Result<std::vector<ResultRow>> run_trials(const Scene& pile, int pile_index, const ExperimentSpec& spec);
+
+/// results.csv: header `pile,seed,objects,selector,knowledge,selected,refused,seconds,rest,
+/// object,dU,dS`; numbers in shortest round-trip form.
+std::string rows_to_csv(const std::vector<ResultRow>& rows, bool header = true);
+Result<std::vector<ResultRow>> rows_from_csv(std::string_view csv);
+
+/// The paper's Table I (per selector x mode: runtime, dU and dS statistics) from `rows`, with the
+/// paper's own figures beside it.
+std::string table1_markdown(const std::vector<ResultRow>& rows, const ExperimentSpec& spec);
+
+/// Fig. 6 (running mean dU against piles) and Fig. 7 (histograms of individual dU, full and
+/// partial) as PNG and SVG in `dir`, drawn by gnuplot.
+Result<bool> write_plots(const std::string& dir, const std::vector<ResultRow>& rows,
+                         const ExperimentSpec& spec);
+
+struct Progress {
+  int done = 0, total = 0;  // piles of this shard, including those finished before a resume
+  int resumed = 0;          // finished before this run started
+  double seconds = 0.0;     // since this run started
+};
+/// Called after every pile; returning false stops the run after the piles in flight.
+using ProgressMonitor = std::function<bool(const Progress&)>;
+
+struct ExperimentOutcome {
+  int piles_done = 0;
+  bool complete = false;  // every pile of the shard is done and the report written
+};
+
+/// Runs (or resumes) the spec's shard into `dir` and, once complete, writes the report
+/// (results.csv, table1.md, plots). Fails on a directory holding a different experiment.
+Result<ExperimentOutcome> run_experiment(const ExperimentSpec& spec, const std::string& dir,
+                                         const ProgressMonitor& monitor = {});
+
+/// Combines the shard directories of one experiment into `out`: the same report an unsharded
+/// run writes. Fails when they disagree, overlap or leave piles out.
+Result<bool> merge_experiments(const std::vector<std::string>& dirs, const std::string& out);
+
+}  // namespace adom

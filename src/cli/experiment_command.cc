@@ -1,0 +1,120 @@
+#include "cli/experiment_command.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "adom/experiment.h"
+#include "adom/selector_registry.h"
+#include "cli/bad_input.h"
+
+namespace adom::cli {
+namespace {
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> items;
+  size_t start = 0;
+  for (size_t comma; (comma = text.find(',', start)) != std::string::npos; start = comma + 1)
+    items.push_back(text.substr(start, comma - start));
+  items.push_back(text.substr(start));
+  return items;
+}
+
+std::pair<int, int> parse_shard(const std::string& text) {
+  int k = -1, n = 0;
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &k, &n, &extra) != 2 || n < 1 || k < 0 || k >= n)
+    throw BadInput{"--shard takes K/N with 0 <= K < N (e.g. 0/4), not '" + text + "'"};
+  return {k, n};
+}
+
+ExperimentSpec spec_from(const ExperimentCommand& c) {
+  ExperimentSpec spec;
+  spec.piles = c.piles;
+  spec.seed = c.seed;
+  spec.selectors.clear();
+  for (const std::string& name : split_list(c.selectors)) spec.selectors.push_back({name, {}});
+  spec.knowledge.clear();
+  for (const std::string& k : split_list(c.knowledge)) spec.knowledge.push_back(need(knowledge_from_string(k)));
+  for (const std::string& p : c.params) {
+    const size_t dot = p.find('.');
+    auto it = std::find_if(spec.selectors.begin(), spec.selectors.end(),
+                           [&](const SelectorChoice& s) { return dot != std::string::npos && s.name == p.substr(0, dot); });
+    if (it == spec.selectors.end())
+      throw BadInput{"--param takes selector.key=value for a selector of --selectors, not '" + p + "'"};
+    need(parse_param(p.substr(dot + 1), it->params));
+  }
+  spec.min_objects = c.min_objects;
+  spec.max_objects = c.max_objects;
+  std::tie(spec.shard, spec.shards) = parse_shard(c.shard);
+  spec.threads = c.threads;
+  spec.timing = !c.no_timing;
+  spec.piles_from = c.piles_from;
+  if (auto e = spec.invalid_reason(); !e.empty()) throw BadInput{e};
+  return spec;
+}
+
+std::string duration(double s) {
+  char buf[32];
+  const long t = static_cast<long>(s);
+  std::snprintf(buf, sizeof buf, "%ldh%02ldm%02lds", t / 3600, t / 60 % 60, t % 60);
+  return buf;
+}
+
+// On a terminal: one line redrawn in place. Otherwise: a log line at most every 30 s.
+ProgressMonitor progress_printer() {
+  const bool tty = isatty(STDERR_FILENO);
+  auto last = std::make_shared<double>(-1e9);
+  return [tty, last](const Progress& p) {
+    const int fresh = p.done - p.resumed;
+    const double rate = p.seconds > 0 ? 60.0 * fresh / p.seconds : 0.0;
+    const double left = rate > 0 ? 60.0 * (p.total - p.done) / rate : 0.0;
+    if (tty) {
+      std::fprintf(stderr, "\r  piles %d/%d  %.2f piles/min  %s left   %s", p.done, p.total, rate,
+                   duration(left).c_str(), p.done == p.total ? "\n" : "");
+    } else if (p.seconds - *last >= 30.0 || p.done == p.total) {
+      *last = p.seconds;
+      spdlog::info("experiment: {}/{} piles, {:.2f} piles/min, {} left", p.done, p.total, rate, duration(left));
+    }
+    return true;
+  };
+}
+
+}  // namespace
+
+void add_experiment_command(CLI::App& app, ExperimentCommand& c) {
+  c.run = app.add_subcommand("experiment", "the paper's Section IV: Table I, Fig. 6 and Fig. 7 over many piles");
+  c.run->add_option("--piles", c.piles, "number of piles")->capture_default_str();
+  c.run->add_option("--seed", c.seed, "experiment seed (pile k: derive_seed(seed, k))")->capture_default_str();
+  c.run->add_option("--selectors", c.selectors, "comma-separated selector names")->capture_default_str();
+  c.run->add_option("--knowledge", c.knowledge, "comma-separated knowledge modes")->capture_default_str();
+  c.run->add_option("--param", c.params, "selector parameter selector.key=value (repeatable)");
+  c.run->add_option("--min-objects", c.min_objects, "fewest boxes per pile")->capture_default_str();
+  c.run->add_option("--max-objects", c.max_objects, "most boxes per pile")->capture_default_str();
+  c.run->add_option("--shard", c.shard, "run only share K of N (0-based): piles k with (k-1) % N == K")->capture_default_str();
+  c.run->add_option("--threads", c.threads, "piles in parallel (0: one per core)")->capture_default_str();
+  c.run->add_option("--piles-from", c.piles_from, "reuse the piles saved in this experiment directory");
+  c.run->add_flag("--no-timing", c.no_timing, "record runtimes as 0 so that outputs compare byte for byte");
+  c.run->add_option("--out", c.out, "output directory (rerun with the same flags to resume)");
+  c.merge = c.run->add_subcommand("merge", "combine shard directories into one report");
+  c.merge->add_option("dirs", c.merge_dirs, "shard output directories")->required();
+  c.merge->add_option("--out", c.out, "directory for the merged report")->required();
+  c.run->require_subcommand(0, 1);
+}
+
+int run_experiment_command(const ExperimentCommand& c) {
+  if (c.merge->parsed()) {
+    need(merge_experiments(c.merge_dirs, c.out));
+    std::printf("%s/table1.md\n", c.out.c_str());
+    return 0;
+  }
+  if (c.out.empty()) throw BadInput{"experiment: --out DIR is required"};
+  const ExperimentSpec spec = spec_from(c);
+  const auto outcome = need(run_experiment(spec, c.out, progress_printer()));
+  if (!outcome.complete) return 1;
+  std::printf("%s/table1.md\n", c.out.c_str());
+  return 0;
+}
+
+}  // namespace adom::cli

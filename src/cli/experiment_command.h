@@ -1,0 +1,28 @@
+#pragma once
+// `adom experiment` and `adom experiment merge`: the paper's Section IV from the command line.
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+namespace adom::cli {
+
+struct ExperimentCommand {
+  CLI::App* run = nullptr;
+  CLI::App* merge = nullptr;
+  int piles = 500, threads = 0, min_objects = 5, max_objects = 25;
+  uint64_t seed = 1;
+  std::string selectors = "cha,dba,kba", knowledge = "full,partial", shard = "0/1";
+  std::vector<std::string> params;
+  std::string out, piles_from;
+  bool no_timing = false;
+  std::vector<std::string> merge_dirs;
+};
+
+/// Adds the subcommands; `command` must outlive the parse.
+void add_experiment_command(CLI::App& app, ExperimentCommand& command);
+
+/// Runs whichever of them was parsed; throws BadInput on bad flags. Returns the exit code.
+int run_experiment_command(const ExperimentCommand& command);
+
+}  // namespace adom::cli

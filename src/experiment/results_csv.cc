@@ -1,0 +1,89 @@
+// results.csv: one row per pile x selector x mode x remaining box. Numbers are written in their
+// shortest round-trip form, so a merge that reads them back reproduces them bit for bit.
+
+#include <charconv>
+#include <sstream>
+
+#include "adom/experiment.h"
+
+namespace adom {
+namespace {
+
+constexpr const char* kHeader = "pile,seed,objects,selector,knowledge,selected,refused,seconds,rest,object,dU,dS";
+
+template <class T>
+std::string text_of(T value) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, value);
+  return std::string(buf, r.ptr);
+}
+
+template <class T>
+bool parse(std::string_view s, T& out) {
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+std::vector<std::string_view> split(std::string_view line) {
+  std::vector<std::string_view> fields;
+  size_t start = 0;
+  for (size_t comma; (comma = line.find(',', start)) != std::string_view::npos; start = comma + 1)
+    fields.push_back(line.substr(start, comma - start));
+  fields.push_back(line.substr(start));
+  return fields;
+}
+
+Result<ResultRow> row_from(const std::vector<std::string_view>& f) {
+  ResultRow r;
+  const auto knowledge = knowledge_from_string(std::string(f[4]));
+  int refused = 0, rest = 0;
+  bool ok = parse(f[0], r.pile) && parse(f[1], r.seed) && parse(f[2], r.objects) && !f[3].empty() &&
+            knowledge && parse(f[6], refused) && parse(f[7], r.seconds) && parse(f[8], rest);
+  if (!ok) return Error{"malformed fields"};
+  r.selector = std::string(f[3]);
+  r.knowledge = *knowledge;
+  if (refused != (f[5].empty() ? 1 : 0)) return Error{"'refused' disagrees with 'selected'"};
+  if (!f[5].empty()) {
+    int selected = 0, object = 0;
+    if (!parse(f[5], selected) || !parse(f[9], object) || !parse(f[10], r.dU) || !parse(f[11], r.dS))
+      return Error{"malformed selected/object/dU/dS"};
+    r.selected = selected;
+    r.object = object;
+  }
+  r.rest = rest != 0;
+  return r;
+}
+
+}  // namespace
+
+std::string rows_to_csv(const std::vector<ResultRow>& rows, bool header) {
+  std::string out = header ? std::string(kHeader) + "\n" : "";
+  for (const ResultRow& r : rows) {
+    out += text_of(r.pile) + "," + text_of(r.seed) + "," + text_of(r.objects) + "," + r.selector + "," +
+           to_string(r.knowledge) + "," + (r.selected ? text_of(*r.selected) : "") + "," +
+           (r.refused() ? "1" : "0") + "," + text_of(r.seconds) + "," + (r.rest ? "1" : "0") + ",";
+    if (r.object) out += text_of(*r.object) + "," + text_of(r.dU) + "," + text_of(r.dS);
+    else out += ",,";
+    out += "\n";
+  }
+  return out;
+}
+
+Result<std::vector<ResultRow>> rows_from_csv(std::string_view csv) {
+  std::vector<ResultRow> rows;
+  std::istringstream in{std::string(csv)};
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (number == 1 && line == kHeader) continue;
+    const auto fields = split(line);
+    if (fields.size() != 12) return Error{"results line " + std::to_string(number) + ": expected 12 fields"};
+    auto row = row_from(fields);
+    if (!row) return Error{"results line " + std::to_string(number) + ": " + row.error()};
+    rows.push_back(std::move(row).value());
+  }
+  return rows;
+}
+
+}  // namespace adom

@@ -1,0 +1,81 @@
+// One pile's trials (paper IV-B): each selector sees the pile through each knowledge mode, and
+// its choice is removed from the *true* pile, which is then settled and measured.
+
+#include <thread>
+
+#include "adom/experiment.h"
+#include "adom/random.h"
+#include "adom/removal.h"
+#include "adom/selector_registry.h"
+
+namespace adom {
+
+uint64_t pile_seed(uint64_t seed, int pile) { return derive_seed(seed, static_cast<uint64_t>(pile)); }
+
+namespace {
+
+// Piles already run in parallel, so a selector that can use several threads gets one unless the
+// user asked otherwise.
+ParamValues single_threaded(const SelectorChoice& choice) {
+  ParamValues values = choice.params;
+  const SelectorInfo* info = default_registry().find(choice.name);
+  if (info)
+    for (const ParamSpec& p : info->params)
+      if (p.name == "threads" && !values.count("threads")) values["threads"] = 1;
+  return values;
+}
+
+}  // namespace
+
+std::string ExperimentSpec::invalid_reason() const {
+  if (piles < 1 || piles > 1000000) return "the number of piles must be in [1, 1000000]";
+  if (selectors.empty()) return "name at least one selector";
+  if (knowledge.empty()) return "name at least one knowledge mode";
+  for (const SelectorChoice& s : selectors)
+    if (auto made = default_registry().create(s.name, single_threaded(s)); !made) return made.error();
+  if (min_objects < 2 || max_objects > 200 || min_objects > max_objects)
+    return "object counts must satisfy 2 <= min <= max <= 200";
+  if (shards < 1 || shard < 0 || shard >= shards) return "a shard is K/N with 0 <= K < N";
+  if (threads < 0 || threads > 256) return "threads must be in [0, 256]";
+  return physics.invalid_reason();
+}
+
+Result<std::vector<ResultRow>> run_trials(const Scene& pile, int pile_index, const ExperimentSpec& spec) {
+  std::vector<ResultRow> rows;
+  for (const SelectorChoice& choice : spec.selectors) {
+    auto selector = default_registry().create(choice.name, single_threaded(choice));
+    if (!selector) return Error{selector.error()};
+    for (const Knowledge mode : spec.knowledge) {
+      ObserveOptions options;
+      options.knowledge = mode;
+      const auto observation = observe(pile, options);
+      if (!observation) return Error{"pile " + std::to_string(pile_index) + ": " + observation.error()};
+      const Selection selection = (*selector)->rank(*observation, StopCondition{});
+      ResultRow base;
+      base.pile = pile_index;
+      base.seed = pile.seed.value_or(0);
+      base.objects = static_cast<int>(pile.boxes.size());
+      base.selector = choice.name;
+      base.knowledge = mode;
+      base.selected = selection.selected;
+      base.seconds = spec.timing ? selection.seconds : 0.0;
+      if (!selection.selected) {
+        rows.push_back(base);
+        continue;
+      }
+      const auto removal = remove_box(pile, *selection.selected, spec.physics);
+      if (!removal) return Error{"pile " + std::to_string(pile_index) + ": " + removal.error()};
+      base.rest = removal->rest;
+      for (const BoxDisturbance& d : removal->disturbance.boxes) {
+        ResultRow row = base;
+        row.object = d.id;
+        row.dU = d.dU;
+        row.dS = d.dS;
+        rows.push_back(row);
+      }
+    }
+  }
+  return rows;
+}
+
+}  // namespace adom

@@ -1,0 +1,254 @@
+// `adom experiment` on small runs. The CTest fixture `experiment` ran
+//   adom experiment --piles 6 --seed 11 --min-objects 5 --max-objects 8 --no-timing
+// into $ADOM_EXPERIMENT_RUN; these tests check its outputs and rerun parts of it.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "adom/experiment.h"
+#include "adom/scene_io.h"
+#include "test_utilities/cli_run.h"
+
+namespace adom {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::adom;
+using testing::CliRun;
+
+std::string fixture() {
+  const char* dir = std::getenv("ADOM_EXPERIMENT_RUN");
+  return dir ? dir : "";
+}
+
+std::string read(const std::string& path) {
+  auto text = read_text_file(path);
+  EXPECT_TRUE(text) << path;
+  return text ? *text : "";
+}
+
+// The fixture's spec, as the CTest fixture's flags give it.
+ExperimentSpec fixture_spec() {
+  ExperimentSpec spec;
+  spec.piles = 6;
+  spec.seed = 11;
+  spec.min_objects = 5;
+  spec.max_objects = 8;
+  spec.timing = false;
+  return spec;
+}
+
+std::string fresh_dir(const std::string& name) {
+  const fs::path dir = testing::scratch() / name;
+  fs::remove_all(dir);
+  return dir.string();
+}
+
+std::vector<std::vector<std::string>> csv_fields(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) f.push_back(cell);
+    if (!line.empty() && line.back() == ',') f.push_back("");
+    rows.push_back(f);
+  }
+  return rows;
+}
+
+class Experiment : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (fixture().empty()) GTEST_SKIP() << "run through CTest (fixture `experiment`)";
+  }
+};
+
+TEST_F(Experiment, CsvHasOneRowPerRemainingBoxOrRefusal) {
+  const auto rows = csv_fields(read(fixture() + "/results.csv"));
+  ASSERT_FALSE(rows.empty());
+  const std::vector<std::string> header{"pile", "seed", "objects", "selector", "knowledge", "selected",
+                                        "refused", "seconds", "rest", "object", "dU", "dS"};
+  EXPECT_EQ(rows[0], header);
+  // Per pile x selector x mode: the removed box is absent and every other box appears once.
+  std::map<std::tuple<std::string, std::string, std::string>, std::set<int>> objects;
+  std::map<std::string, int> counts;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    ASSERT_EQ(r.size(), 12u) << "line " << i + 1;
+    counts[r[0]] = std::stoi(r[2]);
+    if (r[6] == "1") {
+      EXPECT_TRUE(r[5].empty() && r[9].empty());
+      continue;
+    }
+    EXPECT_NE(r[5], r[9]) << "the removed box is listed as remaining";
+    const bool fresh = objects[{r[0], r[3], r[4]}].insert(std::stoi(r[9])).second;
+    EXPECT_TRUE(fresh) << "box listed twice";
+    EXPECT_GE(std::stod(r[10]), 0.0);
+    EXPECT_GE(std::stod(r[11]), 0.0);
+  }
+  EXPECT_EQ(counts.size(), 6u);
+  for (const auto& [pile, n] : counts) {
+    EXPECT_GE(n, 5);
+    EXPECT_LE(n, 8);
+    const auto pile_scene = load_scene(fixture() + "/piles/pile-0000" + pile + ".json");
+    ASSERT_TRUE(pile_scene) << pile_scene.error();
+    EXPECT_EQ(static_cast<int>(pile_scene->boxes.size()), n);
+  }
+  for (const auto& [key, ids] : objects) EXPECT_EQ(static_cast<int>(ids.size()), counts[std::get<0>(key)] - 1);
+  EXPECT_EQ(objects.size() + 0, 6u * 6u) << "6 piles x 3 selectors x 2 modes (no refusals expected)";
+}
+
+TEST_F(Experiment, TableMeansEqualMeansRecomputedFromTheCsv) {
+  const auto rows = csv_fields(read(fixture() + "/results.csv"));
+  std::map<std::string, std::pair<double, int>> du;  // "KBA partial" -> sum, count
+  for (size_t i = 1; i < rows.size(); ++i) {
+    if (rows[i][6] == "1") continue;
+    std::string name = rows[i][3];
+    for (char& c : name) c = static_cast<char>(std::toupper(c));
+    auto& acc = du[name + " " + rows[i][4]];
+    acc.first += std::stod(rows[i][10]);
+    acc.second += 1;
+  }
+  const std::string table = read(fixture() + "/table1.md");
+  std::istringstream in(table);
+  std::vector<std::string> head, means;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, '|');) cells.push_back(cell);
+    if (line.rfind("| |", 0) == 0 && head.empty()) head = cells;
+    if (line.rfind("| Mean dU (J)", 0) == 0 && means.empty()) means = cells;
+  }
+  ASSERT_EQ(head.size(), 8u);
+  ASSERT_EQ(means.size(), 8u);
+  for (size_t c = 2; c < 8; ++c) {
+    const std::string name = head[c].substr(1, head[c].size() - 2);
+    ASSERT_TRUE(du.count(name)) << name;
+    const double mean = du[name].first / du[name].second;
+    EXPECT_NEAR(std::stod(means[c]), mean, 0.006 * mean + 1e-300) << name;  // the table prints 3 digits
+  }
+}
+
+TEST_F(Experiment, SameSeedTwiceGivesTheSameTable) {
+  const std::string dir = fresh_dir("again");
+  const auto outcome = run_experiment(fixture_spec(), dir);
+  ASSERT_TRUE(outcome) << outcome.error();
+  EXPECT_TRUE(outcome->complete);
+  EXPECT_EQ(read(dir + "/table1.md"), read(fixture() + "/table1.md"));
+  EXPECT_EQ(read(dir + "/results.csv"), read(fixture() + "/results.csv"));
+}
+
+TEST_F(Experiment, TwoShardsMergedEqualOneRun) {
+  std::vector<std::string> shards;
+  for (int k = 0; k < 2; ++k) {
+    ExperimentSpec spec = fixture_spec();
+    spec.shard = k;
+    spec.shards = 2;
+    spec.piles_from = fixture();
+    shards.push_back(fresh_dir("shard" + std::to_string(k)));
+    const auto outcome = run_experiment(spec, shards.back());
+    ASSERT_TRUE(outcome) << outcome.error();
+    EXPECT_EQ(outcome->piles_done, 3);
+  }
+  const std::string merged = fresh_dir("merged");
+  const CliRun r = adom("experiment merge " + shards[0] + " " + shards[1] + " --out " + merged);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(read(merged + "/table1.md"), read(fixture() + "/table1.md"));
+  EXPECT_EQ(read(merged + "/results.csv"), read(fixture() + "/results.csv"));
+  EXPECT_EQ(read(merged + "/fig6.dat"), read(fixture() + "/fig6.dat"));
+
+  const CliRun half = adom("experiment merge " + shards[0] + " --out " + fresh_dir("half"));
+  EXPECT_EQ(half.code, 2);
+  EXPECT_NE(half.err.find("pile 2 is in none"), std::string::npos) << half.err;
+}
+
+TEST_F(Experiment, AResumedRunEqualsAnUninterruptedOne) {
+  ExperimentSpec spec = fixture_spec();
+  spec.piles_from = fixture();
+  spec.threads = 1;
+  const std::string dir = fresh_dir("resumed");
+  const auto first = run_experiment(spec, dir, [](const Progress& p) { return p.done < 2; });
+  ASSERT_TRUE(first) << first.error();
+  EXPECT_FALSE(first->complete);
+  EXPECT_EQ(first->piles_done, 2);
+  EXPECT_FALSE(fs::exists(dir + "/table1.md"));
+  int resumed = -1;
+  const auto second = run_experiment(spec, dir, [&](const Progress& p) { return resumed = p.resumed, true; });
+  ASSERT_TRUE(second) << second.error();
+  EXPECT_TRUE(second->complete);
+  EXPECT_EQ(resumed, 2);
+  EXPECT_EQ(read(dir + "/table1.md"), read(fixture() + "/table1.md"));
+  EXPECT_EQ(read(dir + "/results.csv"), read(fixture() + "/results.csv"));
+}
+
+TEST_F(Experiment, RefusesADirectoryHoldingAnotherExperiment) {
+  ExperimentSpec spec = fixture_spec();
+  spec.seed = 12;
+  const auto r = run_experiment(spec, fixture());
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().find("different experiment"), std::string::npos) << r.error();
+}
+
+TEST_F(Experiment, PlotsAreImagesWithLabelledAxes) {
+  for (const char* name : {"fig6", "fig7-full", "fig7-partial"}) {
+    const std::string png = read(fixture() + "/" + name + ".png");
+    ASSERT_GT(png.size(), 1000u) << name;
+    EXPECT_EQ(png.substr(1, 3), "PNG") << name;
+    const std::string svg = read(fixture() + "/" + name + ".svg");
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
+    EXPECT_NE(svg.find(std::string(name) == "fig6" ? "piles" : "boxes"), std::string::npos) << name;
+  }
+}
+
+TEST(ExperimentCsv, RoundTripsExactly) {
+  ResultRow a;
+  a.pile = 3, a.seed = 18446744073709551615ull, a.objects = 7, a.selector = "kba";
+  a.knowledge = Knowledge::kPartial, a.selected = 4, a.seconds = 1.0 / 3.0, a.rest = true;
+  a.object = 2, a.dU = 0.1 + 0.2, a.dS = 5e-324;
+  ResultRow refusal;
+  refusal.pile = 4, refusal.selector = "cha";
+  const std::string csv = rows_to_csv({a, refusal});
+  const auto back = rows_from_csv(csv);
+  ASSERT_TRUE(back) << back.error();
+  ASSERT_EQ(back->size(), 2u);
+  EXPECT_EQ(rows_to_csv(*back), csv);
+  EXPECT_EQ((*back)[0].dU, 0.1 + 0.2);
+  EXPECT_EQ((*back)[0].seed, a.seed);
+  EXPECT_TRUE((*back)[1].refused());
+  EXPECT_FALSE(rows_from_csv("1,2,3\n"));
+  EXPECT_FALSE(rows_from_csv("1,2,5,cha,full,,0,0,1,,,\n"));  // not refused, but nothing selected
+  EXPECT_FALSE(rows_from_csv("1,2,5,cha,sideways,3,0,0,1,1,0,0\n"));
+}
+
+TEST(ExperimentFlags, BadFlagsGiveASentenceAndExitCode2) {
+  const std::string out = " --out " + fresh_dir("bad");
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"--selectors cha,xyz", "xyz"},
+      {"--piles 0", "piles"},
+      {"--shard 2/2", "shard"},
+      {"--shard x", "shard"},
+      {"--knowledge full,sideways", "sideways"},
+      {"--param kba.nonsense=1", "nonsense"},
+      {"--param dba.horizon=-1", "horizon"},
+      {"--min-objects 9 --max-objects 8", "object counts"},
+      {"--piles-from /nonexistent/adom", "not a readable directory"},
+  };
+  for (const auto& [flags, word] : cases) {
+    const CliRun r = adom("experiment " + flags + out);
+    EXPECT_EQ(r.code, 2) << flags << ": " << r.err;
+    EXPECT_NE(r.err.find(word), std::string::npos) << flags << ": " << r.err;
+  }
+  const CliRun merge = adom("experiment merge /nonexistent/adom --out " + fresh_dir("m"));
+  EXPECT_EQ(merge.code, 2);
+  EXPECT_NE(merge.err.find("not an experiment directory"), std::string::npos) << merge.err;
+}
+
+}  // namespace
+}  // namespace adom

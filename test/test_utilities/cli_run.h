@@ -1,0 +1,40 @@
+#pragma once
+// Runs the `adom` binary the way a script does: stdout, stderr and the exit code.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "adom/scene_io.h"
+
+namespace adom::testing {
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+inline std::filesystem::path scratch() {
+  auto dir = std::filesystem::temp_directory_path() / ("adom_cli_test_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+inline CliRun adom(const std::string& args) {
+  const auto err_file = scratch() / "stderr.txt";
+  const std::string cmd = std::string(ADOM_CLI) + " " + args + " 2>" + err_file.string();
+  CliRun r{0, "", ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = *read_text_file(err_file.string());
+  return r;
+}
+
+}  // namespace adom::testing
