@@ -29,6 +29,8 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(proto)
 add_subdirectory(src)
+add_subdirectory(server)
+add_subdirectory(client)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -126,7 +126,7 @@ TEST(Dba, HonoursTheStopCondition) {
   std::atomic<bool> cancelled{true};
   const auto dba = default_registry().create("dba");
   const Selection s = (*dba)->rank(*observe(testing::fig2_scene(), {}),
-                                   StopCondition{std::chrono::steady_clock::time_point::max(), &cancelled});
+                                   StopCondition{std::nullopt, [&] { return cancelled.load(); }});
   EXPECT_TRUE(s.stopped);
   EXPECT_FALSE(s.selected);
   EXPECT_LT(s.seconds, 1.0);

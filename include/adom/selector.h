@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -26,21 +27,22 @@ struct ParamSpec {
 
 using ParamValues = std::map<std::string, double>;
 
-/// When a selection must give up: a deadline, a cancel flag, or both. Selectors poll it.
+/// When a selection must give up: a deadline, a cancel test (e.g. "the client went away"), or
+/// both. Selectors poll it.
 class StopCondition {
  public:
   StopCondition() = default;
-  explicit StopCondition(std::chrono::steady_clock::time_point deadline,
-                         const std::atomic<bool>* cancelled = nullptr)
-      : deadline_(deadline), cancelled_(cancelled) {}
+  explicit StopCondition(std::optional<std::chrono::steady_clock::time_point> deadline,
+                         std::function<bool()> cancelled = {})
+      : deadline_(deadline), cancelled_(std::move(cancelled)) {}
   bool should_stop() const {
-    return (cancelled_ && cancelled_->load(std::memory_order_relaxed)) ||
-           (deadline_ && std::chrono::steady_clock::now() >= *deadline_);
+    return (cancelled_ && cancelled_()) || (deadline_ && std::chrono::steady_clock::now() >= *deadline_);
   }
+  bool past_deadline() const { return deadline_ && std::chrono::steady_clock::now() >= *deadline_; }
 
  private:
   std::optional<std::chrono::steady_clock::time_point> deadline_;
-  const std::atomic<bool>* cancelled_ = nullptr;
+  std::function<bool()> cancelled_;
 };
 
 struct Rank {

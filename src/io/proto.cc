@@ -66,20 +66,33 @@ v1::Vec3 to_proto(const Eigen::Vector3d& v) {
   return m;
 }
 
+v1::Box to_proto(const Box& b) {
+  v1::Box m;
+  m.set_id(b.id);
+  *m.mutable_size() = to_proto(b.size);
+  *m.mutable_pose()->mutable_position() = to_proto(b.position);
+  v1::Quaternion* q = m.mutable_pose()->mutable_orientation();
+  q->set_w(b.orientation.w());
+  q->set_x(b.orientation.x());
+  q->set_y(b.orientation.y());
+  q->set_z(b.orientation.z());
+  m.set_density(b.density);
+  return m;
+}
+
+v1::Contact to_proto(const Contact& c) {
+  v1::Contact k;
+  k.set_other(c.other);
+  *k.mutable_normal() = to_proto(c.normal);
+  *k.mutable_point() = to_proto(c.point);
+  k.set_depth(c.depth);
+  for (const Eigen::Vector3d& p : c.points) *k.add_points() = to_proto(p);
+  return k;
+}
+
 v1::Scene to_proto(const Scene& scene) {
   v1::Scene msg;
-  for (const Box& b : scene.boxes) {
-    v1::Box* m = msg.add_objects();
-    m->set_id(b.id);
-    *m->mutable_size() = to_proto(b.size);
-    *m->mutable_pose()->mutable_position() = to_proto(b.position);
-    v1::Quaternion* q = m->mutable_pose()->mutable_orientation();
-    q->set_w(b.orientation.w());
-    q->set_x(b.orientation.x());
-    q->set_y(b.orientation.y());
-    q->set_z(b.orientation.z());
-    m->set_density(b.density);
-  }
+  for (const Box& b : scene.boxes) *msg.add_objects() = to_proto(b);
   for (const Plane& p : scene.walls) {
     v1::Plane* m = msg.add_walls();
     *m->mutable_normal() = to_proto(p.normal);
@@ -122,14 +135,7 @@ v1::ContactsResult to_proto(const std::vector<BoxContacts>& contacts) {
   for (const BoxContacts& bc : contacts) {
     v1::BoxContacts* o = m.add_objects();
     o->set_id(bc.id);
-    for (const Contact& c : bc.contacts) {
-      v1::Contact* k = o->add_contacts();
-      k->set_other(c.other);
-      *k->mutable_normal() = to_proto(c.normal);
-      *k->mutable_point() = to_proto(c.point);
-      k->set_depth(c.depth);
-      for (const Eigen::Vector3d& p : c.points) *k->add_points() = to_proto(p);
-    }
+    for (const Contact& c : bc.contacts) *o->add_contacts() = to_proto(c);
   }
   return m;
 }

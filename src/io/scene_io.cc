@@ -76,6 +76,10 @@ std::string invalid_scene_reason(const Scene& scene, const SceneLimits& lim) {
 Result<Scene> scene_from_json(std::string_view json, const SceneLimits& limits) {
   v1::Scene msg;
   if (auto parsed = io::parse_json(json, msg); !parsed) return Error{parsed.error()};
+  return io::validated_scene(msg, limits);
+}
+
+Result<Scene> io::validated_scene(const v1::Scene& msg, const SceneLimits& limits) {
   Result<Scene> scene = io::from_proto(msg);
   if (!scene) return scene;
   if (auto e = invalid_scene_reason(*scene, limits); !e.empty()) return Error{e};

@@ -13,6 +13,7 @@
 #include "adom/result.h"
 #include "adom/selector_registry.h"
 #include "adom/scene.h"
+#include "adom/scene_io.h"
 #include "adom/v1/results.pb.h"
 #include "adom/v1/scene.pb.h"
 
@@ -20,8 +21,12 @@ namespace adom::io {
 
 /// Reports the first missing field; does not check physics (see invalid_scene_reason).
 Result<Scene> from_proto(const v1::Scene& msg);
+/// from_proto, then every rule of a scene file (scene_io.h): the one way a Scene enters.
+Result<Scene> validated_scene(const v1::Scene& msg, const SceneLimits& limits = {});
 v1::Scene to_proto(const Scene& scene);
 v1::Vec3 to_proto(const Eigen::Vector3d& v);
+v1::Box to_proto(const Box& box);
+v1::Contact to_proto(const Contact& contact);
 
 v1::RemoveResult to_proto(const Removal& removal);
 v1::SettleResult to_proto(const SettleOutcome& outcome, double max_speed);

@@ -1,0 +1,277 @@
+// adom-client: scripted sessions against adom-server. Responses go to stdout as protobuf JSON
+// (`clear` prints one line per step); errors go to stderr with the gRPC status, exit code 1
+// (2 for bad flags).
+
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "adom/io/proto.h"
+#include "adom/scene_io.h"
+#include "adom/v1/pile_service.grpc.pb.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+
+namespace {
+
+using adom::v1::PileService;
+
+struct Options {
+  std::string server = "127.0.0.1:50051", token_file, tls_ca;
+  double timeout = 600.0;  // s per call
+  std::string session, selector = "kba", knowledge = "full", scene_path;
+  uint64_t seed = 1;
+  int objects = 0, object = 0, max_steps = 1000;
+  double max_du = 1.0;
+  std::vector<std::string> params;
+};
+
+struct CallFailed {
+  std::string what;
+  grpc::Status status;
+};
+
+class Client {
+ public:
+  explicit Client(const Options& o) : o_(o) {
+    std::shared_ptr<grpc::ChannelCredentials> creds = grpc::InsecureChannelCredentials();
+    if (!o.tls_ca.empty()) {
+      grpc::SslCredentialsOptions ssl;
+      ssl.pem_root_certs = need_file(o.tls_ca);
+      creds = grpc::SslCredentials(ssl);
+    }
+    if (!o.token_file.empty()) {
+      token_ = need_file(o.token_file);
+      while (!token_.empty() && std::isspace(static_cast<unsigned char>(token_.back()))) token_.pop_back();
+    }
+    channel_ = grpc::CreateChannel(o.server, creds);
+    stub_ = PileService::NewStub(channel_);
+  }
+
+  template <class Req, class Res, class Fn>
+  Res call(const char* what, const Req& req, Fn fn) {
+    grpc::ClientContext ctx;
+    prepare(ctx);
+    Res res;
+    grpc::Status s = (stub_.get()->*fn)(&ctx, req, &res);
+    if (!s.ok()) throw CallFailed{what, s};
+    return res;
+  }
+
+  void prepare(grpc::ClientContext& ctx) const {
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(static_cast<long>(o_.timeout * 1000)));
+    if (!token_.empty()) ctx.AddMetadata("authorization", "Bearer " + token_);
+  }
+
+  PileService::Stub& stub() { return *stub_; }
+  std::shared_ptr<grpc::Channel> channel() { return channel_; }
+
+ private:
+  static std::string need_file(const std::string& path) {
+    auto text = adom::read_text_file(path);
+    if (!text) throw std::runtime_error(text.error());
+    return *text;
+  }
+  const Options& o_;
+  std::string token_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<PileService::Stub> stub_;
+};
+
+adom::v1::Knowledge knowledge_of(const std::string& name) {
+  adom::v1::Knowledge k;
+  if (name == "full") k.set_mode(adom::v1::KNOWLEDGE_MODE_FULL);
+  else if (name == "partial") k.set_mode(adom::v1::KNOWLEDGE_MODE_PARTIAL);
+  else throw CLI::ValidationError("--knowledge", "takes full or partial, not '" + name + "'");
+  return k;
+}
+
+std::string create(Client& c, const Options& o) {
+  adom::v1::CreateSessionRequest req;
+  if (!o.scene_path.empty()) {
+    auto scene = adom::load_scene(o.scene_path);
+    if (!scene) throw std::runtime_error(scene.error());
+    *req.mutable_scene() = adom::io::to_proto(*scene);
+  } else {
+    req.mutable_generator()->set_seed(o.seed);
+    req.mutable_generator()->set_objects(o.objects);
+  }
+  return c.call<adom::v1::CreateSessionRequest, adom::v1::CreateSessionResponse>("CreateSession", req, &PileService::Stub::CreateSession).session_id();
+}
+
+adom::v1::SelectObjectRequest select_request(const Options& o, const std::string& session) {
+  adom::v1::SelectObjectRequest req;
+  req.set_session_id(session);
+  req.set_selector(o.selector);
+  *req.mutable_knowledge() = knowledge_of(o.knowledge);
+  for (const std::string& p : o.params) {
+    adom::ParamValues values;
+    if (auto r = adom::parse_param(p, values); !r) throw CLI::ValidationError("--param", r.error());
+    for (const auto& [k, v] : values) (*req.mutable_params())[k] = v;
+  }
+  return req;
+}
+
+adom::v1::RemoveObjectResponse remove(Client& c, const Options& o, const std::string& session, int id) {
+  adom::v1::RemoveObjectRequest req;
+  req.set_session_id(session);
+  req.set_object_id(id);
+  req.set_max_du(o.max_du);
+  return c.call<adom::v1::RemoveObjectRequest, adom::v1::RemoveObjectResponse>("RemoveObject", req, &PileService::Stub::RemoveObject);
+}
+
+// Select and remove until the pile is gone or the selector refuses.
+int clear(Client& c, const Options& o) {
+  const std::string session = o.session.empty() ? create(c, o) : o.session;
+  std::printf("session %s: clearing with %s (%s knowledge)\n", session.c_str(), o.selector.c_str(), o.knowledge.c_str());
+  double total = 0.0;
+  for (int step = 1; step <= o.max_steps; ++step) {
+    const auto sel = c.call<adom::v1::SelectObjectRequest, adom::v1::SelectObjectResponse>(
+        "SelectObject", select_request(o, session), &PileService::Stub::SelectObject);
+    if (sel.result().observed_size() == 0) {
+      std::printf("cleared in %d removals, total sum dU %.4g J\n", step - 1, total);
+      return 0;
+    }
+    if (!sel.result().has_selected()) {
+      std::printf("step %d: %s found no safe option among %d boxes; stopping\n", step, o.selector.c_str(),
+                  sel.result().observed_size());
+      return 0;
+    }
+    const int id = sel.result().selected();
+    const auto rem = remove(c, o, session, id);
+    total += rem.result().sum_du();
+    std::printf("step %d: removed box %d (selection %.3g s): max dU %.4g J, sum dU %.4g J, %s, %d left\n", step, id,
+                sel.result().seconds(), rem.result().max_du(), rem.result().sum_du(),
+                rem.within_threshold() ? "within threshold" : "OVER threshold", rem.scene().objects_size());
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+int watch(Client& c, const Options& o) {
+  grpc::ClientContext ctx;
+  if (o.timeout > 0) c.prepare(ctx);
+  adom::v1::WatchSessionRequest req;
+  req.set_session_id(o.session);
+  auto reader = c.stub().WatchSession(&ctx, req);
+  adom::v1::WatchSessionResponse event;
+  while (reader->Read(&event)) {
+    std::printf("%s sim_time=%.2f object=%d boxes=%d\n", adom::v1::SessionEventKind_Name(event.kind()).c_str(),
+                event.sim_time(), event.object_id(), event.scene().objects_size());
+    std::fflush(stdout);
+  }
+  const grpc::Status s = reader->Finish();
+  if (!s.ok() && s.error_code() != grpc::StatusCode::DEADLINE_EXCEEDED) throw CallFailed{"WatchSession", s};
+  return 0;
+}
+
+int health(Client& c) {
+  auto stub = grpc::health::v1::Health::NewStub(c.channel());
+  grpc::ClientContext ctx;
+  c.prepare(ctx);
+  grpc::health::v1::HealthCheckRequest req;
+  grpc::health::v1::HealthCheckResponse res;
+  const grpc::Status s = stub->Check(&ctx, req, &res);
+  if (!s.ok()) throw CallFailed{"Health/Check", s};
+  const bool serving = res.status() == grpc::health::v1::HealthCheckResponse::SERVING;
+  std::printf("%s\n", serving ? "SERVING" : "NOT_SERVING");
+  return serving ? 0 : 1;
+}
+
+void print(const google::protobuf::Message& m) { std::printf("%s\n", adom::io::to_json(m).c_str()); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"adom-client: scripted sessions against adom-server"};
+  app.require_subcommand(1);
+  Options o;
+  app.add_option("--server", o.server, "HOST:PORT of adom-server")->capture_default_str();
+  app.add_option("--token-file", o.token_file, "send this file's token as 'authorization: Bearer ...'");
+  app.add_option("--tls-ca", o.tls_ca, "PEM root certificate: connect with TLS");
+  app.add_option("--timeout", o.timeout, "deadline per call, s")->capture_default_str();
+  auto add_session = [&](CLI::App* cmd) { cmd->add_option("--session", o.session, "session id")->required(); };
+  auto add_pile = [&](CLI::App* cmd) {
+    cmd->add_option("--seed", o.seed, "generator seed")->capture_default_str();
+    cmd->add_option("--objects", o.objects, "boxes (0: uniform in [5, 25])")->capture_default_str();
+    cmd->add_option("--scene", o.scene_path, "scene file instead of a generated pile");
+  };
+  auto add_selection = [&](CLI::App* cmd) {
+    cmd->add_option("--selector", o.selector, "selector name")->capture_default_str();
+    cmd->add_option("--knowledge", o.knowledge, "full|partial")->capture_default_str();
+    cmd->add_option("--param", o.params, "selector parameter key=value (repeatable)");
+  };
+  auto* health_cmd = app.add_subcommand("health", "ask the gRPC health service (exit 0 when SERVING)");
+  auto* create_cmd = app.add_subcommand("create", "create a session; prints its id");
+  add_pile(create_cmd);
+  auto* observe_cmd = app.add_subcommand("observe", "what a sensor sees of the session's pile");
+  add_session(observe_cmd);
+  observe_cmd->add_option("--knowledge", o.knowledge, "full|partial")->capture_default_str();
+  auto* select_cmd = app.add_subcommand("select", "ask a selector which box to remove");
+  add_session(select_cmd);
+  add_selection(select_cmd);
+  auto* remove_cmd = app.add_subcommand("remove", "remove one box and report the disturbance");
+  add_session(remove_cmd);
+  remove_cmd->add_option("--object", o.object, "box id")->required();
+  remove_cmd->add_option("--max-du", o.max_du, "perturbation threshold, J")->capture_default_str();
+  auto* clear_cmd = app.add_subcommand("clear", "select and remove until the pile is cleared or the selector refuses");
+  clear_cmd->add_option("--session", o.session, "an existing session (default: create one)");
+  add_pile(clear_cmd);
+  add_selection(clear_cmd);
+  clear_cmd->add_option("--max-du", o.max_du, "perturbation threshold, J")->capture_default_str();
+  auto* watch_cmd = app.add_subcommand("watch", "print the session's events until it closes");
+  add_session(watch_cmd);
+  auto* scene_cmd = app.add_subcommand("scene", "the session's pile now");
+  add_session(scene_cmd);
+  auto* close_cmd = app.add_subcommand("close", "close a session");
+  add_session(close_cmd);
+  auto* sessions_cmd = app.add_subcommand("sessions", "list the server's sessions");
+  auto* selectors_cmd = app.add_subcommand("selectors", "list the server's selectors");
+
+  try {
+    app.parse(argc, argv);
+    if (!(o.timeout > 0)) throw CLI::ValidationError("--timeout", "must be > 0 s");
+    Client c(o);
+    using namespace adom::v1;
+    if (health_cmd->parsed()) return health(c);
+    if (create_cmd->parsed()) std::printf("%s\n", create(c, o).c_str());
+    if (clear_cmd->parsed()) return clear(c, o);
+    if (watch_cmd->parsed()) return watch(c, o);
+    if (observe_cmd->parsed()) {
+      ObserveRequest req;
+      req.set_session_id(o.session);
+      *req.mutable_knowledge() = knowledge_of(o.knowledge);
+      print(c.call<ObserveRequest, ObserveResponse>("Observe", req, &PileService::Stub::Observe));
+    }
+    if (select_cmd->parsed())
+      print(c.call<SelectObjectRequest, SelectObjectResponse>("SelectObject", select_request(o, o.session),
+                                                              &PileService::Stub::SelectObject));
+    if (remove_cmd->parsed()) print(remove(c, o, o.session, o.object));
+    if (scene_cmd->parsed()) {
+      GetSceneRequest req;
+      req.set_session_id(o.session);
+      print(c.call<GetSceneRequest, GetSceneResponse>("GetScene", req, &PileService::Stub::GetScene));
+    }
+    if (close_cmd->parsed()) {
+      CloseSessionRequest req;
+      req.set_session_id(o.session);
+      c.call<CloseSessionRequest, CloseSessionResponse>("CloseSession", req, &PileService::Stub::CloseSession);
+    }
+    if (sessions_cmd->parsed())
+      print(c.call<ListSessionsRequest, ListSessionsResponse>("ListSessions", {}, &PileService::Stub::ListSessions));
+    if (selectors_cmd->parsed())
+      print(c.call<ListSelectorsRequest, ListSelectorsResponse>("ListSelectors", {}, &PileService::Stub::ListSelectors));
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const CallFailed& f) {
+    std::cerr << "adom-client: " << f.what << " failed: " << f.status.error_message() << " (status "
+              << f.status.error_code() << ")\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "adom-client: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

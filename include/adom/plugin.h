@@ -1,0 +1,31 @@
+#pragma once
+// The one entry point of a selector plug-in (a shared library that adom-server --plugin-dir
+// loads). Write the selector like a built-in one (selector.h), then:
+//
+//   ADOM_SELECTOR_PLUGIN(registry) {
+//     registry.add({"top", "removes the highest box first", {}, [](const adom::ParamValues&) {
+//       return std::make_unique<TopFirst>(); }});
+//   }
+//
+// Build it against these headers with -fPIC -shared; the server provides the adom symbols.
+// server/plugins/top_first.cc is a complete example.
+
+#include "adom/selector_registry.h"
+
+namespace adom {
+
+inline constexpr int kPluginAbiVersion = 1;
+inline constexpr const char* kPluginEntryPoint = "adom_register_selectors";
+/// Registers the plug-in's selectors; returns the kPluginAbiVersion it was built with.
+using AdomRegisterSelectors = int (*)(SelectorRegistry*);
+
+}  // namespace adom
+
+#define ADOM_SELECTOR_PLUGIN(registry)                                                 \
+  static void adom_plugin_register(adom::SelectorRegistry& registry);                 \
+  extern "C" __attribute__((visibility("default"))) int adom_register_selectors(     \
+      adom::SelectorRegistry* r) {                                                     \
+    adom_plugin_register(*r);                                                          \
+    return adom::kPluginAbiVersion;                                                    \
+  }                                                                                    \
+  static void adom_plugin_register(adom::SelectorRegistry& registry)

@@ -1,0 +1,17 @@
+add_library(adom_server_lib STATIC session.cc pile_service.cc plugins.cc server.cc)
+target_include_directories(adom_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(adom_server_lib PUBLIC adom adom_grpc gRPC::grpc++ gRPC::grpc++_reflection ${CMAKE_DL_LIBS})
+target_compile_options(adom_server_lib PRIVATE -Wall -Wextra)
+
+add_executable(adom_server main.cc)
+set_target_properties(adom_server PROPERTIES OUTPUT_NAME adom-server ENABLE_EXPORTS ON)
+# Plug-ins resolve the selector API (registry, best_of, ...) from the server itself.
+target_link_options(adom_server PRIVATE -Wl,--whole-archive $<TARGET_FILE:adom> -Wl,--no-whole-archive)
+target_link_libraries(adom_server PRIVATE adom_server_lib CLI11::CLI11)
+
+# The example plug-in: built against the headers only, like a third party's.
+add_library(adom_plugin_top_first MODULE plugins/top_first.cc)
+target_include_directories(adom_plugin_top_first PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(adom_plugin_top_first PRIVATE Eigen3::Eigen)
+set_target_properties(adom_plugin_top_first PROPERTIES PREFIX "" OUTPUT_NAME top_first
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins)

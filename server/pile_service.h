@@ -1,0 +1,58 @@
+#pragma once
+// adom.v1.PileService over the core library: requests are validated here, at the boundary,
+// into the core's plain structs; every failure is a status with a sentence.
+
+#include <atomic>
+#include <string>
+
+#include "adom/physics.h"
+#include "adom/selector_registry.h"
+#include "adom/v1/pile_service.grpc.pb.h"
+#include "session.h"
+
+namespace adom::server {
+
+struct ServiceLimits {
+  int max_sessions = 64;
+  int max_boxes = 100;  // per pile
+  std::chrono::seconds idle_expiry{600};
+};
+
+class PileService final : public v1::PileService::Service {
+ public:
+  PileService(const SelectorRegistry& registry, ServiceLimits limits, PhysicsParams physics, std::string token);
+
+  /// Ends every watch stream (first step of a shutdown: they never finish on their own).
+  void stop_watches() { watches_ending_ = true; }
+  /// Makes running selections and removals stop and closes every session.
+  void stop();
+  SessionStore& sessions() { return sessions_; }
+
+  grpc::Status CreateSession(grpc::ServerContext*, const v1::CreateSessionRequest*, v1::CreateSessionResponse*) override;
+  grpc::Status Observe(grpc::ServerContext*, const v1::ObserveRequest*, v1::ObserveResponse*) override;
+  grpc::Status WatchSession(grpc::ServerContext*, const v1::WatchSessionRequest*,
+                            grpc::ServerWriter<v1::WatchSessionResponse>*) override;
+  grpc::Status SelectObject(grpc::ServerContext*, const v1::SelectObjectRequest*, v1::SelectObjectResponse*) override;
+  grpc::Status RemoveObject(grpc::ServerContext*, const v1::RemoveObjectRequest*, v1::RemoveObjectResponse*) override;
+  grpc::Status ListSelectors(grpc::ServerContext*, const v1::ListSelectorsRequest*, v1::ListSelectorsResponse*) override;
+  grpc::Status GetScene(grpc::ServerContext*, const v1::GetSceneRequest*, v1::GetSceneResponse*) override;
+  grpc::Status CloseSession(grpc::ServerContext*, const v1::CloseSessionRequest*, v1::CloseSessionResponse*) override;
+  grpc::Status ListSessions(grpc::ServerContext*, const v1::ListSessionsRequest*, v1::ListSessionsResponse*) override;
+
+ private:
+  template <class Work>
+  grpc::Status call(const char* name, grpc::ServerContext* ctx, const std::string& session, Work&& work);
+  grpc::Status authorize(const grpc::ServerContext* ctx) const;
+  grpc::Status with_session(grpc::ServerContext* ctx, const std::string& id, std::shared_ptr<Session>& session,
+                            std::unique_lock<std::timed_mutex>& lock);
+
+  const SelectorRegistry& registry_;
+  const ServiceLimits limits_;
+  const PhysicsParams physics_;
+  const std::string token_;
+  SessionStore sessions_;
+  std::atomic<bool> stopping_{false};
+  std::atomic<bool> watches_ending_{false};
+};
+
+}  // namespace adom::server

@@ -1,0 +1,87 @@
+#include "server.h"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <spdlog/spdlog.h>
+
+#include "adom/scene_io.h"
+#include "plugins.h"
+
+namespace adom::server {
+namespace {
+
+Result<std::shared_ptr<grpc::ServerCredentials>> credentials(const ServerOptions& o) {
+  if (o.tls_cert.empty() != o.tls_key.empty()) return Error{"--tls-cert and --tls-key go together"};
+  if (o.tls_cert.empty()) return grpc::InsecureServerCredentials();
+  const auto cert = read_text_file(o.tls_cert);
+  if (!cert) return Error{"--tls-cert: " + cert.error()};
+  const auto key = read_text_file(o.tls_key);
+  if (!key) return Error{"--tls-key: " + key.error()};
+  grpc::SslServerCredentialsOptions ssl;
+  ssl.pem_key_cert_pairs.push_back({*key, *cert});
+  return grpc::SslServerCredentials(ssl);
+}
+
+Result<std::string> token(const std::string& path) {
+  if (path.empty()) return std::string();
+  auto text = read_text_file(path);
+  if (!text) return Error{"--token-file: " + text.error()};
+  std::string t = *text;
+  while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
+  if (t.empty()) return Error{"--token-file: " + path + " is empty"};
+  return t;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Server>> Server::start(const ServerOptions& o) {
+  if (auto e = o.physics.invalid_reason(); !e.empty()) return Error{e};
+  if (o.limits.max_sessions < 1 || o.limits.max_boxes < 1 || o.max_message_bytes < 1024)
+    return Error{"limits must be positive (and messages at least 1 KiB)"};
+  if (!o.plugin_dir.empty())
+    if (auto n = load_plugins(o.plugin_dir, default_registry()); !n) return Error{n.error()};
+  auto creds = credentials(o);
+  if (!creds) return Error{creds.error()};
+  auto tok = token(o.token_file);
+  if (!tok) return Error{tok.error()};
+
+  std::unique_ptr<Server> s(new Server());
+  s->service_ = std::make_unique<PileService>(default_registry(), o.limits, o.physics, *tok);
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(o.listen, *creds, &s->port_);
+  builder.RegisterService(s->service_.get());
+  builder.SetMaxReceiveMessageSize(o.max_message_bytes);
+  builder.SetMaxSendMessageSize(o.max_message_bytes);
+  s->grpc_ = builder.BuildAndStart();
+  if (!s->grpc_ || s->port_ == 0) return Error{"cannot listen on " + o.listen + " (address in use or malformed?)"};
+  s->grpc_->GetHealthCheckService()->SetServingStatus(true);
+  s->reaper_ = std::jthread([svc = s->service_.get()](std::stop_token stop) {
+    while (!stop.stop_requested()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      if (int n = svc->sessions().expire_idle(); n > 0) spdlog::info("expired {} idle session(s)", n);
+    }
+  });
+  return s;
+}
+
+void Server::shutdown(std::chrono::milliseconds grace) {
+  if (stopped_) return;
+  stopped_ = true;
+  grpc_->GetHealthCheckService()->SetServingStatus(false);
+  // Watch streams never finish on their own, so they end first; other calls get the grace.
+  service_->stop_watches();
+  const auto t0 = std::chrono::steady_clock::now();
+  grpc_->Shutdown(std::chrono::system_clock::now() + grace);
+  service_->stop();
+  grpc_->Wait();
+  reaper_.request_stop();
+  spdlog::info("server stopped after {:.0f} ms", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+}
+
+Server::~Server() {
+  if (grpc_) shutdown(std::chrono::milliseconds(0));
+}
+
+}  // namespace adom::server

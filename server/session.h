@@ -1,0 +1,87 @@
+#pragma once
+// The server's sessions: one pile each, its calls serialised by `busy`, watched by any number of
+// WatchSession streams. The store enforces the session limit and expires idle sessions.
+
+#include <grpcpp/grpcpp.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "adom/scene.h"
+#include "adom/v1/pile_service.pb.h"
+
+namespace adom::server {
+
+using Clock = std::chrono::steady_clock;
+
+/// Events for one watcher. Bounded: when a slow client falls behind, the oldest pose updates
+/// are dropped (events other than POSES are kept).
+class EventQueue {
+ public:
+  void push(const v1::WatchSessionResponse& event);
+  /// Waits up to `timeout`; false when nothing came.
+  bool pop(v1::WatchSessionResponse& event, std::chrono::milliseconds timeout);
+
+ private:
+  static constexpr size_t kMaxQueued = 64;
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::deque<v1::WatchSessionResponse> events_;
+};
+
+struct Session {
+  std::string id;
+  v1::Backend backend = v1::BACKEND_SIMULATED;
+  std::timed_mutex busy;   // held by the call working on this session
+  // The truth. Written only by a call holding busy, and then under scene_mutex too, so that
+  // cheap readers (GetScene, WatchSession, ListSessions) need not wait for a long call.
+  std::mutex scene_mutex;
+  Scene scene;
+  std::vector<int> removed;
+  std::atomic<Clock::rep> last_used{0};
+  std::atomic<bool> closed{false};
+
+  void touch() { last_used = Clock::now().time_since_epoch().count(); }
+  double idle_seconds() const;
+  void publish(const v1::WatchSessionResponse& event);
+  std::shared_ptr<EventQueue> watch();
+  bool watched();
+
+ private:
+  std::mutex watchers_mutex_;
+  std::vector<std::weak_ptr<EventQueue>> watchers_;
+};
+
+class SessionStore {
+ public:
+  SessionStore(int max_sessions, std::chrono::seconds idle_expiry)
+      : max_sessions_(max_sessions), idle_expiry_(idle_expiry) {}
+
+  /// RESOURCE_EXHAUSTED when the store is full.
+  grpc::Status add(Scene scene, v1::Backend backend, std::shared_ptr<Session>& out);
+  /// NOT_FOUND for an unknown (or expired, or closed) id.
+  grpc::Status find(const std::string& id, std::shared_ptr<Session>& out);
+  grpc::Status close(const std::string& id);
+  std::vector<std::shared_ptr<Session>> list();
+  /// Closes sessions idle for longer than the expiry; returns how many.
+  int expire_idle();
+  /// Closes every session (server shutdown), ending their watchers.
+  void close_all();
+
+ private:
+  void close_locked(std::map<std::string, std::shared_ptr<Session>>::iterator it);
+
+  const int max_sessions_;
+  const std::chrono::seconds idle_expiry_;
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<Session>> sessions_;
+  uint64_t next_id_ = 1;
+};
+
+}  // namespace adom::server
