@@ -32,9 +32,18 @@ Result<std::string> token(const std::string& path) {
   return t;
 }
 
+// gRPC itself accepts ports above 65535 without complaint.
+bool valid_listen_address(const std::string& listen) {
+  const size_t colon = listen.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == listen.size()) return false;
+  const std::string port = listen.substr(colon + 1);
+  return port.size() <= 5 && std::all_of(port.begin(), port.end(), ::isdigit) && std::stoi(port) <= 65535;
+}
+
 }  // namespace
 
 Result<std::unique_ptr<Server>> Server::start(const ServerOptions& o) {
+  if (!valid_listen_address(o.listen)) return Error{"--listen takes HOST:PORT with a port in [0, 65535], not '" + o.listen + "'"};
   if (auto e = o.physics.invalid_reason(); !e.empty()) return Error{e};
   if (o.limits.max_sessions < 1 || o.limits.max_boxes < 1 || o.max_message_bytes < 1024)
     return Error{"limits must be positive (and messages at least 1 KiB)"};

@@ -32,3 +32,15 @@ target_compile_definitions(adom_experiment_tests PRIVATE ADOM_CLI="$<TARGET_FILE
 add_dependencies(adom_experiment_tests adom_cli)
 gtest_discover_tests(adom_experiment_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES FIXTURES_REQUIRED experiment ENVIRONMENT ADOM_EXPERIMENT_RUN=${ADOM_EXPERIMENT_RUN})
+
+# The server end to end over loopback (in-process servers, and the adom-server binary).
+add_executable(adom_server_tests server_test.cc server_load_test.cc)
+target_link_libraries(adom_server_tests PRIVATE adom_server_lib adom_health_proto GTest::gtest_main)
+target_include_directories(adom_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+# The plug-in resolves the selector API from the process that loads it, as with adom-server.
+set_target_properties(adom_server_tests PROPERTIES ENABLE_EXPORTS ON)
+target_link_options(adom_server_tests PRIVATE -Wl,--whole-archive $<TARGET_FILE:adom> -Wl,--no-whole-archive)
+target_compile_definitions(adom_server_tests PRIVATE ADOM_SERVER="$<TARGET_FILE:adom_server>"
+                           ADOM_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
+add_dependencies(adom_server_tests adom_server adom_plugin_top_first)
+gtest_discover_tests(adom_server_tests DISCOVERY_TIMEOUT 60)

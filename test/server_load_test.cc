@@ -1,0 +1,202 @@
+// adom-server under load: 16 concurrent clients give the same answers as serial calls; SIGTERM
+// under load exits cleanly within the grace period; TLS end to end.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <thread>
+
+#include "adom/generator.h"
+#include "adom/scene_io.h"
+#include "test_utilities/test_server.h"
+
+namespace adom {
+namespace {
+
+using testing::rpc;
+using Stub = v1::PileService::Stub;
+
+const Scene& small_pile() {
+  static const Scene pile = [] {
+    PileSpec spec;
+    spec.seed = 21;
+    spec.objects = 6;
+    return generate_pile(spec, PhysicsParams{}).value().pile;
+  }();
+  return pile;
+}
+
+// One client's scripted session: 500 calls mixing Observe (full and partial), CHA and KBA
+// selections, a few DBA selections and three removals. Returns every answer as text, with the
+// wall-time fields cleared, or the first unexpected error.
+std::vector<std::string> scripted_session(Stub& stub) {
+  std::vector<std::string> transcript;
+  const std::string id = testing::create_session(stub, small_pile());
+  for (int i = 0; i < 500; ++i) {
+    grpc::Status s;
+    if (i % 4 == 0) {
+      v1::ObserveRequest req;
+      req.set_session_id(id);
+      req.mutable_knowledge()->set_mode(i % 8 == 0 ? v1::KNOWLEDGE_MODE_FULL : v1::KNOWLEDGE_MODE_PARTIAL);
+      v1::ObserveResponse res;
+      s = rpc(stub, &Stub::Observe, req, res);
+      transcript.push_back(res.SerializeAsString());
+    } else if (i == 150 || i == 300 || i == 450) {
+      v1::SelectObjectRequest sreq;
+      sreq.set_session_id(id);
+      sreq.set_selector("kba");
+      v1::SelectObjectResponse sel;
+      s = rpc(stub, &Stub::SelectObject, sreq, sel);
+      if (s.ok() && sel.result().has_selected()) {
+        v1::RemoveObjectRequest req;
+        req.set_session_id(id);
+        req.set_object_id(sel.result().selected());
+        v1::RemoveObjectResponse res;
+        s = rpc(stub, &Stub::RemoveObject, req, res);
+        transcript.push_back(res.SerializeAsString());
+      }
+    } else {
+      v1::SelectObjectRequest req;
+      req.set_session_id(id);
+      req.set_selector(i % 100 == 1 ? "dba" : (i % 2 ? "kba" : "cha"));
+      if (i % 100 == 1) (*req.mutable_params())["threads"] = 1;
+      v1::SelectObjectResponse res;
+      s = rpc(stub, &Stub::SelectObject, req, res);
+      res.mutable_result()->clear_seconds();
+      transcript.push_back(res.SerializeAsString());
+    }
+    if (!s.ok()) return {"call " + std::to_string(i) + ": " + s.error_message()};
+  }
+  return transcript;
+}
+
+TEST(ServerLoad, SixteenConcurrentClientsMatchSerialCalls) {
+  testing::TestServer t;
+  const std::vector<std::string> serial = scripted_session(*t.stub);
+  ASSERT_EQ(serial.size(), 500u) << serial.front();
+  std::vector<std::vector<std::string>> concurrent(16);
+  {
+    std::vector<std::jthread> clients;
+    for (auto& out : concurrent)
+      clients.emplace_back([&t, &out] {
+        auto stub = t.new_stub();
+        out = scripted_session(*stub);
+      });
+  }
+  for (size_t c = 0; c < concurrent.size(); ++c) {
+    ASSERT_EQ(concurrent[c].size(), 500u) << "client " << c << ": " << concurrent[c].front();
+    for (size_t i = 0; i < 500; ++i) ASSERT_EQ(concurrent[c][i], serial[i]) << "client " << c << ", answer " << i;
+  }
+}
+
+struct Child {
+  pid_t pid = -1;
+  int port = 0;
+};
+
+// Starts adom-server and reads the port from its first line.
+Child spawn_server(const std::vector<std::string>& extra) {
+  int out[2];
+  EXPECT_EQ(pipe(out), 0);
+  Child c;
+  c.pid = fork();
+  if (c.pid == 0) {
+    dup2(out[1], STDOUT_FILENO);
+    close(out[0]);
+    std::vector<std::string> args{ADOM_SERVER, "--listen", "127.0.0.1:0", "--log-level", "warn"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  close(out[1]);
+  std::string line;
+  char ch;
+  while (read(out[0], &ch, 1) == 1 && ch != '\n') line += ch;
+  close(out[0]);
+  const auto colon = line.rfind(':');
+  if (colon != std::string::npos) c.port = std::atoi(line.c_str() + colon + 1);
+  return c;
+}
+
+int wait_exit(pid_t pid, double timeout_s, double& seconds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  int status = 0;
+  for (;;) {
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (seconds > timeout_s) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      return -2;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+TEST(ServerLoad, SigtermUnderLoadExitsCleanlyWithinTheGracePeriod) {
+  const Child server = spawn_server({"--grace", "1"});
+  ASSERT_GT(server.port, 0);
+  auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server.port), grpc::InsecureChannelCredentials());
+  auto stub = v1::PileService::NewStub(channel);
+  const std::string id = testing::create_session(*stub, small_pile());
+  std::atomic<int> answered{0}, unexpected{0};
+  {
+    std::vector<std::jthread> clients;
+    for (int c = 0; c < 4; ++c)
+      clients.emplace_back([&, c] {
+        auto own = v1::PileService::NewStub(channel);
+        for (int i = 0; i < 200; ++i) {
+          v1::SelectObjectRequest req;
+          req.set_session_id(id);
+          req.set_selector(c == 0 ? "dba" : "kba");
+          (*req.mutable_params())[c == 0 ? "horizon" : "up_tolerance"] = c == 0 ? 20 : 0.05;
+          v1::SelectObjectResponse res;
+          const grpc::Status s = rpc(*own, &Stub::SelectObject, req, res, std::chrono::seconds(10), false);
+          if (s.ok()) ++answered;
+          else if (s.error_code() != grpc::StatusCode::UNAVAILABLE && s.error_code() != grpc::StatusCode::CANCELLED &&
+                   s.error_code() != grpc::StatusCode::DEADLINE_EXCEEDED)
+            ++unexpected;
+        }
+      });
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    ASSERT_EQ(kill(server.pid, SIGTERM), 0);
+    double seconds = 0;
+    EXPECT_EQ(wait_exit(server.pid, 10.0, seconds), 0);
+    EXPECT_LT(seconds, 1.0 + 2.0);  // the grace plus the time to cancel what is still running
+  }
+  EXPECT_GT(answered.load(), 0);
+  EXPECT_EQ(unexpected.load(), 0);
+}
+
+TEST(ServerLoad, ServesOverTls) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("adom_tls_" + std::to_string(getpid()))).string();
+  std::filesystem::create_directories(dir);
+  const std::string make = "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost "
+                           "-addext subjectAltName=DNS:localhost,IP:127.0.0.1 -keyout " + dir + "/key.pem -out " +
+                           dir + "/cert.pem 2>/dev/null";
+  ASSERT_EQ(std::system(make.c_str()), 0) << "openssl (scripts/setup installs it)";
+  const Child server = spawn_server({"--tls-cert", dir + "/cert.pem", "--tls-key", dir + "/key.pem"});
+  ASSERT_GT(server.port, 0);
+  grpc::SslCredentialsOptions ssl;
+  ssl.pem_root_certs = *read_text_file(dir + "/cert.pem");
+  auto stub = v1::PileService::NewStub(
+      grpc::CreateChannel("localhost:" + std::to_string(server.port), grpc::SslCredentials(ssl)));
+  v1::ListSelectorsResponse res;
+  EXPECT_TRUE(rpc(*stub, &Stub::ListSelectors, v1::ListSelectorsRequest{}, res, std::chrono::seconds(10)).ok());
+  auto plain = v1::PileService::NewStub(
+      grpc::CreateChannel("127.0.0.1:" + std::to_string(server.port), grpc::InsecureChannelCredentials()));
+  EXPECT_FALSE(rpc(*plain, &Stub::ListSelectors, v1::ListSelectorsRequest{}, res, std::chrono::seconds(5), false).ok());
+  kill(server.pid, SIGTERM);
+  double seconds = 0;
+  EXPECT_EQ(wait_exit(server.pid, 15.0, seconds), 0);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace adom

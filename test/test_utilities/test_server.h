@@ -1,0 +1,58 @@
+#pragma once
+// An adom server on a free loopback port inside the test process, and a stub to call it.
+
+#include <grpcpp/grpcpp.h>
+#include <spdlog/spdlog.h>
+#include <gtest/gtest.h>
+
+#include "adom/io/proto.h"
+#include "adom/v1/pile_service.grpc.pb.h"
+#include "server.h"
+
+namespace adom::testing {
+
+struct TestServer {
+  std::unique_ptr<server::Server> server;
+  std::shared_ptr<grpc::Channel> channel;
+  std::unique_ptr<v1::PileService::Stub> stub;
+
+  explicit TestServer(server::ServerOptions options = {}) {
+    options.listen = "127.0.0.1:0";
+    spdlog::set_level(spdlog::level::warn);  // one line per call would drown the test output
+    auto started = server::Server::start(options);
+    if (!started) throw std::runtime_error(started.error());
+    server = std::move(started).value();
+    channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server->port()), grpc::InsecureChannelCredentials());
+    stub = v1::PileService::NewStub(channel);
+  }
+
+  std::unique_ptr<v1::PileService::Stub> new_stub() const {
+    grpc::ChannelArguments args;
+    args.SetInt("adom.test.unique", rand());  // its own connection, not a shared subchannel
+    return v1::PileService::NewStub(grpc::CreateCustomChannel(
+        "127.0.0.1:" + std::to_string(server->port()), grpc::InsecureChannelCredentials(), args));
+  }
+};
+
+/// Calls `method` with a fresh context (deadline 60 s unless given) and returns the status.
+/// wait_for_ready: gRPC 1.51 occasionally fails a first connect when 16 channels open at once
+/// ("failed to connect to all addresses"); a real client retries, so the tests do too.
+template <class Stub, class Req, class Res, class Method>
+grpc::Status rpc(Stub& stub, Method method, const Req& req, Res& res,
+                 std::chrono::milliseconds timeout = std::chrono::seconds(60), bool wait_for_ready = true) {
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + timeout);
+  ctx.set_wait_for_ready(wait_for_ready);
+  return (stub.*method)(&ctx, req, &res);
+}
+
+inline std::string create_session(v1::PileService::Stub& stub, const Scene& scene) {
+  v1::CreateSessionRequest req;
+  *req.mutable_scene() = io::to_proto(scene);
+  v1::CreateSessionResponse res;
+  const grpc::Status s = rpc(stub, &v1::PileService::Stub::CreateSession, req, res);
+  EXPECT_TRUE(s.ok()) << s.error_message();
+  return res.session_id();
+}
+
+}  // namespace adom::testing
