@@ -17,6 +17,13 @@ if(ADOM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libFuzzer (clang only): everything is instrumented; scripts/fuzz builds and runs the target.
+option(ADOM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(ADOM_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Simbody REQUIRED)
 find_package(fcl REQUIRED)
@@ -31,6 +38,10 @@ add_subdirectory(proto)
 add_subdirectory(src)
 add_subdirectory(server)
 add_subdirectory(client)
+
+if(ADOM_FUZZ)
+  add_subdirectory(test/fuzz)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -44,3 +44,8 @@ target_compile_definitions(adom_server_tests PRIVATE ADOM_SERVER="$<TARGET_FILE:
                            ADOM_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
 add_dependencies(adom_server_tests adom_server adom_plugin_top_first)
 gtest_discover_tests(adom_server_tests DISCOVERY_TIMEOUT 60)
+
+# A short libFuzzer run (its own clang build in build-fuzz/); `scripts/fuzz 600` runs it longer.
+add_test(NAME fuzz_scene_brief COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz 20)
+set_tests_properties(fuzz_scene_brief PROPERTIES TIMEOUT 1200 PASS_REGULAR_EXPRESSION "Done [0-9]+ runs"
+                     FAIL_REGULAR_EXPRESSION "ERROR: |runtime error:|SUMMARY: ")

@@ -45,7 +45,9 @@ Result<std::unique_ptr<Selector>> SelectorRegistry::create(const std::string& na
   }
   ParamValues complete;
   for (const ParamSpec& p : info->params) complete[p.name] = p.default_value;
-  for (const auto& [key, value] : values) {
+  for (const auto& entry : values) {
+    const std::string& key = entry.first;
+    const double value = entry.second;
     auto spec = std::find_if(info->params.begin(), info->params.end(),
                              [&](const ParamSpec& p) { return p.name == key; });
     if (spec == info->params.end())

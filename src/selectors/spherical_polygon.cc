@@ -43,7 +43,7 @@ std::optional<Eigen::Vector3d> interior_direction(const std::vector<Eigen::Vecto
     for (size_t j = i + 1; j < n.size(); ++j) {
       const Eigen::Vector3d c = n[i].cross(n[j]);
       if (c.norm() < 1e-12) continue;
-      for (const Eigen::Vector3d v : {Eigen::Vector3d(c.normalized()), Eigen::Vector3d(-c.normalized())})
+      for (const Eigen::Vector3d& v : {Eigen::Vector3d(c.normalized()), Eigen::Vector3d(-c.normalized())})
         if (worst(v, n) <= 1e-9) mean += v;
     }
   if (mean.norm() > 1e-9) candidates.push_back(mean.normalized());
