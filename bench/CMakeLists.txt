@@ -9,3 +9,6 @@ target_include_directories(adom_bench_forces PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 add_executable(adom_bench_selectors selector_bench.cc)
 target_link_libraries(adom_bench_selectors PRIVATE adom CLI11::CLI11)
+
+add_executable(adom_bench_load load_bench.cc)
+target_link_libraries(adom_bench_load PRIVATE adom_server_lib CLI11::CLI11)
