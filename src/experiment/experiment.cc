@@ -123,7 +123,9 @@ Result<std::vector<ResultRow>> read_rows(const std::string& path) {
 Result<bool> write_report(const std::string& dir, const std::vector<ResultRow>& rows, const ExperimentSpec& spec) {
   if (auto w = write_atomically(dir + "/results.csv", rows_to_csv(rows)); !w) return w;
   if (auto w = write_atomically(dir + "/table1.md", table1_markdown(rows, spec)); !w) return w;
-  return write_plots(dir, rows, spec);
+  // Shards may run where gnuplot is not installed (the slim container); `merge` draws them later.
+  if (auto p = write_plots(dir, rows, spec); !p) spdlog::warn("no plots: {}", p.error());
+  return true;
 }
 
 Result<bool> prepare(const std::string& dir, const v1::ExperimentManifest& manifest) {

@@ -1,0 +1,33 @@
+# adom-server image: built on Debian bookworm, run on bookworm-slim with only the runtime
+# libraries, as a non-root user. Build: scripts/build-image (podman), or
+#   docker build -f docker/Dockerfile -t adom .
+ARG BUILD_BASE=debian:bookworm
+ARG RUNTIME_BASE=debian:bookworm-slim
+
+FROM ${BUILD_BASE} AS build
+# scripts/setup first, alone, so the package layer is cached across source changes.
+COPY scripts/setup /src/scripts/setup
+RUN bash /src/scripts/setup && rm -rf /var/lib/apt/lists/*
+COPY . /src
+RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DADOM_BENCH=OFF \
+ && cmake --build /build --target adom_cli adom_server adom_client adom_plugin_top_first \
+ && install -D -m 755 /build/src/adom /out/bin/adom \
+ && install -D -m 755 /build/server/adom-server /out/bin/adom-server \
+ && install -D -m 755 /build/client/adom-client /out/bin/adom-client \
+ && install -D -m 644 /build/plugins/top_first.so /out/lib/adom/plugins/top_first.so \
+ && strip /out/bin/*
+
+FROM ${RUNTIME_BASE}
+RUN apt-get update \
+ && apt-get install -y --no-install-recommends libgrpc++1.51 libprotobuf32 libsimbody3.7 libfcl0.7 \
+      libspdlog1.10 libfmt9 \
+ && rm -rf /var/lib/apt/lists/* \
+ && useradd --system --uid 10001 --home-dir /var/lib/adom --create-home adom
+COPY --from=build /out/ /usr/local/
+USER adom
+WORKDIR /var/lib/adom
+EXPOSE 50051
+STOPSIGNAL SIGTERM
+HEALTHCHECK --interval=10s --timeout=5s --start-period=5s \
+  CMD ["adom-client", "--server", "127.0.0.1:50051", "--timeout", "3", "health"]
+ENTRYPOINT ["adom-server", "--listen", "0.0.0.0:50051", "--plugin-dir", "/usr/local/lib/adom/plugins"]
