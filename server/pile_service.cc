@@ -107,6 +107,22 @@ Status PileService::with_session(grpc::ServerContext* ctx, const std::string& id
   return Status::OK;
 }
 
+Status PileService::observe_session(grpc::ServerContext* ctx, const std::string& id, const v1::Knowledge& knowledge,
+                                    std::shared_ptr<Session>& session, std::unique_lock<std::timed_mutex>& lock,
+                                    Observation& out) {
+  ObserveOptions options;
+  if (Status s = read_knowledge(knowledge, options); !s.ok()) return s;
+  if (Status s = with_session(ctx, id, session, lock); !s.ok()) return s;
+  auto obs = observe(session->scene, options);
+  if (!obs) return invalid(obs.error());
+  out = std::move(obs).value();
+  return Status::OK;
+}
+
+StopCondition PileService::stop_condition(grpc::ServerContext* ctx) const {
+  return StopCondition(deadline_of(ctx), [ctx, this] { return stopping_ || ctx->IsCancelled(); });
+}
+
 Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSessionRequest* req,
                                   v1::CreateSessionResponse* res) {
   return call("CreateSession", ctx, "", [&]() -> Status {
@@ -145,23 +161,20 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
 
 Status PileService::Observe(grpc::ServerContext* ctx, const v1::ObserveRequest* req, v1::ObserveResponse* res) {
   return call("Observe", ctx, req->session_id(), [&]() -> Status {
-    ObserveOptions options;
-    if (Status s = read_knowledge(req->knowledge(), options); !s.ok()) return s;
     std::shared_ptr<Session> session;
     std::unique_lock<std::timed_mutex> lock;
-    if (Status s = with_session(ctx, req->session_id(), session, lock); !s.ok()) return s;
-    const auto obs = observe(session->scene, options);
-    if (!obs) return invalid(obs.error());
-    res->set_mode(mode_of(obs->knowledge));
-    *res->mutable_viewpoint() = io::to_proto(obs->viewpoint);
-    for (const ObservedBox& b : obs->boxes) {
+    Observation observation;
+    if (Status s = observe_session(ctx, req->session_id(), req->knowledge(), session, lock, observation); !s.ok()) return s;
+    res->set_mode(mode_of(observation.knowledge));
+    *res->mutable_viewpoint() = io::to_proto(observation.viewpoint);
+    for (const ObservedBox& b : observation.boxes) {
       v1::ObservedObject* o = res->add_objects();
       *o->mutable_box() = io::to_proto(b.box);
       o->set_visible_vertices(b.visible_vertices);
       for (const Contact& c : b.contacts) *o->add_contacts() = io::to_proto(c);
     }
     for (const Box& b : session->scene.boxes)
-      if (!obs->find(b.id)) res->add_hidden(b.id);
+      if (!observation.find(b.id)) res->add_hidden(b.id);
     return Status::OK;
   });
 }
@@ -173,17 +186,14 @@ Status PileService::SelectObject(grpc::ServerContext* ctx, const v1::SelectObjec
     ParamValues values(req->params().begin(), req->params().end());
     auto selector = registry_.create(req->selector(), values);
     if (!selector) return invalid(selector.error());
-    ObserveOptions options;
-    if (Status s = read_knowledge(req->knowledge(), options); !s.ok()) return s;
     std::shared_ptr<Session> session;
     std::unique_lock<std::timed_mutex> lock;
-    if (Status s = with_session(ctx, req->session_id(), session, lock); !s.ok()) return s;
-    const auto obs = observe(session->scene, options);
-    if (!obs) return invalid(obs.error());
-    const StopCondition stop(deadline_of(ctx), [ctx, this] { return stopping_ || ctx->IsCancelled(); });
-    const Selection selection = (*selector)->rank(*obs, stop);
+    Observation observation;
+    if (Status s = observe_session(ctx, req->session_id(), req->knowledge(), session, lock, observation); !s.ok()) return s;
+    const StopCondition stop = stop_condition(ctx);
+    const Selection selection = (*selector)->rank(observation, stop);
     if (selection.stopped) return stopped_status(stop, "the selection");
-    *res->mutable_result() = io::to_proto(req->selector(), *obs, selection);
+    *res->mutable_result() = io::to_proto(req->selector(), observation, selection);
     return Status::OK;
   });
 }
@@ -205,7 +215,7 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
     event.set_kind(v1::SESSION_EVENT_KIND_REMOVING);
     event.set_object_id(id);
     session->publish(event);
-    const StopCondition stop(deadline_of(ctx), [ctx, this] { return stopping_ || ctx->IsCancelled(); });
+    const StopCondition stop = stop_condition(ctx);
     bool stopped = false;
     int checks = 0;
     const auto removal = remove_box(session->scene, id, physics_, [&](const Simulation& sim) {

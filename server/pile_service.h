@@ -45,6 +45,11 @@ class PileService final : public v1::PileService::Service {
   grpc::Status authorize(const grpc::ServerContext* ctx) const;
   grpc::Status with_session(grpc::ServerContext* ctx, const std::string& id, std::shared_ptr<Session>& session,
                             std::unique_lock<std::timed_mutex>& lock);
+  // Locks the session and observes its pile under `knowledge`.
+  grpc::Status observe_session(grpc::ServerContext* ctx, const std::string& id, const v1::Knowledge& knowledge,
+                               std::shared_ptr<Session>& session, std::unique_lock<std::timed_mutex>& lock,
+                               Observation& out);
+  StopCondition stop_condition(grpc::ServerContext* ctx) const;
 
   const SelectorRegistry& registry_;
   const ServiceLimits limits_;

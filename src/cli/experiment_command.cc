@@ -12,15 +12,6 @@
 namespace adom::cli {
 namespace {
 
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> items;
-  size_t start = 0;
-  for (size_t comma; (comma = text.find(',', start)) != std::string::npos; start = comma + 1)
-    items.push_back(text.substr(start, comma - start));
-  items.push_back(text.substr(start));
-  return items;
-}
-
 std::pair<int, int> parse_shard(const std::string& text) {
   int k = -1, n = 0;
   char extra = 0;
@@ -34,9 +25,9 @@ ExperimentSpec spec_from(const ExperimentCommand& c) {
   spec.piles = c.piles;
   spec.seed = c.seed;
   spec.selectors.clear();
-  for (const std::string& name : split_list(c.selectors)) spec.selectors.push_back({name, {}});
+  for (const std::string& name : c.selectors) spec.selectors.push_back({name, {}});
   spec.knowledge.clear();
-  for (const std::string& k : split_list(c.knowledge)) spec.knowledge.push_back(need(knowledge_from_string(k)));
+  for (const std::string& k : c.knowledge) spec.knowledge.push_back(need(knowledge_from_string(k)));
   for (const std::string& p : c.params) {
     const size_t dot = p.find('.');
     auto it = std::find_if(spec.selectors.begin(), spec.selectors.end(),
@@ -87,8 +78,8 @@ void add_experiment_command(CLI::App& app, ExperimentCommand& c) {
   c.run = app.add_subcommand("experiment", "the paper's Section IV: Table I, Fig. 6 and Fig. 7 over many piles");
   c.run->add_option("--piles", c.piles, "number of piles")->capture_default_str();
   c.run->add_option("--seed", c.seed, "experiment seed (pile k: derive_seed(seed, k))")->capture_default_str();
-  c.run->add_option("--selectors", c.selectors, "comma-separated selector names")->capture_default_str();
-  c.run->add_option("--knowledge", c.knowledge, "comma-separated knowledge modes")->capture_default_str();
+  c.run->add_option("--selectors", c.selectors, "comma-separated selector names")->delimiter(',')->capture_default_str();
+  c.run->add_option("--knowledge", c.knowledge, "comma-separated knowledge modes")->delimiter(',')->capture_default_str();
   c.run->add_option("--param", c.params, "selector parameter selector.key=value (repeatable)");
   c.run->add_option("--min-objects", c.min_objects, "fewest boxes per pile")->capture_default_str();
   c.run->add_option("--max-objects", c.max_objects, "most boxes per pile")->capture_default_str();

@@ -12,7 +12,8 @@ struct ExperimentCommand {
   CLI::App* merge = nullptr;
   int piles = 500, threads = 0, min_objects = 5, max_objects = 25;
   uint64_t seed = 1;
-  std::string selectors = "cha,dba,kba", knowledge = "full,partial", shard = "0/1";
+  std::vector<std::string> selectors{"cha", "dba", "kba"}, knowledge{"full", "partial"};
+  std::string shard = "0/1";
   std::vector<std::string> params;
   std::string out, piles_from;
   bool no_timing = false;
