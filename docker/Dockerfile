@@ -7,7 +7,7 @@ ARG RUNTIME_BASE=debian:bookworm-slim
 FROM ${BUILD_BASE} AS build
 # scripts/setup first, alone, so the package layer is cached across source changes.
 COPY scripts/setup /src/scripts/setup
-RUN bash /src/scripts/setup && rm -rf /var/lib/apt/lists/*
+RUN bash /src/scripts/setup && apt-get clean && rm -rf /var/lib/apt/lists/*
 COPY . /src
 RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DADOM_BENCH=OFF \
  && cmake --build /build --target adom_cli adom_server adom_client adom_plugin_top_first \
@@ -21,7 +21,7 @@ FROM ${RUNTIME_BASE}
 RUN apt-get update \
  && apt-get install -y --no-install-recommends libgrpc++1.51 libprotobuf32 libsimbody3.7 libfcl0.7 \
       libspdlog1.10 libfmt9 \
- && rm -rf /var/lib/apt/lists/* \
+ && apt-get clean && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --home-dir /var/lib/adom --create-home adom
 COPY --from=build /out/ /usr/local/
 USER adom
