@@ -43,7 +43,12 @@ target_link_options(adom_server_tests PRIVATE -Wl,--whole-archive $<TARGET_FILE:
 target_compile_definitions(adom_server_tests PRIVATE ADOM_SERVER="$<TARGET_FILE:adom_server>"
                            ADOM_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
 add_dependencies(adom_server_tests adom_server adom_plugin_top_first)
-gtest_discover_tests(adom_server_tests DISCOVERY_TIMEOUT 60)
+# Under ADOM_SANITIZE, third-party leaks are suppressed (the server child inherits the setting).
+set(adom_server_test_env "")
+if(ADOM_SANITIZE)
+  set(adom_server_test_env ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/lsan.supp")
+endif()
+gtest_discover_tests(adom_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES ${adom_server_test_env})
 
 # A short libFuzzer run (its own clang build in build-fuzz/); `scripts/fuzz 600` runs it longer.
 add_test(NAME fuzz_scene_brief COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz 20)
