@@ -41,6 +41,7 @@ Status read_knowledge(const v1::Knowledge& k, ObserveOptions& options) {
     if (!v.has_x() || !v.has_y() || !v.has_z()) return invalid("the viewpoint needs x, y and z");
     options.viewpoint = Eigen::Vector3d(v.x(), v.y(), v.z());
   }
+  options.hidden_contacts_known = k.hidden_contacts_known();
   return Status::OK;
 }
 

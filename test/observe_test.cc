@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "adom/observation.h"
 #include "test_utilities/scenes.h"
 
@@ -30,6 +32,19 @@ TEST(Observe, BoxHiddenBehindAnotherIsNotObservable) {
   // The contact with the hidden box is unknown; the ground contact is kept.
   ASSERT_EQ(obs->boxes[0].contacts.size(), 1u);
   EXPECT_EQ(obs->boxes[0].contacts[0].other, kGroundId);
+}
+
+TEST(Observe, HiddenContactsKnownKeepsTheContactWithTheHiddenBox) {
+  ObserveOptions opt;
+  opt.knowledge = Knowledge::kPartial;
+  opt.viewpoint = testing::kHiddenBehindCamera;
+  opt.hidden_contacts_known = true;
+  const auto obs = observe(testing::hidden_behind(), opt);
+  ASSERT_TRUE(obs) << obs.error();
+  ASSERT_EQ(obs->boxes.size(), 1u);  // box 2 stays hidden; only what box 1 touches is known
+  std::set<int> others;
+  for (const Contact& c : obs->boxes[0].contacts) others.insert(c.other);
+  EXPECT_EQ(others, (std::set<int>{kGroundId, 2}));
 }
 
 TEST(Observe, ABoxSeesOnlyItsNearSideVertices) {

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "adom/generator.h"
+#include "adom/observation.h"
 #include "adom/scene_io.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "test_utilities/scenes.h"
@@ -140,6 +141,22 @@ TEST(Server, CreatesAGeneratedPileAndObservesItPartially) {
   ASSERT_TRUE(rpc(*t.stub, &Stub::Observe, oreq, obs).ok());
   EXPECT_EQ(obs.objects_size() + obs.hidden_size(), 5);
   for (const auto& o : obs.objects()) EXPECT_GE(o.visible_vertices(), 5);
+
+  // Both readings of partial knowledge give what the library observes.
+  for (const bool known : {false, true}) {
+    oreq.mutable_knowledge()->set_hidden_contacts_known(known);
+    ASSERT_TRUE(rpc(*t.stub, &Stub::Observe, oreq, obs).ok());
+    ObserveOptions options;
+    options.knowledge = Knowledge::kPartial;
+    options.hidden_contacts_known = known;
+    const auto expected = observe(pile->pile, options);
+    ASSERT_TRUE(expected);
+    ASSERT_EQ(obs.objects_size(), static_cast<int>(expected->boxes.size()));
+    for (int i = 0; i < obs.objects_size(); ++i) {
+      EXPECT_EQ(obs.objects(i).box().id(), expected->boxes[i].box.id);
+      EXPECT_EQ(obs.objects(i).contacts_size(), static_cast<int>(expected->boxes[i].contacts.size())) << known;
+    }
+  }
 }
 
 // Every class of bad scene the file parser rejects is INVALID_ARGUMENT over the wire too.

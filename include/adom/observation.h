@@ -26,10 +26,14 @@ struct ObserveOptions {
   std::optional<Eigen::Vector3d> viewpoint;  // camera position, m; default_viewpoint() if empty
   int min_visible_vertices = 5;              // of 8; the paper's observability rule
   double contact_tolerance = kDefaultContactTolerance;  // m
+  // Partial knowledge: whether an observed box's contacts with hidden boxes are known (a contact
+  // sensor or the simulator supplying them, one reading of the paper) or unknown (camera only, the
+  // default). docs/selectors.md.
+  bool hidden_contacts_known = false;
 };
 
 /// One box as the sensor knows it. `contacts` holds only contacts with the ground and with other
-/// observed boxes (in partial knowledge a contact with a hidden box is unknown).
+/// observed boxes, unless ObserveOptions::hidden_contacts_known.
 struct ObservedBox {
   Box box;
   int visible_vertices = 8;

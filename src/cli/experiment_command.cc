@@ -41,6 +41,7 @@ ExperimentSpec spec_from(const ExperimentCommand& c) {
   std::tie(spec.shard, spec.shards) = parse_shard(c.shard);
   spec.threads = c.threads;
   spec.timing = !c.no_timing;
+  spec.hidden_contacts_known = c.hidden_contacts_known;
   spec.piles_from = c.piles_from;
   if (auto e = spec.invalid_reason(); !e.empty()) throw BadInput{e};
   return spec;
@@ -86,6 +87,8 @@ void add_experiment_command(CLI::App& app, ExperimentCommand& c) {
   c.run->add_option("--shard", c.shard, "run only share K of N (0-based): piles k with (k-1) % N == K")->capture_default_str();
   c.run->add_option("--threads", c.threads, "piles in parallel (0: one per core)")->capture_default_str();
   c.run->add_option("--piles-from", c.piles_from, "reuse the piles saved in this experiment directory");
+  c.run->add_flag("--hidden-contacts-known", c.hidden_contacts_known,
+                  "partial knowledge: observed boxes' contacts with hidden boxes are known (docs/selectors.md)");
   c.run->add_flag("--no-timing", c.no_timing, "record runtimes as 0 so that outputs compare byte for byte");
   c.run->add_option("--out", c.out, "output directory (rerun with the same flags to resume)");
   c.merge = c.run->add_subcommand("merge", "combine shard directories into one report");

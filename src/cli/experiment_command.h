@@ -17,6 +17,7 @@ struct ExperimentCommand {
   std::vector<std::string> params;
   std::string out, piles_from;
   bool no_timing = false;
+  bool hidden_contacts_known = false;
   std::vector<std::string> merge_dirs;
 };
 

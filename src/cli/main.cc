@@ -62,8 +62,9 @@ std::string select_json(const adom::v1::SelectResult& msg) {
 }
 
 adom::Observation observe_or_throw(const adom::Scene& scene, const std::string& knowledge,
-                                   const std::vector<double>& viewpoint) {
+                                   const std::vector<double>& viewpoint, bool hidden_contacts_known) {
   adom::ObserveOptions options;
+  options.hidden_contacts_known = hidden_contacts_known;
   options.knowledge = need(adom::knowledge_from_string(knowledge));
   if (!viewpoint.empty()) {
     if (viewpoint.size() != 3) throw BadInput{"--viewpoint takes x,y,z"};
@@ -120,6 +121,9 @@ int main(int argc, char** argv) {
   sel->add_option("--knowledge", knowledge, "full|partial")->capture_default_str();
   sel->add_option("--viewpoint", viewpoint, "camera position x,y,z (m) for partial knowledge")->delimiter(',');
   sel->add_option("--param", param_texts, "selector parameter key=value (repeatable)");
+  bool hidden_contacts_known = false;
+  sel->add_flag("--hidden-contacts-known", hidden_contacts_known,
+                "partial knowledge: observed boxes' contacts with hidden boxes are known (docs/selectors.md)");
 
   auto* list = app.add_subcommand("selectors", "list the registered selectors and their parameters");
   adom::cli::ExperimentCommand experiment;
@@ -158,7 +162,7 @@ int main(int argc, char** argv) {
       for (const std::string& t : param_texts) need(adom::parse_param(t, values));
       const auto selector = need(adom::default_registry().create(selector_name, values));
       const auto scene = need(adom::load_scene(scene_path));
-      const adom::Observation obs = observe_or_throw(scene, knowledge, viewpoint);
+      const adom::Observation obs = observe_or_throw(scene, knowledge, viewpoint, hidden_contacts_known);
       const adom::Selection selection = selector->rank(obs, adom::StopCondition{});
       write_or_print("", select_json(adom::io::to_proto(selector_name, obs, selection)));
     } else if (experiment.run->parsed()) {

@@ -57,6 +57,7 @@ v1::ExperimentManifest manifest_of(const ExperimentSpec& spec) {
   m.set_min_objects(spec.min_objects);
   m.set_max_objects(spec.max_objects);
   m.set_timing(spec.timing);
+  m.set_hidden_contacts_known(spec.hidden_contacts_known);
   m.set_shard(spec.shard);
   m.set_shards(spec.shards);
   return m;
@@ -82,6 +83,7 @@ ExperimentSpec spec_of(const v1::ExperimentManifest& m) {
   spec.min_objects = m.min_objects();
   spec.max_objects = m.max_objects();
   spec.timing = m.timing();
+  spec.hidden_contacts_known = m.hidden_contacts_known();
   return spec;
 }
 

@@ -48,6 +48,7 @@ Result<std::vector<ResultRow>> run_trials(const Scene& pile, int pile_index, con
     for (const Knowledge mode : spec.knowledge) {
       ObserveOptions options;
       options.knowledge = mode;
+      options.hidden_contacts_known = spec.hidden_contacts_known;
       const auto observation = observe(pile, options);
       if (!observation) return Error{"pile " + std::to_string(pile_index) + ": " + observation.error()};
       const Selection selection = (*selector)->rank(*observation, StopCondition{});

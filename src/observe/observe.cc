@@ -56,6 +56,7 @@ Result<Observation> observe(const Scene& truth, const ObserveOptions& options) {
     obs.boxes.push_back({truth.boxes[i], visible, contacts[i].contacts});
   }
   // A contact is known when both bodies are: the ground and walls always are; a hidden box not.
+  if (options.hidden_contacts_known) return obs;
   for (ObservedBox& b : obs.boxes)
     std::erase_if(b.contacts, [&](const Contact& c) { return c.other > 0 && !seen.count(c.other); });
   return obs;
