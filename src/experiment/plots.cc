@@ -81,13 +81,15 @@ std::string script(int fig6_series, int fig7_series, const std::vector<Knowledge
     s += "set terminal " + term + "\nset output 'fig6." + format + "'\n";
     s += "set title 'Fig. 6: mean individual dU against the number of piles'\n";
     s += "set xlabel 'piles'\nset ylabel 'mean dU (J)'\nunset logscale\nset format x '%g'\nset format y '10^{%L}'\nset logscale y\n";
+    // The first few piles' means can be ~1e-15 J (nothing moved); they would squash the curves.
+    s += "set yrange [1e-3:*]\n";
     s += "plot for [i=2:" + std::to_string(fig6_series + 1) + "] 'fig6.dat' using 1:(column(i) > 0 ? column(i) : 1/0) with lines lw 2\n";
     for (Knowledge k : modes) {
       const std::string name = to_string(k);
       s += "set output 'fig7-" + name + "." + format + "'\n";
       s += "set title 'Fig. 7: individual dU after one removal, " + name + " knowledge'\n";
       s += "set xlabel 'dU (J), log bins (first bin: dU <= 1e-6 J)'\nset ylabel 'boxes'\n";
-      s += "set logscale xy\nset format x '10^{%L}'\nset format y '%g'\n";
+      s += "set logscale xy\nset autoscale y\nset format x '10^{%L}'\nset format y '%g'\n";
       s += "plot for [i=2:" + std::to_string(fig7_series + 1) + "] 'fig7-" + name +
            ".dat' using 1:(column(i) > 0 ? column(i) : 1/0) with histeps lw 2\n";
     }
