@@ -142,7 +142,9 @@ TEST(Server, CreatesAGeneratedPileAndObservesItPartially) {
   EXPECT_EQ(obs.objects_size() + obs.hidden_size(), 5);
   for (const auto& o : obs.objects()) EXPECT_GE(o.visible_vertices(), 5);
 
-  // Both readings of partial knowledge give what the library observes.
+  // Both readings of partial knowledge give what the library observes; this pile has an observed
+  // box touching a hidden one, so the readings differ.
+  int contacts[2] = {0, 0};
   for (const bool known : {false, true}) {
     oreq.mutable_knowledge()->set_hidden_contacts_known(known);
     ASSERT_TRUE(rpc(*t.stub, &Stub::Observe, oreq, obs).ok());
@@ -155,8 +157,10 @@ TEST(Server, CreatesAGeneratedPileAndObservesItPartially) {
     for (int i = 0; i < obs.objects_size(); ++i) {
       EXPECT_EQ(obs.objects(i).box().id(), expected->boxes[i].box.id);
       EXPECT_EQ(obs.objects(i).contacts_size(), static_cast<int>(expected->boxes[i].contacts.size())) << known;
+      contacts[known] += obs.objects(i).contacts_size();
     }
   }
+  EXPECT_GT(contacts[1], contacts[0]);
 }
 
 // Every class of bad scene the file parser rejects is INVALID_ARGUMENT over the wire too.
