@@ -55,8 +55,8 @@ Result<Observation> observe(const Scene& truth, const ObserveOptions& options) {
     seen.insert(truth.boxes[i].id);
     obs.boxes.push_back({truth.boxes[i], visible, contacts[i].contacts});
   }
-  // A contact is known when both bodies are: the ground and walls always are; a hidden box not.
   if (options.hidden_contacts_known) return obs;
+  // Camera only: a contact is known when both bodies are; the ground and walls always are.
   for (ObservedBox& b : obs.boxes)
     std::erase_if(b.contacts, [&](const Contact& c) { return c.other > 0 && !seen.count(c.other); });
   return obs;
