@@ -1,7 +1,9 @@
 #pragma once
-// Generated piles cached as scene files, because generating a 25-box pile takes minutes.
+// Generated piles cached as scene files, because generating a 25-box pile with Simbody takes
+// tens of seconds. One cache entry per engine, size and seed.
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include "adom/generator.h"
@@ -9,16 +11,18 @@
 
 namespace adom::bench {
 
-inline Scene cached_pile(const std::string& dir, int objects, uint64_t seed) {
+inline Scene cached_pile(const std::string& dir, int objects, uint64_t seed, const PhysicsParams& physics = {}) {
   std::filesystem::create_directories(dir);
-  const std::string path = dir + "/pile-" + std::to_string(objects) + "-" + std::to_string(seed) + ".json";
+  const std::string path =
+      dir + "/pile-" + physics.engine + "-" + std::to_string(objects) + "-" + std::to_string(seed) + ".json";
   if (auto s = load_scene(path)) return *s;
   PileSpec spec;
   spec.objects = objects;
   spec.seed = seed;
-  Scene pile = generate_pile(spec, PhysicsParams{})->pile;
-  (void)write_text_file(path, scene_to_json(pile));
-  return pile;
+  auto made = generate_pile(spec, physics);
+  if (!made) throw std::runtime_error(made.error());
+  (void)write_text_file(path, scene_to_json(made->pile));
+  return made->pile;
 }
 
 /// The cache folder: $ADOM_BENCH_PILES, or bench-piles in the working directory.

@@ -131,6 +131,13 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
       return {StatusCode::UNIMPLEMENTED, "the HARDWARE backend is not available in this server"};
     if (req->backend() != v1::BACKEND_UNSPECIFIED && req->backend() != v1::BACKEND_SIMULATED)
       return invalid("unknown backend " + std::to_string(req->backend()));
+    PhysicsParams physics = physics_;
+    if (req->has_physics()) {
+      if (!req->physics().engine().empty()) physics.engine = req->physics().engine();
+      for (const auto& [key, value] : req->physics().params())
+        if (auto set = set_physics_param(physics, key, value); !set) return invalid("physics: " + set.error());
+      if (auto e = physics.invalid_reason(); !e.empty()) return invalid("physics: " + e);
+    }
     Scene scene;
     if (req->has_scene()) {
       if (req->scene().objects_size() > limits_.max_boxes)
@@ -146,14 +153,14 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
       if (spec.objects > limits_.max_boxes)
         return {StatusCode::RESOURCE_EXHAUSTED, "this server generates at most " + std::to_string(limits_.max_boxes) + " boxes"};
       if (auto e = spec.invalid_reason(); !e.empty()) return invalid("generator: " + e);
-      auto made = generate_pile(spec, physics_);
+      auto made = generate_pile(spec, physics);
       if (!made) return invalid("generator: " + made.error());
       scene = std::move(made->pile);
     } else {
       return invalid("give either a generator spec or a scene");
     }
     std::shared_ptr<Session> session;
-    if (Status s = sessions_.add(scene, v1::BACKEND_SIMULATED, session); !s.ok()) return s;
+    if (Status s = sessions_.add(scene, v1::BACKEND_SIMULATED, physics, session); !s.ok()) return s;
     res->set_session_id(session->id);
     *res->mutable_scene() = io::to_proto(scene);
     return Status::OK;
@@ -185,12 +192,13 @@ Status PileService::SelectObject(grpc::ServerContext* ctx, const v1::SelectObjec
   return call("SelectObject", ctx, req->session_id(), [&]() -> Status {
     if (!registry_.find(req->selector())) return {StatusCode::NOT_FOUND, "no selector named '" + req->selector() + "'"};
     ParamValues values(req->params().begin(), req->params().end());
-    auto selector = registry_.create(req->selector(), values);
-    if (!selector) return invalid(selector.error());
+    if (auto checked = registry_.create(req->selector(), values); !checked) return invalid(checked.error());
     std::shared_ptr<Session> session;
     std::unique_lock<std::timed_mutex> lock;
     Observation observation;
     if (Status s = observe_session(ctx, req->session_id(), req->knowledge(), session, lock, observation); !s.ok()) return s;
+    auto selector = registry_.create(req->selector(), values, {session->physics});
+    if (!selector) return invalid(selector.error());
     const StopCondition stop = stop_condition(ctx);
     const Selection selection = (*selector)->rank(observation, stop);
     if (selection.stopped) return stopped_status(stop, "the selection");
@@ -219,7 +227,7 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
     const StopCondition stop = stop_condition(ctx);
     bool stopped = false;
     int checks = 0;
-    const auto removal = remove_box(session->scene, id, physics_, [&](const Simulation& sim) {
+    const auto removal = remove_box(session->scene, id, session->physics, [&](const Simulation& sim) {
       if (++checks % 5 == 0 && session->watched()) {  // every 50 ms of simulated time
         v1::WatchSessionResponse poses;
         poses.set_kind(v1::SESSION_EVENT_KIND_POSES);
@@ -307,6 +315,7 @@ Status PileService::ListSessions(grpc::ServerContext* ctx, const v1::ListSession
       v1::SessionInfo* info = res->add_sessions();
       info->set_session_id(s->id);
       info->set_backend(s->backend);
+      info->set_engine(s->physics.engine);
       info->set_idle_seconds(s->idle_seconds());
       std::lock_guard lock(s->scene_mutex);
       info->set_objects(static_cast<int>(s->scene.boxes.size()));

@@ -50,7 +50,8 @@ bool Session::watched() {
   return !watchers_.empty();
 }
 
-grpc::Status SessionStore::add(Scene scene, v1::Backend backend, std::shared_ptr<Session>& out) {
+grpc::Status SessionStore::add(Scene scene, v1::Backend backend, PhysicsParams physics,
+                                std::shared_ptr<Session>& out) {
   std::lock_guard lock(mutex_);
   if (static_cast<int>(sessions_.size()) >= max_sessions_)
     return {grpc::StatusCode::RESOURCE_EXHAUSTED,
@@ -63,6 +64,7 @@ grpc::Status SessionStore::add(Scene scene, v1::Backend backend, std::shared_ptr
   out = std::make_shared<Session>();
   out->id = id;
   out->backend = backend;
+  out->physics = std::move(physics);
   out->scene = std::move(scene);
   out->touch();
   sessions_[out->id] = out;

@@ -7,11 +7,25 @@ target_include_directories(adom_simbody PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(adom_simbody SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_compile_options(adom_simbody PRIVATE -Wall -Wextra)
 
+# MuJoCo is private to its engine file in the same way: nothing else sees its headers. Debian's
+# mujoco::mujoco target names /usr/include/libqhull_r, which only libqhull-dev creates, so the
+# header and library are found directly.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+add_library(adom_mujoco OBJECT physics/mujoco_engine.cc)
+set_target_properties(adom_mujoco PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(adom_mujoco PRIVATE ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(adom_mujoco SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+target_link_libraries(adom_mujoco PRIVATE Eigen3::Eigen spdlog::spdlog adom_proto)
+target_compile_options(adom_mujoco PRIVATE -Wall -Wextra)
+
 add_library(adom
   scene/scene.cc
   geometry/box_collision.cc
   physics/contact_forces.cc
-  physics/simulation.cc
+  params/params.cc
+  physics/settle.cc
+  physics/simbody_engine.cc
   physics/removal.cc
   contacts/contacts.cc
   metrics/disturbance.cc
@@ -33,17 +47,18 @@ add_library(adom
   io/proto.cc
   io/scene_io.cc
   $<TARGET_OBJECTS:adom_simbody>
+  $<TARGET_OBJECTS:adom_mujoco>
 )
 target_include_directories(adom
   PUBLIC ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adom
   PUBLIC Eigen3::Eigen adom_proto spdlog::spdlog Threads::Threads
-  PRIVATE ${Simbody_LIBRARIES} fcl)
+  PRIVATE ${Simbody_LIBRARIES} fcl ${MUJOCO_LIBRARY})
 target_compile_options(adom PRIVATE -Wall -Wextra)
 set_target_properties(adom PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_executable(adom_cli cli/main.cc cli/experiment_command.cc)
+add_executable(adom_cli cli/main.cc cli/experiment_command.cc cli/physics_options.cc)
 set_target_properties(adom_cli PROPERTIES OUTPUT_NAME adom)
 target_link_libraries(adom_cli PRIVATE adom CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(adom_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -2,7 +2,7 @@ include(GoogleTest)
 add_executable(adom_tests
   scene_io_test.cc
   contacts_test.cc
-  physics_test.cc
+  engine_conformance_test.cc
   generator_test.cc
   removal_test.cc
   cli_test.cc

@@ -83,9 +83,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadArgs{"missing_file", "contacts --scene /nonexistent.json", 2, "cannot read"},
         BadArgs{"unknown_object", "remove --scene " + support_scene() + " --object 42", 2, "no box with id 42"},
         BadArgs{"bad_number", "generate --objects lots", 2, "lots"},
-        BadArgs{"bad_integrator", "generate --objects 5 --integrator euler", 2, "integrator"},
+        BadArgs{"unknown_engine", "generate --objects 5 --engine ode", 2, "unknown physics engine 'ode'"},
+        BadArgs{"unknown_physics_key", "settle --scene " + support_scene() + " --engine mujoco --physics stiffness=1", 2,
+                "engine 'mujoco' has no parameter 'stiffness'"},
+        BadArgs{"physics_out_of_range", "remove --scene " + support_scene() + " --object 1 --physics timestep=1 --engine mujoco",
+                2, "parameter 'timestep' of engine 'mujoco' must be in"},
+        BadArgs{"bad_rest_criterion", "run --physics max_time=-3", 2, "max_time must be in"},
+        BadArgs{"physics_not_a_number", "select --scene " + support_scene() + " --selector dba --physics max_time=soon", 2,
+                "needs a number"},
+        BadArgs{"engine_as_physics_key", "generate --physics engine=1", 2, "--engine"},
         BadArgs{"negative_tolerance", "contacts --scene " + support_scene() + " --tolerance -1", 2, "tolerance"},
-        BadArgs{"unwritable_out", "settle --scene " + support_scene() + " --max-time 0.1 --out /nonexistent/x.json", 2, "cannot write"}),
+        BadArgs{"unwritable_out", "settle --scene " + support_scene() + " --physics max_time=0.1 --out /nonexistent/x.json", 2, "cannot write"}),
     [](const ::testing::TestParamInfo<BadArgs>& info) { return std::string(info.param.name); });
 
 }  // namespace

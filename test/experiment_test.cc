@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -194,6 +195,36 @@ TEST_F(Experiment, RefusesADirectoryHoldingAnotherExperiment) {
   const auto r = run_experiment(spec, fixture());
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().find("different experiment"), std::string::npos) << r.error();
+}
+
+TEST_F(Experiment, ManifestRecordsTheEngineAndEveryPhysicsParameter) {
+  const std::string manifest = read(fixture() + "/experiment.json");
+  const ExperimentSpec spec = fixture_spec();
+  EXPECT_NE(manifest.find("\"engine\": \"" + spec.physics.engine + "\""), std::string::npos) << manifest;
+  for (const auto& [key, value] : physics_param_list(spec.physics))
+    EXPECT_NE(manifest.find("\"" + key + "="), std::string::npos) << key;
+}
+
+TEST_F(Experiment, RefusesToResumeWithAnotherEngine) {
+  ExperimentSpec spec = fixture_spec();
+  spec.physics.engine = spec.physics.engine == "mujoco" ? "simbody" : "mujoco";
+  const auto r = run_experiment(spec, fixture());
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().find("different experiment"), std::string::npos) << r.error();
+}
+
+TEST_F(Experiment, RefusesToMergeShardsOfAnotherEngine) {
+  // A copy of the run whose manifest says another engine: merging it with the run is refused.
+  const std::string other = fresh_dir("other-engine");
+  fs::copy(fixture(), other, fs::copy_options::recursive);
+  std::string manifest = read(other + "/experiment.json");
+  const std::string engine = "\"engine\": \"" + fixture_spec().physics.engine + "\"";
+  ASSERT_NE(manifest.find(engine), std::string::npos);
+  manifest.replace(manifest.find(engine), engine.size(), "\"engine\": \"elsewhere\"");
+  std::ofstream(other + "/experiment.json") << manifest;
+  const CliRun r = adom("experiment merge " + fixture() + " " + other + " --out " + fresh_dir("mixed"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("engine elsewhere vs"), std::string::npos) << r.err;
 }
 
 TEST_F(Experiment, PlotsAreImagesWithLabelledAxes) {

@@ -88,29 +88,56 @@ TEST(Generator, SameSeedGivesTheSamePileBitForBit) {
   EXPECT_NE(scene_to_json(generate_pile(spec, PhysicsParams{})->pile), scene_to_json(a->pile));
 }
 
-TEST(Generator, PileStandsOnItsOwnAfterTheWallsGo) {
+// Every engine's generated piles are certified at rest, and hold up when checked by a fresh
+// simulation of the same engine and of every other engine: 2 s with all boxes free move no box
+// by more than 1 mm.
+class GeneratedBy : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(GeneratedBy, PilesStandOnTheirOwnInEveryEngine) {
+  int carrying = 0;  // boxes carrying another (a contact normal pointing up to a box)
+  for (uint64_t seed : {77, 78, 79}) {
+    PileSpec spec;
+    spec.seed = seed;
+    spec.objects = 8;
+    PhysicsParams physics;
+    physics.engine = GetParam();
+    const auto g = generate_pile(spec, physics);
+    ASSERT_TRUE(g) << g.error();
+    EXPECT_TRUE(g->rest);
+    EXPECT_TRUE(g->certificate.at_rest);
+    EXPECT_LE(g->certificate.drift.distance, physics.rest.certify_drift);
+    EXPECT_TRUE(g->pile.walls.empty());
+    EXPECT_EQ(invalid_scene_reason(g->pile), "");
+    EXPECT_LT(max_penetration(g->pile), 1e-3);
+    for (const PhysicsEngine& checker : engine_registry().list()) {
+      PhysicsParams other;
+      other.engine = checker.name;
+      auto sim = std::move(start_simulation(g->pile, other)).value();
+      sim->advance(2.0);
+      const Drift d = max_drift(g->pile, sim->scene());
+      EXPECT_LT(d.distance, 1e-3) << "seed " << seed << ": box " << d.id << " moved in " << checker.name;
+    }
+    for (const BoxContacts& bc : find_contacts(g->pile))
+      carrying += std::any_of(bc.contacts.begin(), bc.contacts.end(), [](const Contact& c) {
+        return c.other != kGroundId && c.normal.z() > 0.5;
+      });
+  }
+  EXPECT_GT(carrying, 0) << "piles, not boxes side by side";
+}
+
+INSTANTIATE_TEST_SUITE_P(AllEngines, GeneratedBy, ::testing::Values("simbody", "mujoco"),
+                         [](const auto& info) { return info.param; });
+
+TEST(Generator, APileThatNeverComesToRestIsRefusedWithItsSeed) {
   PileSpec spec;
-  spec.seed = 77;
-  spec.objects = 8;
-  const auto g = generate_pile(spec, PhysicsParams{});
-  ASSERT_TRUE(g) << g.error();
-  EXPECT_TRUE(g->rest);
-  EXPECT_TRUE(g->pile.walls.empty());
-  EXPECT_EQ(invalid_scene_reason(g->pile), "");
-  EXPECT_LT(max_penetration(g->pile), 1e-3);
-  // Standing: another second of simulation moves nothing by more than a centimetre.
-  Simulation sim(g->pile, PhysicsParams{});
-  sim.advance(1.0);
-  const Scene later = sim.scene();
-  for (size_t i = 0; i < later.boxes.size(); ++i)
-    EXPECT_LT((later.boxes[i].position - g->pile.boxes[i].position).norm(), 1e-2);
-  // A pile: some box carries another (a contact normal pointing up to a box).
-  int carrying = 0;
-  for (const BoxContacts& bc : find_contacts(g->pile))
-    carrying += std::any_of(bc.contacts.begin(), bc.contacts.end(), [](const Contact& c) {
-      return c.other != kGroundId && c.normal.z() > 0.5;
-    });
-  EXPECT_GT(carrying, 0);
+  spec.seed = 5;
+  spec.objects = 6;
+  PhysicsParams physics;
+  physics.rest.max_time = 0.05;  // no settle can finish
+  const auto g = generate_pile(spec, physics, CertifyPolicy{1, 1});
+  ASSERT_FALSE(g);
+  EXPECT_NE(g.error().find("seed 5"), std::string::npos) << g.error();
+  EXPECT_NE(g.error().find("2 draws"), std::string::npos) << g.error();
 }
 
 TEST(Generator, BadSpecsAreRefused) {

@@ -96,19 +96,22 @@ TEST(Kba, RefusesWhenEveryRankIsZero) {
   EXPECT_EQ(s.ranks[0].rank, 0.0);
 }
 
-// 20 generated piles in four blocks of five, so that CTest can run the blocks in parallel.
+// 20 generated piles in four blocks of five, so that CTest can run the blocks in parallel. The
+// shortcuts are engine-neutral; MuJoCo keeps this quick.
 class DbaShortcuts : public ::testing::TestWithParam<int> {};
 
 TEST_P(DbaShortcuts, DoNotChangeTheChoiceOnGeneratedPiles) {
+  PhysicsParams physics;
+  physics.engine = "mujoco";
   for (uint64_t seed = 5 * GetParam() + 1; seed <= 5 * GetParam() + 5; ++seed) {
     PileSpec spec;
     spec.seed = seed;
     spec.objects = 5;
-    const auto pile = generate_pile(spec, PhysicsParams{});
+    const auto pile = generate_pile(spec, physics);
     ASSERT_TRUE(pile);
     const Observation obs = *observe(pile->pile, {});
-    const auto fast = default_registry().create("dba", {{"horizon", 0.5}});
-    const auto slow = default_registry().create("dba", {{"horizon", 0.5}, {"shortcuts", 0}});
+    const auto fast = default_registry().create("dba", {{"horizon", 0.5}}, {physics});
+    const auto slow = default_registry().create("dba", {{"horizon", 0.5}, {"shortcuts", 0}}, {physics});
     const Selection a = (*fast)->rank(obs, StopCondition{});
     const Selection b = (*slow)->rank(obs, StopCondition{});
     EXPECT_EQ(a.selected, b.selected) << "seed " << seed;
@@ -136,7 +139,13 @@ TEST(Registry, RejectsUnknownSelectorsAndParameters) {
   EXPECT_FALSE(default_registry().create("random"));
   EXPECT_FALSE(default_registry().create("kba", {{"colour", 1}}));
   EXPECT_FALSE(default_registry().create("dba", {{"horizon", -1}}));
-  EXPECT_FALSE(default_registry().add({"kba", "again", {}, [](const ParamValues&) { return nullptr; }}));
+  EXPECT_FALSE(default_registry().add(
+      {"kba", "again", {}, [](const ParamValues&, const SelectorContext&) { return nullptr; }}));
+  PhysicsParams unknown;
+  unknown.engine = "ode";
+  const auto dba = default_registry().create("dba", {}, {unknown});
+  ASSERT_FALSE(dba);
+  EXPECT_NE(dba.error().find("ode"), std::string::npos);
   ParamValues v;
   EXPECT_TRUE(parse_param("horizon=0.5", v));
   EXPECT_EQ(v["horizon"], 0.5);

@@ -282,9 +282,27 @@ TEST(Server, EnforcesItsLimits) {
   EXPECT_TRUE(rpc(*t.stub, &Stub::CreateSession, req, res).ok());
 }
 
+// Two boxes 1 km up a frictionless 30 degree slope: whichever DBA removes, the other slides for
+// the whole 20 s rollout (it needs 20 s to reach the ground), far longer than the deadline.
+Scene sliding_pair() {
+  Scene s;
+  const double a = testing::deg(30);
+  const Eigen::Vector3d up(-std::sin(a), 0, std::cos(a)), along(std::cos(a), 0, std::sin(a));
+  s.walls.push_back(Plane{up, 0.0, 0.0});
+  for (int k = 0; k < 2; ++k) {
+    Box b;
+    b.id = k + 1;
+    b.size = {0.3, 0.3, 0.2};
+    b.orientation = testing::about_y(-a);
+    b.position = (1000.0 + 0.5 * k) * along + 0.1 * up;
+    s.boxes.push_back(b);
+  }
+  return s;
+}
+
 TEST(Server, ADeadlineShorterThanADbaSelectionReturnsQuickly) {
   TestServer t;
-  const std::string id = create_session(*t.stub, testing::fig2_scene());
+  const std::string id = create_session(*t.stub, sliding_pair());
   auto slow = select_request(id, "dba");
   (*slow.mutable_params())["horizon"] = 20;
   (*slow.mutable_params())["shortcuts"] = 0;

@@ -29,12 +29,25 @@ struct PileSpec {
 Scene drop_boxes(const PileSpec& spec);
 
 struct GeneratedPile {
-  Scene pile;         // settled without walls
-  bool rest = false;  // both settles reached rest
-  double settle_time = 0.0;  // simulated s, both settles
+  Scene pile;                // settled without walls; its seed is the spec's
+  bool rest = false;         // settled and certified at rest (certify_rest)
+  double settle_time = 0.0;  // simulated s, all settles of the pile kept
+  int resettles = 0;         // settles after the first that certification asked for
+  int redraws = 0;           // piles drawn and rejected before this one
+  RestCertificate certificate;  // the check that passed (or the last that failed)
 };
 
-/// Drops, settles inside the walls, removes them and settles again.
-Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& params);
+/// How hard generate_pile tries before it gives up.
+struct CertifyPolicy {
+  int max_resettles = 3;  // settles after a failed certificate, per draw
+  int max_redraws = 5;    // further draws, box set k from derive_seed(seed, k)
+};
+
+/// Drops, settles inside the walls, removes them and settles again; then certifies the pile at
+/// rest with a fresh simulation, settling again while that fails, and redrawing the pile (from
+/// seeds derived from spec.seed, so still reproducible) when it keeps failing. Fails when no draw
+/// came to certified rest.
+Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& params,
+                                    const CertifyPolicy& policy = {});
 
 }  // namespace adom

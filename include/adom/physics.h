@@ -1,77 +1,127 @@
 #pragma once
-// The physics model: boxes as Simbody free bodies under gravity, with compliant box-box,
-// box-ground and box-wall contact. docs/physics.md gives the model and its measured accuracy.
+// The physics model behind one interface: a PhysicsEngine starts a Simulation of a Scene; settle()
+// runs any Simulation until the engine-neutral RestCriteria hold. Engines: "simbody" (the
+// default: Simbody free bodies with FCL box contact and anchored-spring stiction) and "mujoco"
+// (MuJoCo 2.2.2, native box contact, elliptic cones with no-slip). docs/physics.md has both
+// models and their measured accuracy.
 
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "adom/params.h"
+#include "adom/registry.h"
 #include "adom/result.h"
 #include "adom/scene.h"
 
 namespace adom {
 
-struct PhysicsParams {
-  double stiffness = 1e7;      // N/m per contact point
-  double dissipation = 1.0;    // s/m, Hunt-Crossley: normal force k d (1 + c d')
-  double slip_speed = 1e-2;    // m/s, friction regularisation (Simbody HuntCrossleyForce default)
-  std::string integrator = "rkmerson";
-  double accuracy = 1e-3;      // integrator's relative accuracy
-  double fixed_step = 0.0;     // s; > 0 replaces error control by steps of exactly this size
-  double rest_speed = 0.01;    // m/s, every box slower than this ...
-  double rest_spin = 0.05;     // rad/s, ... and turning slower than this ...
-  double rest_hold = 0.2;      // s, ... for this long counts as rest
-  double max_time = 20.0;      // s of simulated time before settle gives up
-  double check_interval = 0.01;  // s between rest checks, sleep decisions and callbacks
-  /// Bodies calm for rest_hold that their contacts hold up (Coulomb friction can balance their
-  /// weight and normal forces to within support_slack of their weight) fall asleep: held still,
-  /// see docs/physics.md. They wake when that no longer holds (with 25% hysteresis).
-  bool sleep = true;
-  double support_slack = 0.3;
+/// When a settle counts as at rest, and when it gives up. The same for every engine.
+struct RestCriteria {
+  double rest_speed = 0.01;      // m/s: every box slower than this ...
+  double rest_spin = 0.05;       // rad/s: ... and turning slower than this ...
+  double rest_hold = 0.2;        // s: ... for this long ...
+  double rest_drift = 2e-4;      // m: ... and no box moved more than this in that time (creep fails)
+  double max_time = 20.0;        // s of simulated time before settle gives up
+  double check_interval = 0.01;  // s between rest checks and monitor calls
+  /// The independent check (certify_rest): a fresh simulation of the settled scene runs at
+  /// least this long and must move no box more than certify_drift.
+  double certify_time = 1.0;     // s
+  double certify_drift = 1e-3;   // m
 
-  /// Why these parameters cannot be used, or an empty string.
   std::string invalid_reason() const;
 };
+
+/// The RestCriteria as parameters (name, meaning, default, range).
+std::vector<ParamSpec> rest_criteria_params();
+
+/// Which engine simulates, the rest criteria, and the engine's own parameters (its ParamSpecs;
+/// a missing one takes its default).
+struct PhysicsParams {
+  std::string engine = "simbody";
+  RestCriteria rest;
+  ParamValues config;
+
+  /// Why these parameters cannot be used (unknown engine, unknown key, value out of range), or "".
+  std::string invalid_reason() const;
+};
+
+/// Sets `key` (a RestCriteria field or a key of the engine's config) to `value`; "engine" is not
+/// a key. Unknown engine keys are caught later by invalid_reason(), once the engine is known.
+Result<bool> set_physics_param(PhysicsParams& params, const std::string& key, double value);
+
+/// Every parameter with the value in force, defaults filled in: rest criteria first, then the
+/// engine's config in its declared order. What experiment manifests record. params must be valid.
+std::vector<std::pair<std::string, double>> physics_param_list(const PhysicsParams& params);
 
 /// A running simulation of a scene. Not thread-safe; make one per thread.
 class Simulation {
  public:
-  /// The scene must be valid (scene_io validates files); params must be valid. With
-  /// `start_asleep`, every box that its contacts hold up starts asleep (a pile known to be at
-  /// rest, after a removal: only what lost its support moves).
-  Simulation(const Scene& scene, const PhysicsParams& params, bool start_asleep = false);
-  ~Simulation();
-  Simulation(Simulation&&) noexcept;
-  Simulation& operator=(Simulation&&) noexcept;
-
-  void advance(double dt);  // s
-  double time() const;      // s since start
-  Scene scene() const;      // the boxes where they are now
-  double max_speed() const; // m/s, fastest box centroid
-  double max_spin() const;  // rad/s
-  /// Kinetic + gravitational + contact-spring energy, J.
-  double energy() const;
-  long force_evaluations() const;
-  int awake_count() const;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  virtual ~Simulation() = default;
+  virtual void advance(double dt) = 0;  // s
+  virtual double time() const = 0;      // s since start
+  virtual Scene scene() const = 0;      // the boxes where they are now
+  virtual double max_speed() const = 0; // m/s, fastest box centroid
+  virtual double max_spin() const = 0;  // rad/s
+  /// Kinetic + gravitational energy plus whatever the engine's contacts store, J.
+  virtual double energy() const = 0;
+  /// The engine's unit of work (force evaluations, time steps): for benchmarks.
+  virtual long work() const = 0;
 };
 
+/// A registered engine: its name, what it is, its parameters, and how it starts a simulation of
+/// a valid scene with complete, range-checked parameters. Fails (no throw) on what it cannot model.
+struct PhysicsEngine {
+  std::string name;
+  std::string description;
+  std::vector<ParamSpec> params;
+  std::function<Result<std::unique_ptr<Simulation>>(const Scene&, const ParamValues&)> start;
+};
+
+using EngineRegistry = Registry<PhysicsEngine>;
+
+/// The built-in engines, simbody first (the default).
+const EngineRegistry& engine_registry();
+
+/// Starts the engine of `params` (valid) on `scene` (valid).
+Result<std::unique_ptr<Simulation>> start_simulation(const Scene& scene, const PhysicsParams& params);
+
 struct SettleOutcome {
-  Scene scene;       // where the boxes ended
-  bool rest = false; // true when the rest criterion held, false when max_time ran out
-  bool stopped = false;  // true when the callback asked to stop early
-  double time = 0.0; // simulated s
-  long force_evaluations = 0;
+  Scene scene;           // where the boxes ended
+  bool rest = false;     // true when the rest criteria held, false when max_time ran out
+  bool stopped = false;  // true when the monitor asked to stop early
+  double time = 0.0;     // simulated s
+  double max_speed = 0.0;  // m/s, fastest box at the end
+  long work = 0;         // the engine's work units
 };
 
 /// Called every check_interval; returning false stops the settle early.
 using SettleMonitor = std::function<bool(const Simulation&)>;
 
-/// Integrates until every box is at rest (params' criterion) or max_time passes.
-SettleOutcome settle(const Scene& scene, const PhysicsParams& params,
-                     const SettleMonitor& monitor = {}, bool start_asleep = false);
+/// Integrates until every box is at rest (params.rest) or max_time passes. Throws
+/// std::runtime_error when the engine cannot start or integrate the scene.
+SettleOutcome settle(const Scene& scene, const PhysicsParams& params, const SettleMonitor& monitor = {});
+
+/// The largest centroid displacement between two scenes with the same boxes, m, and whose.
+struct Drift {
+  double distance = 0.0;  // m
+  int id = 0;             // the box that moved most (0 for no boxes)
+};
+Drift max_drift(const Scene& before, const Scene& after);
+
+struct RestCertificate {
+  bool at_rest = false;  // no box moved more than certify_drift, nor rest_drift at the end
+  Drift drift;           // the largest displacement seen
+  double time = 0.0;     // simulated s checked
+};
+
+/// The independent rest check: a new simulation of `scene` (nothing carried over from the one
+/// that settled it, every box free) runs for certify_time; the scene is at rest when no box ever
+/// moved more than certify_drift from where the scene has it, nor more than rest_drift in the
+/// last rest_hold (a topple that has only begun).
+RestCertificate certify_rest(const Scene& scene, const PhysicsParams& params,
+                             const SettleMonitor& monitor = {});
 
 }  // namespace adom

@@ -14,7 +14,7 @@
 
 namespace adom {
 
-inline constexpr int kPluginAbiVersion = 1;
+inline constexpr int kPluginAbiVersion = 2;  // 2: factories take a SelectorContext
 inline constexpr const char* kPluginEntryPoint = "adom_register_selectors";
 /// Registers the plug-in's selectors; returns the kPluginAbiVersion it was built with.
 using AdomRegisterSelectors = int (*)(SelectorRegistry*);

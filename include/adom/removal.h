@@ -10,13 +10,15 @@ namespace adom {
 
 struct Removal {
   int removed = 0;
-  bool rest = false;        // the remaining boxes came to rest within max_time
+  bool rest = false;        // the remaining boxes came to rest within max_time and passed certify_rest
+  RestCertificate certificate;  // the independent check of that rest (not run when the settle did not rest)
   double settle_time = 0.0; // simulated s
   Disturbance disturbance;
   Scene after;
 };
 
-/// Fails when `id` is not a box of `pile`.
+/// Fails when `id` is not a box of `pile`. The monitor sees the settle and then the certifying
+/// simulation.
 Result<Removal> remove_box(const Scene& pile, int id, const PhysicsParams& params,
                            const SettleMonitor& monitor = {});
 

@@ -7,25 +7,15 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "adom/observation.h"
+#include "adom/params.h"
 
 namespace adom {
-
-/// A tunable number with its default and admissible range.
-struct ParamSpec {
-  std::string name;
-  std::string description;
-  double default_value;
-  double min, max;
-};
-
-using ParamValues = std::map<std::string, double>;
 
 /// When a selection must give up: a deadline, a cancel test (e.g. "the client went away"), or
 /// both. Selectors poll it.

@@ -5,30 +5,32 @@
 
 #include <functional>
 
-#include "adom/result.h"
+#include "adom/physics.h"
+#include "adom/registry.h"
 #include "adom/selector.h"
 
 namespace adom {
+
+/// What a selector may use besides its own parameters: the physics a simulating selector (DBA)
+/// runs its rollouts with, so they match the pile's own engine and settings.
+struct SelectorContext {
+  PhysicsParams physics;
+};
 
 struct SelectorInfo {
   std::string name;         // lower case, unique: "cha", "dba", "kba"
   std::string description;
   std::vector<ParamSpec> params;
   /// Makes the selector from complete, range-checked parameter values.
-  std::function<std::unique_ptr<Selector>(const ParamValues&)> make;
+  std::function<std::unique_ptr<Selector>(const ParamValues&, const SelectorContext&)> make;
 };
 
-class SelectorRegistry {
+class SelectorRegistry : public Registry<SelectorInfo> {
  public:
-  /// Fails when the name is taken or empty.
-  Result<bool> add(SelectorInfo info);
-  const SelectorInfo* find(const std::string& name) const;
-  const std::vector<SelectorInfo>& list() const { return infos_; }
-  /// Fills in defaults, rejects unknown names and out-of-range values, then makes the selector.
-  Result<std::unique_ptr<Selector>> create(const std::string& name, const ParamValues& values = {}) const;
-
- private:
-  std::vector<SelectorInfo> infos_;
+  /// Fills in defaults, rejects unknown names and out-of-range values (and invalid physics),
+  /// then makes the selector.
+  Result<std::unique_ptr<Selector>> create(const std::string& name, const ParamValues& values = {},
+                                           const SelectorContext& context = {}) const;
 };
 
 /// Adds CHA, DBA and KBA.
@@ -36,8 +38,5 @@ void register_builtin_selectors(SelectorRegistry& registry);
 
 /// A process-wide registry holding the built-in selectors.
 SelectorRegistry& default_registry();
-
-/// Parses "key=value" into `values`; the error names the bad text.
-Result<bool> parse_param(const std::string& text, ParamValues& values);
 
 }  // namespace adom

@@ -28,5 +28,5 @@ class TopFirst final : public adom::Selector {
 
 ADOM_SELECTOR_PLUGIN(registry) {
   (void)registry.add({"top", "example plug-in: the box reaching highest goes first (rank: its top, m)", {},
-                      [](const adom::ParamValues&) { return std::make_unique<TopFirst>(); }});
+                      [](const adom::ParamValues&, const adom::SelectorContext&) { return std::make_unique<TopFirst>(); }});
 }

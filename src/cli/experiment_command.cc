@@ -43,6 +43,7 @@ ExperimentSpec spec_from(const ExperimentCommand& c) {
   spec.timing = !c.no_timing;
   spec.hidden_contacts_known = c.hidden_contacts_known;
   spec.piles_from = c.piles_from;
+  spec.physics = physics_from(c.physics);
   if (auto e = spec.invalid_reason(); !e.empty()) throw BadInput{e};
   return spec;
 }
@@ -91,6 +92,7 @@ void add_experiment_command(CLI::App& app, ExperimentCommand& c) {
                   "partial knowledge: observed boxes' contacts with hidden boxes are known (docs/selectors.md)");
   c.run->add_flag("--no-timing", c.no_timing, "record runtimes as 0 so that outputs compare byte for byte");
   c.run->add_option("--out", c.out, "output directory (rerun with the same flags to resume)");
+  add_physics_options(c.run, c.physics);
   c.merge = c.run->add_subcommand("merge", "combine shard directories into one report");
   c.merge->add_option("dirs", c.merge_dirs, "shard output directories")->required();
   c.merge->add_option("--out", c.out, "directory for the merged report")->required();

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "cli/physics_options.h"
+
 namespace adom::cli {
 
 struct ExperimentCommand {
@@ -19,6 +21,7 @@ struct ExperimentCommand {
   bool no_timing = false;
   bool hidden_contacts_known = false;
   std::vector<std::string> merge_dirs;
+  PhysicsOptions physics;
 };
 
 /// Adds the subcommands; `command` must outlive the parse.

@@ -16,11 +16,13 @@
 #include "adom/scene_io.h"
 #include "cli/bad_input.h"
 #include "cli/experiment_command.h"
+#include "cli/physics_options.h"
 
 namespace {
 
 using adom::cli::BadInput;
 using adom::cli::need;
+using adom::cli::PhysicsOptions;
 
 void write_or_print(const std::string& path, const std::string& text) {
   if (path.empty()) {
@@ -30,19 +32,7 @@ void write_or_print(const std::string& path, const std::string& text) {
   need(adom::write_text_file(path, text));
 }
 
-void add_physics_options(CLI::App* cmd, adom::PhysicsParams& p) {
-  cmd->add_option("--max-time", p.max_time, "simulated seconds before a settle gives up")->capture_default_str();
-  cmd->add_option("--integrator", p.integrator, "rkmerson|rk3|rk2|semiexplicit2|verlet")->capture_default_str();
-  cmd->add_option("--accuracy", p.accuracy, "integrator relative accuracy")->capture_default_str();
-  cmd->add_option("--stiffness", p.stiffness, "contact stiffness, N/m per point")->capture_default_str();
-  cmd->add_option("--slip-speed", p.slip_speed, "friction regularisation speed, m/s")->capture_default_str();
-}
-
-void check(const adom::PhysicsParams& p) {
-  if (auto e = p.invalid_reason(); !e.empty()) throw BadInput{e};
-}
-
-adom::v1::GenerateResult summary_of(const adom::GeneratedPile& g) {
+adom::v1::GenerateResult summary_of(const adom::GeneratedPile& g, const std::string& engine) {
   adom::v1::GenerateResult m;
   m.set_seed(g.pile.seed.value_or(0));
   m.set_objects(static_cast<int>(g.pile.boxes.size()));
@@ -51,6 +41,10 @@ adom::v1::GenerateResult summary_of(const adom::GeneratedPile& g) {
   m.set_height(g.pile.boxes.empty() ? 0.0 : g.pile.bounds().max().z());
   m.set_potential_energy(g.pile.potential_energy());
   m.set_max_penetration(adom::max_penetration(g.pile));
+  m.set_engine(engine);
+  m.set_resettles(g.resettles);
+  m.set_redraws(g.redraws);
+  m.set_certified_drift(g.certificate.drift.distance);
   return m;
 }
 
@@ -82,7 +76,7 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")->capture_default_str();
 
-  adom::PhysicsParams physics;
+  PhysicsOptions physics_options;
   adom::PileSpec spec;
   std::string scene_path, out_path;
   double tolerance = adom::kDefaultContactTolerance;
@@ -92,21 +86,22 @@ int main(int argc, char** argv) {
   gen->add_option("--objects", spec.objects, "number of boxes (0: uniform in [5, 25])")->capture_default_str();
   gen->add_option("--seed", spec.seed, "random seed")->capture_default_str();
   gen->add_option("--out", out_path, "scene file to write (default: print the scene)");
-  add_physics_options(gen, physics);
+  add_physics_options(gen, physics_options);
 
   auto* run = app.add_subcommand("run", "the main job: generate the default pile and print its summary");
   run->add_option("--seed", spec.seed, "random seed")->capture_default_str();
+  add_physics_options(run, physics_options);
 
   auto* set = app.add_subcommand("settle", "let a scene come to rest");
   set->add_option("--scene", scene_path, "scene file")->required();
   set->add_option("--out", out_path, "scene file to write the settled scene to");
-  add_physics_options(set, physics);
+  add_physics_options(set, physics_options);
 
   auto* rem = app.add_subcommand("remove", "remove one box, settle, report the disturbance");
   rem->add_option("--scene", scene_path, "scene file")->required();
   rem->add_option("--object", object, "id of the box to remove")->required();
   rem->add_option("--out", out_path, "scene file to write the pile after removal to");
-  add_physics_options(rem, physics);
+  add_physics_options(rem, physics_options);
 
   auto* con = app.add_subcommand("contacts", "list every box's contacts in a scene as given");
   con->add_option("--scene", scene_path, "scene file")->required();
@@ -125,7 +120,10 @@ int main(int argc, char** argv) {
   sel->add_flag("--hidden-contacts-known", hidden_contacts_known,
                 "partial knowledge: observed boxes' contacts with hidden boxes are known (docs/selectors.md)");
 
+  add_physics_options(sel, physics_options);  // DBA's rollouts
+
   auto* list = app.add_subcommand("selectors", "list the registered selectors and their parameters");
+  auto* engines = app.add_subcommand("engines", "list the physics engines, their parameters and the rest criteria");
   adom::cli::ExperimentCommand experiment;
   adom::cli::add_experiment_command(app, experiment);
 
@@ -138,20 +136,21 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(log_level));
 
   try {
-    check(physics);
+    const adom::PhysicsParams physics = adom::cli::physics_from(physics_options);
     if (gen->parsed() || run->parsed()) {
       const auto pile = need(adom::generate_pile(spec, physics));
-      spdlog::info("generated {} boxes from seed {} (rest: {}, {:.2f} s simulated)",
-                   pile.pile.boxes.size(), spec.seed, pile.rest, pile.settle_time);
+      spdlog::info("generated {} boxes from seed {} with {} (certified at rest: {}, {} resettles, {} redraws, "
+                   "{:.2f} s simulated)", pile.pile.boxes.size(), spec.seed, physics.engine, pile.rest,
+                   pile.resettles, pile.redraws, pile.settle_time);
       if (gen->parsed() && !out_path.empty()) write_or_print(out_path, adom::scene_to_json(pile.pile));
       if (gen->parsed() && out_path.empty()) write_or_print("", adom::scene_to_json(pile.pile));
-      else write_or_print("", adom::io::to_json(summary_of(pile)));
+      else write_or_print("", adom::io::to_json(summary_of(pile, physics.engine)));
     } else if (set->parsed()) {
       const auto scene = need(adom::load_scene(scene_path));
       const auto settled = adom::settle(scene, physics);
-      adom::Simulation probe(settled.scene, physics);
+      const auto certificate = settled.rest ? adom::certify_rest(settled.scene, physics) : adom::RestCertificate{};
       if (!out_path.empty()) write_or_print(out_path, adom::scene_to_json(settled.scene));
-      write_or_print("", adom::io::to_json(adom::io::to_proto(settled, probe.max_speed())));
+      write_or_print("", adom::io::to_json(adom::io::to_proto(settled, certificate)));
     } else if (rem->parsed()) {
       const auto scene = need(adom::load_scene(scene_path));
       const auto removal = need(adom::remove_box(scene, object, physics));
@@ -160,13 +159,15 @@ int main(int argc, char** argv) {
     } else if (sel->parsed()) {
       adom::ParamValues values;
       for (const std::string& t : param_texts) need(adom::parse_param(t, values));
-      const auto selector = need(adom::default_registry().create(selector_name, values));
+      const auto selector = need(adom::default_registry().create(selector_name, values, {physics}));
       const auto scene = need(adom::load_scene(scene_path));
       const adom::Observation obs = observe_or_throw(scene, knowledge, viewpoint, hidden_contacts_known);
       const adom::Selection selection = selector->rank(obs, adom::StopCondition{});
       write_or_print("", select_json(adom::io::to_proto(selector_name, obs, selection)));
     } else if (experiment.run->parsed()) {
       return adom::cli::run_experiment_command(experiment);
+    } else if (engines->parsed()) {
+      write_or_print("", adom::io::to_json(adom::io::to_proto(adom::engine_registry())));
     } else if (list->parsed()) {
       write_or_print("", adom::io::to_json(adom::io::to_proto(adom::default_registry().list())));
     } else if (con->parsed()) {

@@ -60,6 +60,12 @@ v1::ExperimentManifest manifest_of(const ExperimentSpec& spec) {
   m.set_hidden_contacts_known(spec.hidden_contacts_known);
   m.set_shard(spec.shard);
   m.set_shards(spec.shards);
+  m.set_engine(spec.physics.engine);
+  for (const auto& [key, value] : physics_param_list(spec.physics)) {
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, value);
+    m.add_physics(key + "=" + std::string(buf, r.ptr));
+  }
   return m;
 }
 
@@ -84,6 +90,7 @@ ExperimentSpec spec_of(const v1::ExperimentManifest& m) {
   spec.max_objects = m.max_objects();
   spec.timing = m.timing();
   spec.hidden_contacts_known = m.hidden_contacts_known();
+  spec.physics.engine = m.engine();
   return spec;
 }
 
@@ -140,7 +147,8 @@ Result<bool> prepare(const std::string& dir, const v1::ExperimentManifest& manif
     auto existing = read_manifest(dir);
     if (!existing) return Error{existing.error()};
     if (!same_experiment(*existing, manifest) || existing->shard() != manifest.shard())
-      return Error{dir + " holds a different experiment (see its experiment.json); use another --out"};
+      return Error{dir + " holds a different experiment (see its experiment.json: engine " + existing->engine() +
+                   "); use another --out"};
     return true;
   }
   return write_atomically(dir + "/experiment.json", io::to_json(manifest));
@@ -211,7 +219,10 @@ Result<bool> merge_experiments(const std::vector<std::string>& dirs, const std::
     auto m = read_manifest(d);
     if (!m) return Error{m.error()};
     if (!manifests.empty() && !same_experiment(manifests.front(), *m))
-      return Error{d + " holds a different experiment from " + dirs.front()};
+      return Error{d + " holds a different experiment from " + dirs.front() +
+                   (m->engine() != manifests.front().engine()
+                        ? " (engine " + m->engine() + " vs " + manifests.front().engine() + ")"
+                        : std::string())};
     manifests.push_back(std::move(m).value());
   }
   v1::ExperimentManifest merged = manifests.front();

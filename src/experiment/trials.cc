@@ -32,7 +32,7 @@ std::string ExperimentSpec::invalid_reason() const {
   if (selectors.empty()) return "name at least one selector";
   if (knowledge.empty()) return "name at least one knowledge mode";
   for (const SelectorChoice& s : selectors)
-    if (auto made = default_registry().create(s.name, single_threaded(s)); !made) return made.error();
+    if (auto made = default_registry().create(s.name, single_threaded(s), {physics}); !made) return made.error();
   if (min_objects < 2 || max_objects > 200 || min_objects > max_objects)
     return "object counts must satisfy 2 <= min <= max <= 200";
   if (shards < 1 || shard < 0 || shard >= shards) return "a shard is K/N with 0 <= K < N";
@@ -43,7 +43,7 @@ std::string ExperimentSpec::invalid_reason() const {
 Result<std::vector<ResultRow>> run_trials(const Scene& pile, int pile_index, const ExperimentSpec& spec) {
   std::vector<ResultRow> rows;
   for (const SelectorChoice& choice : spec.selectors) {
-    auto selector = default_registry().create(choice.name, single_threaded(choice));
+    auto selector = default_registry().create(choice.name, single_threaded(choice), {spec.physics});
     if (!selector) return Error{selector.error()};
     for (const Knowledge mode : spec.knowledge) {
       ObserveOptions options;

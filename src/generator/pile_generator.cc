@@ -93,15 +93,34 @@ Scene drop_boxes(const PileSpec& spec) {
   return scene;
 }
 
-Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& params) {
+Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& params,
+                                    const CertifyPolicy& policy) {
   if (auto e = spec.invalid_reason(); !e.empty()) return Error{e};
   if (auto e = params.invalid_reason(); !e.empty()) return Error{e};
-  const SettleOutcome boxed = settle(drop_boxes(spec), params);
-  Scene freed = boxed.scene;
-  freed.walls.clear();
-  // Only boxes that leaned on a wall lose support; the rest start asleep.
-  const SettleOutcome standing = settle(freed, params, {}, /*start_asleep=*/true);
-  return GeneratedPile{standing.scene, boxed.rest && standing.rest, boxed.time + standing.time};
+  GeneratedPile g;
+  for (g.redraws = 0; g.redraws <= policy.max_redraws; ++g.redraws) {
+    PileSpec draw = spec;
+    if (g.redraws > 0) draw.seed = derive_seed(spec.seed, static_cast<uint64_t>(g.redraws));
+    const SettleOutcome boxed = settle(drop_boxes(draw), params);
+    Scene freed = boxed.scene;
+    freed.walls.clear();
+    SettleOutcome standing = settle(freed, params);
+    g.settle_time = boxed.time + standing.time;
+    for (g.resettles = 0;; ++g.resettles) {
+      g.certificate = certify_rest(standing.scene, params);
+      g.rest = standing.rest && g.certificate.at_rest;
+      if (g.rest || g.resettles == policy.max_resettles) break;
+      standing = settle(standing.scene, params);
+      g.settle_time += standing.time;
+    }
+    g.pile = standing.scene;
+    g.pile.seed = spec.seed;
+    if (g.rest) return g;
+  }
+  return Error{"no pile drawn from seed " + std::to_string(spec.seed) + " came to certified rest in " +
+               std::to_string(policy.max_redraws + 1) + " draws (last: box " +
+               std::to_string(g.certificate.drift.id) + " moved " +
+               std::to_string(g.certificate.drift.distance * 1e3) + " mm when re-settled)"};
 }
 
 }  // namespace adom

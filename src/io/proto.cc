@@ -113,6 +113,7 @@ v1::RemoveResult to_proto(const Removal& r) {
   m.set_max_ds(r.disturbance.max_dS);
   m.set_sum_ds(r.disturbance.sum_dS);
   m.set_settle_time(r.settle_time);
+  m.set_certified_drift(r.certificate.drift.distance);
   for (const BoxDisturbance& b : r.disturbance.boxes) {
     v1::BoxDisturbance* o = m.add_objects();
     o->set_id(b.id);
@@ -122,11 +123,12 @@ v1::RemoveResult to_proto(const Removal& r) {
   return m;
 }
 
-v1::SettleResult to_proto(const SettleOutcome& outcome, double max_speed) {
+v1::SettleResult to_proto(const SettleOutcome& outcome, const RestCertificate& certificate) {
   v1::SettleResult m;
-  m.set_rest(outcome.rest);
+  m.set_rest(outcome.rest && certificate.at_rest);
   m.set_settle_time(outcome.time);
-  m.set_max_speed(max_speed);
+  m.set_max_speed(outcome.max_speed);
+  m.set_certified_drift(certificate.drift.distance);
   return m;
 }
 
@@ -159,21 +161,42 @@ v1::SelectResult to_proto(const std::string& selector, const Observation& obs, c
   return m;
 }
 
+namespace {
+
+void add_params(const std::vector<ParamSpec>& specs,
+                google::protobuf::RepeatedPtrField<v1::SelectorParam>* out) {
+  for (const ParamSpec& p : specs) {
+    v1::SelectorParam* o = out->Add();
+    o->set_name(p.name);
+    o->set_description(p.description);
+    o->set_default_value(p.default_value);
+    o->set_min(p.min);
+    o->set_max(p.max);
+  }
+}
+
+}  // namespace
+
 v1::SelectorList to_proto(const std::vector<SelectorInfo>& selectors) {
   v1::SelectorList m;
   for (const SelectorInfo& info : selectors) {
     v1::SelectorDescription* d = m.add_selectors();
     d->set_name(info.name);
     d->set_description(info.description);
-    for (const ParamSpec& p : info.params) {
-      v1::SelectorParam* o = d->add_params();
-      o->set_name(p.name);
-      o->set_description(p.description);
-      o->set_default_value(p.default_value);
-      o->set_min(p.min);
-      o->set_max(p.max);
-    }
+    add_params(info.params, d->mutable_params());
   }
+  return m;
+}
+
+v1::EngineList to_proto(const EngineRegistry& engines) {
+  v1::EngineList m;
+  for (const PhysicsEngine& e : engines.list()) {
+    v1::EngineDescription* d = m.add_engines();
+    d->set_name(e.name);
+    d->set_description(e.description);
+    add_params(e.params, d->mutable_params());
+  }
+  add_params(rest_criteria_params(), m.mutable_rest_criteria());
   return m;
 }
 

@@ -22,12 +22,15 @@ struct BodyWrench {
   double t[3];
 };
 
-/// Computes the non-gravity forces on all bodies from their states.
+/// Computes the non-gravity forces on all bodies from their states. A field with memory (friction
+/// anchors) updates it in commit(), called with the state after each accepted integration step,
+/// never inside one, so compute() stays a function of the state during a step.
 class ForceField {
  public:
   virtual ~ForceField() = default;
   virtual void compute(const std::vector<BodyState>& states,
                        std::vector<BodyWrench>& wrenches) const = 0;
+  virtual void commit(const std::vector<BodyState>& states) { (void)states; }
 };
 
 struct RigidBodyInit {

@@ -20,6 +20,20 @@ Vector3d point_velocity(const BodyState& s, const Vector3d& x) {
          Eigen::Map<const Vector3d>(s.w).cross(x - Eigen::Map<const Vector3d>(s.p));
 }
 
+Vector3d to_world(const BodyState& s, const Vector3d& local) {
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(s.R) * local +
+         Eigen::Map<const Vector3d>(s.p);
+}
+
+Vector3d to_local(const BodyState& s, const Vector3d& world) {
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(s.R).transpose() *
+         (world - Eigen::Map<const Vector3d>(s.p));
+}
+
+// An anchor follows its contact point within this distance, m: resting points jitter by
+// micrometres; a point that moved further (a sliding clip vertex) gets a new anchor.
+constexpr double kMatchRadius = 2e-3;
+
 void add_wrench(BodyWrench& w, const BodyState& s, const Vector3d& x, const Vector3d& f) {
   Eigen::Map<Vector3d>(w.f) += f;
   Eigen::Map<Vector3d>(w.t) += (x - Eigen::Map<const Vector3d>(s.p)).cross(f);
@@ -56,6 +70,35 @@ void ContactForces::for_each_point(const std::vector<BodyState>& states, Visit&&
   }
 }
 
+long ContactForces::pair_key(int a, int b) const {
+  const long slots = static_cast<long>(half_sizes_.size() + planes_.size());
+  return a * slots + (b >= 0 ? b : static_cast<long>(half_sizes_.size()) - 1 - b);
+}
+
+const ContactForces::Anchor* ContactForces::anchor_near(long key, const Vector3d& point,
+                                                        const std::vector<BodyState>& states, int a) const {
+  const auto it = anchors_.find(key);
+  if (it == anchors_.end()) return nullptr;
+  const Anchor* best = nullptr;
+  double nearest = kMatchRadius;
+  for (const Anchor& an : it->second) {
+    const double d = (to_world(states[a], an.on_a) - point).norm();
+    if (d < nearest) nearest = d, best = &an;
+  }
+  return best;
+}
+
+namespace {
+
+// The stretch of an anchor's spring in the tangent plane of n: b's end relative to a's, m.
+template <class Anchor>
+Vector3d stretch_of(const Anchor& an, const std::vector<BodyState>& states, int a, int b, const Vector3d& n) {
+  const Vector3d e = (b >= 0 ? to_world(states[b], an.on_b) : an.on_b) - to_world(states[a], an.on_a);
+  return e - e.dot(n) * n;
+}
+
+}  // namespace
+
 void ContactForces::compute(const std::vector<BodyState>& states,
                             std::vector<BodyWrench>& wrenches) const {
   wrenches.assign(states.size(), BodyWrench{{0, 0, 0}, {0, 0, 0}});
@@ -66,89 +109,54 @@ void ContactForces::compute(const std::vector<BodyState>& states,
     const double closing = -rel.dot(n);
     const double fn = std::max(0.0, law_.stiffness * p.depth * (1.0 + law_.dissipation * closing));
     if (fn == 0.0) return;
-    const Vector3d slip = rel + closing * n;
-    const double speed = slip.norm();
-    const double scale = friction_of(b) * fn / std::max(speed, law_.slip_speed);
-    // Force on b: pushed along +n, dragged against its slip; a gets the opposite.
-    const Vector3d fb = fn * n - scale * slip;
+    const double limit = friction_of(b) * fn;
+    // Friction on b: damping against its slip (alone, the regularised Coulomb law) plus the
+    // anchored spring that holds it still, together no more than the Coulomb limit.
+    Vector3d ft = -(limit / law_.slip_speed) * (rel + closing * n);
+    if (law_.tangential_stiffness > 0.0)
+      if (const Anchor* an = anchor_near(pair_key(a, b), p.position, states, a))
+        ft -= law_.tangential_stiffness * stretch_of(*an, states, a, b, n);
+    if (const double f = ft.norm(); f > limit) ft *= limit / f;
+    const Vector3d fb = fn * n + ft;  // a gets the opposite
     add_wrench(wrenches[a], states[a], p.position, -fb);
     if (b < 0) return;
     add_wrench(wrenches[b], states[b], p.position, fb);
   });
 }
 
-namespace {
-
-struct Push {
-  Vector3d point;
-  Vector3d direction;  // unit, of the normal force on the body
-  double force;        // N, elastic part k d
-  double friction;     // Coulomb coefficient of this contact
-};
-
-bool balanced(const std::vector<Push>& pushes, const Vector3d& centre, double mass,
-              double reach, double cone_scale, double slack) {
-  const double weight = mass * kGravity;
-  if (pushes.empty()) return false;
-  Vector3d f = Vector3d(0, 0, -weight), t = Vector3d::Zero();
-  for (const Push& p : pushes) {
-    f += p.force * p.direction;
-    t += (p.point - centre).cross(p.force * p.direction);
-  }
-  // Find friction x (two tangents per point) inside the cones |x_k| <= mu fn_k that best cancels
-  // (f, t), residuals measured in units of the weight (and weight * reach): a convex problem,
-  // solved by accelerated projected gradient from x = 0.
-  const int k = static_cast<int>(pushes.size());
-  Eigen::MatrixXd a(6, 2 * k);
-  for (int i = 0; i < k; ++i) {
-    const Vector3d t1 = pushes[i].direction.unitOrthogonal();
-    const Vector3d t2 = pushes[i].direction.cross(t1);
-    const Vector3d r = pushes[i].point - centre;
-    a.col(2 * i) << t1 / weight, r.cross(t1) / (weight * reach);
-    a.col(2 * i + 1) << t2 / weight, r.cross(t2) / (weight * reach);
-  }
-  Eigen::VectorXd b(6);
-  b << -f / weight, -t / (weight * reach);
-  const double step = 1.0 / std::max(1e-30, a.squaredNorm());
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * k), y = x, previous = x;
-  auto project = [&](Eigen::VectorXd& v) {
-    for (int i = 0; i < k; ++i) {
-      const double cap = cone_scale * pushes[i].friction * pushes[i].force, len = std::hypot(v(2 * i), v(2 * i + 1));
-      if (len > cap) v.segment<2>(2 * i) *= cap / len;
-    }
-  };
-  for (int it = 0; it < 200; ++it) {
-    previous = x;
-    x = y - step * (a.transpose() * (a * y - b));
-    project(x);
-    y = x + (static_cast<double>(it) / (it + 3)) * (x - previous);
-  }
-  const Eigen::VectorXd miss = a * x - b;
-  return miss.head<3>().norm() <= slack && miss.tail<3>().norm() <= slack;
-}
-
-}  // namespace
-
-std::vector<char> ContactForces::held(const std::vector<BodyState>& states,
-                                      const std::vector<double>& masses, double cone_scale,
-                                      double slack) const {
-  std::vector<std::vector<Push>> pushes(states.size());
+void ContactForces::commit(const std::vector<BodyState>& states) {
+  if (law_.tangential_stiffness <= 0.0) return;
+  std::unordered_map<long, std::vector<Anchor>> next;
+  std::vector<const Anchor*> used;
   for_each_point(states, [&](int a, int b, const geometry::ContactPoint& p, const Vector3d& n) {
-    const double fn = law_.stiffness * p.depth;
-    pushes[a].push_back({p.position, -n, fn, friction_of(b)});
-    if (b >= 0) pushes[b].push_back({p.position, n, fn, friction_of(b)});
+    const long key = pair_key(a, b);
+    const Anchor* old = anchor_near(key, p.position, states, a);
+    if (old && std::find(used.begin(), used.end(), old) != used.end()) old = nullptr;
+    if (!old) {
+      next[key].push_back({to_local(states[a], p.position), b >= 0 ? to_local(states[b], p.position) : p.position});
+      return;
+    }
+    used.push_back(old);
+    Anchor an = *old;
+    // Slip: a spring stretched past mu k d / k_t is dragged back onto the limit.
+    const double reach = friction_of(b) * law_.stiffness * p.depth / law_.tangential_stiffness;
+    const Vector3d e = stretch_of(an, states, a, b, n);
+    if (const double len = e.norm(); len > reach) {
+      const Vector3d end_b = (b >= 0 ? to_world(states[b], an.on_b) : an.on_b) - e + e * (reach / len);
+      an.on_b = b >= 0 ? to_local(states[b], end_b) : end_b;
+    }
+    next[key].push_back(an);
   });
-  std::vector<char> out(states.size());
-  for (size_t i = 0; i < states.size(); ++i)
-    out[i] = balanced(pushes[i], Eigen::Map<const Vector3d>(states[i].p), masses[i],
-                      half_sizes_[i].norm(), cone_scale, slack);
-  return out;
+  anchors_ = std::move(next);
 }
 
 double ContactForces::elastic_energy(const std::vector<BodyState>& states) const {
   double e = 0.0;
-  for_each_point(states, [&](int, int, const geometry::ContactPoint& p, const Vector3d&) {
+  for_each_point(states, [&](int a, int b, const geometry::ContactPoint& p, const Vector3d& n) {
     e += 0.5 * law_.stiffness * p.depth * p.depth;
+    if (law_.tangential_stiffness > 0.0)
+      if (const Anchor* an = anchor_near(pair_key(a, b), p.position, states, a))
+        e += 0.5 * law_.tangential_stiffness * stretch_of(*an, states, a, b, n).squaredNorm();
   });
   return e;
 }

@@ -24,9 +24,9 @@ BodyState read_state(const SimTK::MobilizedBody& mob, const SimTK::State& s) {
 // torques apply about the body origin as Simbody expects.
 class FieldForce : public SimTK::Force::Custom::Implementation {
  public:
-  FieldForce(const std::vector<SimTK::MobilizedBody>& mobs, const std::vector<double>& masses,
-             const std::vector<char>& asleep, std::shared_ptr<const ForceField> f, long& evaluations)
-      : mobs_(mobs), masses_(masses), asleep_(asleep), field_(std::move(f)), evaluations_(evaluations) {}
+  FieldForce(const std::vector<SimTK::MobilizedBody>& mobs, std::shared_ptr<const ForceField> f,
+             long& evaluations)
+      : mobs_(mobs), field_(std::move(f)), evaluations_(evaluations) {}
 
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
@@ -35,11 +35,6 @@ class FieldForce : public SimTK::Force::Custom::Implementation {
     for (size_t i = 0; i < mobs_.size(); ++i) states_[i] = read_state(mobs_[i], s);
     field_->compute(states_, wrenches_);
     for (size_t i = 0; i < mobs_.size(); ++i) {
-      if (asleep_[i]) {
-        body_forces[mobs_[i].getMobilizedBodyIndex()] +=
-            SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0, 0, masses_[i] * 9.81));
-        continue;
-      }
       const BodyWrench& w = wrenches_[i];
       body_forces[mobs_[i].getMobilizedBodyIndex()] +=
           SimTK::SpatialVec(SimTK::Vec3(w.t[0], w.t[1], w.t[2]), SimTK::Vec3(w.f[0], w.f[1], w.f[2]));
@@ -49,20 +44,14 @@ class FieldForce : public SimTK::Force::Custom::Implementation {
 
  private:
   const std::vector<SimTK::MobilizedBody>& mobs_;
-  const std::vector<double>& masses_;
-  const std::vector<char>& asleep_;
   std::shared_ptr<const ForceField> field_;
   long& evaluations_;
   mutable std::vector<BodyState> states_;
   mutable std::vector<BodyWrench> wrenches_;
 };
 
-std::unique_ptr<SimTK::Integrator> make_integrator(const std::string& method,
-                                                   const SimTK::System& system) {
-  if (method == "rk3") return std::make_unique<SimTK::RungeKutta3Integrator>(system);
-  if (method == "rk2") return std::make_unique<SimTK::RungeKutta2Integrator>(system);
-  if (method == "semiexplicit2") return std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
-  if (method == "verlet") return std::make_unique<SimTK::VerletIntegrator>(system);
+std::unique_ptr<SimTK::Integrator> make_integrator(bool rk3, const SimTK::System& system) {
+  if (rk3) return std::make_unique<SimTK::RungeKutta3Integrator>(system);
   return std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
 }
 
@@ -73,28 +62,26 @@ struct RigidSystem::Impl {
   SimTK::SimbodyMatterSubsystem matter{system};
   SimTK::GeneralForceSubsystem forces{system};
   std::vector<SimTK::MobilizedBody> mobs;
-  std::vector<double> masses;
-  std::vector<char> asleep;
+  std::shared_ptr<ForceField> field;
   std::unique_ptr<SimTK::Integrator> integrator;
   long evaluations = 0;
 };
 
 RigidSystem::RigidSystem(const std::vector<RigidBodyInit>& bodies,
-                         std::shared_ptr<const ForceField> field,
+                         std::shared_ptr<ForceField> field,
                          const IntegratorSettings& settings)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   SimTK::Force::UniformGravity(m.forces, m.matter, SimTK::Vec3(0, 0, -9.81));
   m.mobs.reserve(bodies.size());
-  m.asleep.assign(bodies.size(), 0);
+  m.field = field;
   for (const RigidBodyInit& b : bodies) {
-    m.masses.push_back(b.mass);
     const SimTK::Body::Rigid body(SimTK::MassProperties(
         b.mass, SimTK::Vec3(0), SimTK::Inertia(b.inertia[0], b.inertia[1], b.inertia[2])));
     m.mobs.push_back(SimTK::MobilizedBody::Free(m.matter.Ground(), SimTK::Transform(), body,
                                                 SimTK::Transform()));
   }
-  SimTK::Force::Custom(m.forces, new FieldForce(m.mobs, m.masses, m.asleep, std::move(field), m.evaluations));
+  SimTK::Force::Custom(m.forces, new FieldForce(m.mobs, std::move(field), m.evaluations));
   m.system.realizeTopology();
 
   SimTK::State state = m.system.getDefaultState();
@@ -106,7 +93,9 @@ RigidSystem::RigidSystem(const std::vector<RigidBodyInit>& bodies,
     m.mobs[i].setUToFitVelocity(state, SimTK::SpatialVec(SimTK::Vec3(s.w[0], s.w[1], s.w[2]),
                                                          SimTK::Vec3(s.v[0], s.v[1], s.v[2])));
   }
-  m.integrator = make_integrator(settings.method, m.system);
+  m.integrator = make_integrator(settings.rk3, m.system);
+  // Every accepted step comes back, so the field's memory (friction anchors) follows each one.
+  m.integrator->setReturnEveryInternalStep(true);
   m.integrator->setAccuracy(settings.accuracy);
   if (settings.fixed_step > 0) m.integrator->setFixedStepSize(settings.fixed_step);
   m.integrator->initialize(state);
@@ -115,30 +104,24 @@ RigidSystem::RigidSystem(const std::vector<RigidBodyInit>& bodies,
 RigidSystem::~RigidSystem() = default;
 
 void RigidSystem::advance_to(double time) {
-  SimTK::Integrator& integ = *impl_->integrator;
+  Impl& m = *impl_;
+  SimTK::Integrator& integ = *m.integrator;
   try {
     while (integ.getTime() < time) {
       const auto status = integ.stepTo(time);
       if (status == SimTK::Integrator::EndOfSimulation) break;
+      // The advanced state, not an interpolated report: the one the next step starts from.
+      const SimTK::State& s = integ.getAdvancedState();
+      m.system.realize(s, SimTK::Stage::Velocity);
+      std::vector<BodyState> states;
+      states.reserve(m.mobs.size());
+      for (const auto& mob : m.mobs) states.push_back(read_state(mob, s));
+      m.field->commit(states);
     }
   } catch (const std::exception& e) {
     // Simbody's exception types stay inside this translation unit.
     throw std::runtime_error(std::string("the physics integration failed: ") + e.what());
   }
-}
-
-void RigidSystem::set_asleep(const std::vector<char>& asleep) {
-  Impl& m = *impl_;
-  if (asleep == m.asleep) return;
-  SimTK::State& s = m.integrator->updAdvancedState();
-  for (size_t i = 0; i < m.mobs.size(); ++i) {
-    if (asleep[i] == m.asleep[i]) continue;
-    // A sleeping body is still, so both directions set u = 0; setting it also invalidates the
-    // cached forces, which now follow the new mask.
-    m.mobs[i].setUToFitVelocity(s, SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
-  }
-  m.asleep = asleep;
-  m.integrator->reinitialize(SimTK::Stage::Velocity, false);
 }
 
 double RigidSystem::time() const { return impl_->integrator->getTime(); }
@@ -153,10 +136,5 @@ std::vector<BodyState> RigidSystem::states() const {
 }
 
 long RigidSystem::force_evaluations() const { return impl_->evaluations; }
-
-bool RigidSystem::knows_method(const std::string& method) {
-  return method == "rkmerson" || method == "rk3" || method == "rk2" ||
-         method == "semiexplicit2" || method == "verlet";
-}
 
 }  // namespace adom::physics

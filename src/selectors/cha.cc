@@ -23,7 +23,7 @@ class Cha final : public Selector {
 
 void register_cha(SelectorRegistry& registry) {
   (void)registry.add({"cha", "Centroid-Height: the box with the highest centroid (rank: z, m)", {},
-                      [](const ParamValues&) { return std::make_unique<Cha>(); }});
+                      [](const ParamValues&, const SelectorContext&) { return std::make_unique<Cha>(); }});
 }
 
 }  // namespace adom

@@ -1,7 +1,8 @@
 // Dynamics-Based Algorithm (paper III-B): simulate the observed pile without each candidate; its
 // rank is the largest individual |dU| of the other observed boxes; choose the lowest.
 //
-// Rollouts are independent and run in parallel, one Simulation per thread. Two optional shortcuts
+// Rollouts use the engine and physics of the SelectorContext, so DBA predicts with the model the
+// pile itself runs on. They are independent and run in parallel, one Simulation per thread. Two optional shortcuts
 // leave the choice unchanged: candidates likely to be safe (carrying nothing, high up) run first,
 // and a rollout stops once its running peak |dU| exceeds the best finished rank, because the rank
 // is the peak and can only grow. Candidates run in waves of `threads`, and a wave is compared only
@@ -38,7 +39,9 @@ int carried_count(const ObservedBox& b) {
 
 class Dba final : public Selector {
  public:
-  explicit Dba(DbaParams p) : p_(p) {}
+  Dba(DbaParams p, PhysicsParams physics) : p_(p), physics_(std::move(physics)) {
+    physics_.rest.max_time = p_.horizon;
+  }
   std::string name() const override { return "dba"; }
 
   Selection rank(const Observation& obs, const StopCondition& stop) const override {
@@ -89,26 +92,24 @@ class Dba final : public Selector {
 
   Rank rollout(const Scene& observed, int candidate, double bound, const StopCondition& stop,
                std::atomic<bool>& stopped) const {
-    PhysicsParams physics;
-    physics.max_time = p_.horizon;
     double peak = 0.0;
     bool beaten = false;
     const SettleOutcome out = settle(
-        without_box(observed, candidate), physics,
+        without_box(observed, candidate), physics_,
         [&](const Simulation& sim) {
           if (stopped || stop.should_stop()) return !(stopped = true);
           if (!p_.peak) return true;
           peak = std::max(peak, measure_disturbance(observed, sim.scene()).max_dU);
           beaten = peak > bound && !ranks_tied(peak, bound, p_.resolution);
           return !beaten;
-        },
-        /*start_asleep=*/true);
+        });
     const double final_du = measure_disturbance(observed, out.scene).max_dU;
     const double rank = p_.peak ? std::max(peak, final_du) : final_du;
     return {candidate, rank, !beaten && !out.stopped};
   }
 
   DbaParams p_;
+  PhysicsParams physics_;  // the context's engine and settings; max_time is the horizon
 };
 
 }  // namespace
@@ -123,10 +124,11 @@ void register_dba(SelectorRegistry& registry) {
         {"shortcuts", "1: order candidates and stop hopeless rollouts (same choice), 0: off", 1, 0, 1},
         {"peak", "1: rank by the peak |dU| during the rollout, 0: by the final |dU| (no early stop)", 1, 0, 1},
         {"resolution", "J; ranks closer than this are tied (the lowest id wins): integration noise", 1e-3, 0, 1e3}},
-       [](const ParamValues& p) {
+       [](const ParamValues& p, const SelectorContext& context) {
          return std::make_unique<Dba>(DbaParams{p.at("horizon"), static_cast<int>(p.at("threads")),
                                                 p.at("shortcuts") != 0.0 && p.at("peak") != 0.0,
-                                                p.at("peak") != 0.0, p.at("resolution")});
+                                                p.at("peak") != 0.0, p.at("resolution")},
+                                      context.physics);
        }});
 }
 

@@ -59,7 +59,7 @@ void register_kba(SelectorRegistry& registry) {
        {{"up_tolerance", "a contact normal with z above this means the box carries something (rank 0)",
          0.05, 0.0, 1.0},
         {"assume_support", "1: a box with no known downward contact (its support hidden) is taken to rest on one below; 0: no", 1, 0, 1}},
-       [](const ParamValues& p) {
+       [](const ParamValues& p, const SelectorContext&) {
          return std::make_unique<Kba>(p.at("up_tolerance"), p.at("assume_support") != 0.0);
        }});
 }

@@ -29,7 +29,8 @@ v1::Box to_proto(const Box& box);
 v1::Contact to_proto(const Contact& contact);
 
 v1::RemoveResult to_proto(const Removal& removal);
-v1::SettleResult to_proto(const SettleOutcome& outcome, double max_speed);
+v1::SettleResult to_proto(const SettleOutcome& outcome, const RestCertificate& certificate);
+v1::EngineList to_proto(const EngineRegistry& engines);
 v1::ContactsResult to_proto(const std::vector<BoxContacts>& contacts);
 v1::SelectResult to_proto(const std::string& selector, const Observation& obs, const Selection& sel);
 v1::SelectorList to_proto(const std::vector<SelectorInfo>& selectors);

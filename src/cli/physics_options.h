@@ -1,0 +1,24 @@
+#pragma once
+// `--engine NAME` and `--physics KEY=VALUE`, the same on every command that simulates.
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "adom/physics.h"
+
+namespace adom::cli {
+
+struct PhysicsOptions {
+  std::string engine = PhysicsParams{}.engine;
+  std::vector<std::string> settings;  // "key=value"
+};
+
+/// Adds both options to `cmd`; `options` must outlive the parse.
+void add_physics_options(CLI::App* cmd, PhysicsOptions& options);
+
+/// The parameters the options name; throws BadInput with a sentence on an unknown engine, an
+/// unknown key or a value out of range.
+PhysicsParams physics_from(const PhysicsOptions& options);
+
+}  // namespace adom::cli

@@ -1,0 +1,287 @@
+// One suite of analytic physics checks run over every registered engine (rest, free fall,
+// stacking, friction on inclines, tipping, energy, interpenetration, contact normals, the rest
+// certificate): a new engine gets it for free.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "adom/contacts.h"
+#include "adom/physics.h"
+#include "test_utilities/scenes.h"
+
+namespace adom {
+namespace {
+
+using testing::aligned_box;
+using testing::deg;
+
+Scene single(const Box& b) {
+  Scene s;
+  s.boxes.push_back(b);
+  return s;
+}
+
+class Engine : public ::testing::TestWithParam<std::string> {
+ protected:
+  PhysicsParams params() const {
+    PhysicsParams p;
+    p.engine = GetParam();
+    return p;
+  }
+  std::unique_ptr<Simulation> start(const Scene& s) const {
+    auto sim = start_simulation(s, params());
+    EXPECT_TRUE(sim) << sim.error();
+    return std::move(sim).value();
+  }
+  Scene advanced(const Scene& s, double seconds) const {
+    auto sim = start(s);
+    sim->advance(seconds);
+    return sim->scene();
+  }
+  // An engine with a fixed time step h integrates free fall with a first-order error of about
+  // g h t / 2 (semi-implicit Euler); an adaptive one has no "timestep" parameter.
+  double fixed_step() const {
+    for (const ParamSpec& p : engine_registry().find(GetParam())->params)
+      if (p.name == "timestep") return p.default_value;
+    return 0.0;
+  }
+};
+
+TEST_P(Engine, BoxRestingOnTheGroundDriftsLessThanAMillimetreInFiveSeconds) {
+  const Box b = aligned_box(1, {0.4, 0.3, 0.2}, 0.5, -0.2, 0.0);
+  const Scene after = advanced(single(b), 5.0);
+  EXPECT_LT((after.boxes[0].position - b.position).norm(), 1e-3);
+}
+
+TEST_P(Engine, LoneBoxOnTheGroundIsAtRestWithinHalfASecond) {
+  const SettleOutcome out = settle(single(aligned_box(1, {0.4, 0.3, 0.2}, 0, 0, 0)), params());
+  EXPECT_TRUE(out.rest);
+  EXPECT_LE(out.time, 0.5);
+}
+
+TEST_P(Engine, ExactlyAlignedStackIsAtRestWithinHalfASecond) {
+  Scene s;
+  s.boxes.push_back(aligned_box(1, {0.4, 0.4, 0.2}, 0, 0, 0));
+  s.boxes.push_back(aligned_box(2, {0.4, 0.4, 0.2}, 0, 0, 0.2));
+  const SettleOutcome out = settle(s, params());
+  EXPECT_TRUE(out.rest);
+  EXPECT_LE(out.time, 0.5);
+}
+
+TEST_P(Engine, DroppedBoxComesToRestAtHalfItsHeight) {
+  const double h = 0.2;
+  Box b = aligned_box(1, {0.3, 0.3, h}, 0, 0, 0.5);  // bottom face 0.5 m up
+  const SettleOutcome out = settle(single(b), params());
+  ASSERT_TRUE(out.rest);
+  EXPECT_NEAR(out.scene.boxes[0].position.z(), h / 2, 1e-3);
+  // Free fall alone takes sqrt(2 * 0.5 / g) = 0.32 s.
+  EXPECT_GT(out.time, 0.32);
+}
+
+TEST_P(Engine, ThreeBoxStackStands) {
+  Scene s;
+  s.boxes.push_back(aligned_box(1, {0.5, 0.5, 0.2}, 0, 0, 0));
+  s.boxes.push_back(aligned_box(2, {0.4, 0.4, 0.2}, 0.02, 0, 0.2));
+  s.boxes.push_back(aligned_box(3, {0.3, 0.3, 0.2}, -0.02, 0.01, 0.4));
+  const Scene after = advanced(s, 2.0);
+  for (size_t i = 0; i < s.boxes.size(); ++i)
+    EXPECT_LT((after.boxes[i].position - s.boxes[i].position).norm(), 1e-3) << "box " << i + 1;
+}
+
+// A box on a fixed incline through the origin, 2 m up the slope, its bottom face on the plane.
+struct Incline {
+  Scene scene;
+  Eigen::Vector3d downhill;
+};
+
+Incline incline(double angle) {
+  const Eigen::Vector3d up(-std::sin(angle), 0, std::cos(angle));
+  const Eigen::Vector3d along(std::cos(angle), 0, std::sin(angle));
+  Incline inc{{}, -along};
+  inc.scene.walls.push_back(Plane{up, 0.0});
+  Box b;
+  b.id = 1;
+  b.size = {0.3, 0.3, 0.2};
+  b.orientation = testing::about_y(-angle);
+  b.position = 2.0 * along + 0.1 * up;
+  inc.scene.boxes.push_back(b);
+  return inc;
+}
+
+double slid(const Incline& inc, const Scene& after) {
+  return (after.boxes[0].position - inc.scene.boxes[0].position).dot(inc.downhill);
+}
+
+TEST_P(Engine, BoxStaysPutOnA25DegreeInclineWithFriction06) {
+  // Static friction holds: tan 25 = 0.47 < 0.6. True stiction, not slow creep.
+  const Incline inc = incline(deg(25));
+  auto sim = start(inc.scene);
+  sim->advance(5.0);
+  EXPECT_LT(std::abs(slid(inc, sim->scene())), 1e-4);
+  EXPECT_TRUE(certify_rest(sim->scene(), params()).at_rest);
+}
+
+TEST_P(Engine, BoxSlidesOnA35DegreeInclineAtTheCoulombRate) {
+  const double a = deg(35), t = 1.0;
+  const Incline inc = incline(a);
+  const double expected = 0.5 * kGravity * (std::sin(a) - 0.6 * std::cos(a)) * t * t;  // 0.40 m
+  EXPECT_NEAR(slid(inc, advanced(inc.scene, t)), expected, 0.1 * expected);
+}
+
+TEST_P(Engine, AFrictionlessWallLetsTheBoxSlideAtGSinTheta) {
+  const double a = deg(25), t = 0.8;
+  Incline inc = incline(a);
+  inc.scene.walls[0].friction = 0.0;
+  const double expected = 0.5 * kGravity * std::sin(a) * t * t;  // 1.33 m
+  EXPECT_NEAR(slid(inc, advanced(inc.scene, t)), expected, 0.05 * expected);
+}
+
+Scene overhang(double centroid_past_edge) {
+  Scene s;
+  s.boxes.push_back(aligned_box(1, {0.4, 0.4, 0.4}, 0, 0, 0));
+  s.boxes.push_back(aligned_box(2, {0.4, 0.2, 0.1}, 0.2 + centroid_past_edge, 0, 0.4));
+  return s;
+}
+
+TEST_P(Engine, BoxWhoseCentroidOverhangsItsSupportTipsAndIsNotCertifiedAtRest) {
+  const Scene s = overhang(0.03);
+  EXPECT_LT(advanced(s, 1.5).boxes[1].position.z(), 0.3);  // fell off the 0.4 m support
+  const RestCertificate cert = certify_rest(s, params());
+  EXPECT_FALSE(cert.at_rest);
+  EXPECT_EQ(cert.drift.id, 2);
+}
+
+TEST_P(Engine, BoxWhoseCentroidIsOverItsSupportStaysAndIsCertifiedAtRest) {
+  const Scene s = overhang(-0.03);
+  const Scene after = advanced(s, 1.5);
+  EXPECT_LT((after.boxes[1].position - s.boxes[1].position).norm(), 1e-3);
+  EXPECT_LT(testing::angle_between(after.boxes[1].rotation().col(2), Eigen::Vector3d::UnitZ()), deg(0.5));
+  EXPECT_TRUE(certify_rest(s, params()).at_rest);
+}
+
+TEST_P(Engine, EnergyDoesNotGrowAtRest) {
+  Scene s;
+  s.boxes.push_back(aligned_box(1, {0.5, 0.5, 0.2}, 0, 0, 0));
+  s.boxes.push_back(aligned_box(2, {0.4, 0.4, 0.2}, 0.02, 0, 0.2));
+  const SettleOutcome settled = settle(s, params());
+  ASSERT_TRUE(settled.rest);
+  auto sim = start(settled.scene);
+  sim->advance(0.05);  // the contacts find their rest depth (engines differ in compliance)
+  const double e0 = sim->energy();
+  double highest = e0;
+  for (int i = 0; i < 20; ++i) {
+    sim->advance(0.1);
+    highest = std::max(highest, sim->energy());
+  }
+  EXPECT_LE(highest, e0 + 1e-3) << "energy grew by " << highest - e0 << " J";
+}
+
+TEST_P(Engine, FallingBoxFollowsFreeFallAndConservesEnergy) {
+  Box b = aligned_box(1, {0.3, 0.3, 0.2}, 0, 0, 1.0);
+  b.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 1, 0).normalized()));
+  auto sim = start(single(b));
+  const double e0 = sim->energy(), t = 0.3;
+  sim->advance(t);  // falls 0.44 m, still in the air
+  const double step_error = kGravity * fixed_step() * t;  // m, see fixed_step()
+  EXPECT_NEAR(sim->scene().boxes[0].position.z(), b.position.z() - 0.5 * kGravity * t * t, 1e-4 + step_error);
+  EXPECT_NEAR(sim->energy(), e0, 1e-3 * std::abs(e0) + b.mass() * kGravity * step_error);
+}
+
+TEST_P(Engine, InterpenetrationAtRestIsBelowAMillimetre) {
+  Scene s;
+  s.boxes.push_back(aligned_box(1, {0.5, 0.5, 0.3}, 0, 0, 0));
+  s.boxes.push_back(aligned_box(2, {0.5, 0.3, 0.3}, 0.1, 0.05, 0.35));  // dropped 5 cm
+  Box tilted = aligned_box(3, {0.4, 0.2, 0.2}, -0.1, 0.05, 0.9);
+  tilted.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()));
+  s.boxes.push_back(tilted);
+  const SettleOutcome out = settle(s, params());
+  ASSERT_TRUE(out.rest);
+  EXPECT_LT(max_penetration(out.scene), 1e-3);
+  EXPECT_TRUE(certify_rest(out.scene, params()).at_rest);
+}
+
+TEST_P(Engine, SettledStackTouchesAlongTheVerticalNormal) {
+  Scene s;
+  s.boxes.push_back(aligned_box(1, {0.5, 0.5, 0.2}, 0, 0, 0));
+  s.boxes.push_back(aligned_box(2, {0.3, 0.3, 0.2}, 0.05, 0, 0.21));  // dropped 1 cm
+  const SettleOutcome out = settle(s, params());
+  ASSERT_TRUE(out.rest);
+  const std::vector<BoxContacts> contacts = find_contacts(out.scene);
+  ASSERT_EQ(contacts.size(), 2u);
+  for (const BoxContacts& bc : contacts)
+    for (const Contact& c : bc.contacts) {
+      const Eigen::Vector3d down(0, 0, -1);
+      const Eigen::Vector3d expected = bc.id == 2 || c.other == kGroundId ? down : Eigen::Vector3d(-down);
+      EXPECT_LT(testing::angle_between(c.normal, expected), deg(1)) << "box " << bc.id << " - " << c.other;
+    }
+}
+
+TEST_P(Engine, EmptySceneSettlesAtOnce) {
+  const SettleOutcome out = settle(Scene{}, params());
+  EXPECT_TRUE(out.rest);
+  EXPECT_TRUE(out.scene.boxes.empty());
+}
+
+TEST_P(Engine, UnknownAndOutOfRangeParametersAreNamed) {
+  PhysicsParams p = params();
+  p.config["colour"] = 1;
+  EXPECT_NE(p.invalid_reason().find("colour"), std::string::npos);
+  p = params();
+  const ParamSpec& first = engine_registry().find(GetParam())->params.front();
+  p.config[first.name] = first.max * 10 + 1;
+  EXPECT_NE(p.invalid_reason().find(first.name), std::string::npos);
+  EXPECT_EQ(params().invalid_reason(), "");
+}
+
+INSTANTIATE_TEST_SUITE_P(AllEngines, Engine, ::testing::ValuesIn([] {
+                           std::vector<std::string> names;
+                           for (const PhysicsEngine& e : engine_registry().list()) names.push_back(e.name);
+                           return names;
+                         }()),
+                         [](const auto& info) { return info.param; });
+
+// Not engine-specific: the criteria and the parameter plumbing.
+
+TEST(Physics, ACreepingBoxIsNotAtRest) {
+  // Regularised Coulomb alone (no stiction springs) creeps down a 25 degree slope at about
+  // slip_speed tan(25) / 0.6 = 7.8 mm/s, below rest_speed: the drift criterion must catch it.
+  PhysicsParams p;
+  p.engine = "simbody";
+  p.config["tangential_stiffness"] = 0.0;
+  p.rest.max_time = 2.0;
+  const SettleOutcome out = settle(incline(deg(25)).scene, p);
+  EXPECT_FALSE(out.rest);
+  EXPECT_LT(out.max_speed, p.rest.rest_speed);
+}
+
+TEST(Physics, UnknownEngineAndBadRestCriteriaAreNamed) {
+  PhysicsParams p;
+  p.engine = "ode";
+  EXPECT_NE(p.invalid_reason().find("unknown physics engine 'ode'"), std::string::npos);
+  p = {};
+  p.rest.max_time = -1;
+  EXPECT_NE(p.invalid_reason().find("max_time"), std::string::npos);
+  EXPECT_FALSE(set_physics_param(p, "engine", 1));
+  ASSERT_TRUE(set_physics_param(p, "rest_hold", 0.5));
+  EXPECT_EQ(p.rest.rest_hold, 0.5);
+}
+
+TEST(Physics, ParameterListHoldsEveryRestCriterionAndEngineKeyWithDefaults) {
+  PhysicsParams p;
+  p.engine = "mujoco";
+  p.config["timestep"] = 1e-3;
+  const auto list = physics_param_list(p);
+  EXPECT_EQ(list.size(), rest_criteria_params().size() + engine_registry().find("mujoco")->params.size());
+  auto value = [&](const std::string& key) {
+    for (const auto& [k, v] : list)
+      if (k == key) return v;
+    return -1.0;
+  };
+  EXPECT_EQ(value("timestep"), 1e-3);
+  EXPECT_EQ(value("max_time"), RestCriteria{}.max_time);
+  EXPECT_EQ(value("noslip_iterations"), 20.0);
+}
+
+}  // namespace
+}  // namespace adom
