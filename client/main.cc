@@ -26,6 +26,8 @@ struct Options {
   int objects = 0, object = 0, max_steps = 1000;
   double max_du = 1.0;
   std::vector<std::string> params;
+  std::string engine;                // empty: the server's
+  std::vector<std::string> physics;  // "key=value"
 };
 
 struct CallFailed {
@@ -97,6 +99,12 @@ std::string create(Client& c, const Options& o) {
   } else {
     req.mutable_generator()->set_seed(o.seed);
     req.mutable_generator()->set_objects(o.objects);
+  }
+  if (!o.engine.empty()) req.mutable_physics()->set_engine(o.engine);
+  for (const std::string& p : o.physics) {
+    adom::ParamValues values;
+    if (auto r = adom::parse_param(p, values); !r) throw CLI::ValidationError("--physics", r.error());
+    for (const auto& [k, v] : values) (*req.mutable_physics()->mutable_params())[k] = v;
   }
   return c.call<adom::v1::CreateSessionRequest, adom::v1::CreateSessionResponse>("CreateSession", req, &PileService::Stub::CreateSession).session_id();
 }
@@ -197,6 +205,8 @@ int main(int argc, char** argv) {
     cmd->add_option("--seed", o.seed, "generator seed")->capture_default_str();
     cmd->add_option("--objects", o.objects, "boxes (0: uniform in [5, 25])")->capture_default_str();
     cmd->add_option("--scene", o.scene_path, "scene file instead of a generated pile");
+    cmd->add_option("--engine", o.engine, "the session's physics engine (default: the server's)");
+    cmd->add_option("--physics", o.physics, "the session's physics parameter key=value (repeatable)");
   };
   auto add_selection = [&](CLI::App* cmd) {
     cmd->add_option("--selector", o.selector, "selector name")->capture_default_str();

@@ -7,7 +7,7 @@ add_executable(adom_server main.cc)
 set_target_properties(adom_server PROPERTIES OUTPUT_NAME adom-server ENABLE_EXPORTS ON)
 # Plug-ins resolve the selector API (registry, best_of, ...) from the server itself.
 target_link_options(adom_server PRIVATE -Wl,--whole-archive $<TARGET_FILE:adom> -Wl,--no-whole-archive)
-target_link_libraries(adom_server PRIVATE adom_server_lib CLI11::CLI11)
+target_link_libraries(adom_server PRIVATE adom_server_lib adom_physics_options CLI11::CLI11)
 
 # The example plug-in: built against the headers only, like a third party's.
 add_library(adom_plugin_top_first MODULE plugins/top_first.cc)

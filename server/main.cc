@@ -8,6 +8,8 @@
 #include <csignal>
 #include <iostream>
 
+#include "cli/bad_input.h"
+#include "cli/physics_options.h"
 #include "server.h"
 
 int main(int argc, char** argv) {
@@ -34,6 +36,8 @@ int main(int argc, char** argv) {
   app.add_option("--idle-expiry", idle, "seconds after which an unused session is closed")->capture_default_str();
   app.add_option("--grace", grace, "seconds running calls get to finish on shutdown")->capture_default_str();
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")->capture_default_str();
+  adom::cli::PhysicsOptions physics;  // sessions' default; CreateSessionRequest.physics overrides it
+  adom::cli::add_physics_options(&app, physics);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -45,6 +49,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   o.limits.idle_expiry = std::chrono::seconds(static_cast<long>(idle));
+  try {
+    o.physics = adom::cli::physics_from(physics);
+  } catch (const adom::cli::BadInput& e) {
+    std::cerr << "adom-server: " << e.message << "\n";
+    return 2;
+  }
 
   auto server = adom::server::Server::start(o);
   if (!server) {

@@ -58,8 +58,13 @@ target_link_libraries(adom
 target_compile_options(adom PRIVATE -Wall -Wextra)
 set_target_properties(adom PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_executable(adom_cli cli/main.cc cli/experiment_command.cc cli/physics_options.cc)
+# --engine/--physics, shared by adom and adom-server.
+add_library(adom_physics_options STATIC cli/physics_options.cc)
+target_include_directories(adom_physics_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(adom_physics_options PUBLIC adom CLI11::CLI11)
+
+add_executable(adom_cli cli/main.cc cli/experiment_command.cc)
 set_target_properties(adom_cli PROPERTIES OUTPUT_NAME adom)
-target_link_libraries(adom_cli PRIVATE adom CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(adom_cli PRIVATE adom adom_physics_options CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(adom_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(adom_cli PRIVATE -Wall -Wextra)

@@ -119,6 +119,38 @@ TEST(Server, EveryRpcOnAHandBuiltPile) {
   EXPECT_EQ(rpc(*t.stub, &Stub::GetScene, greq, scene).error_code(), StatusCode::NOT_FOUND);
 }
 
+TEST(Server, ASessionRunsOnTheEngineItAsksForAndBadPhysicsIsRefused) {
+  TestServer t;
+  v1::CreateSessionRequest req;
+  *req.mutable_scene() = io::to_proto(testing::support_and_lone_box());
+  req.mutable_physics()->set_engine("mujoco");
+  (*req.mutable_physics()->mutable_params())["timestep"] = 1e-3;
+  v1::CreateSessionResponse res;
+  ASSERT_TRUE(rpc(*t.stub, &Stub::CreateSession, req, res).ok());
+  v1::ListSessionsResponse sessions;
+  ASSERT_TRUE(rpc(*t.stub, &Stub::ListSessions, v1::ListSessionsRequest{}, sessions).ok());
+  ASSERT_EQ(sessions.sessions_size(), 1);
+  EXPECT_EQ(sessions.sessions(0).engine(), "mujoco");
+  // Removing the support drops the box it carried 0.4 m, in this engine too.
+  v1::RemoveObjectRequest remove;
+  remove.set_session_id(res.session_id());
+  remove.set_object_id(1);
+  v1::RemoveObjectResponse removed;
+  ASSERT_TRUE(rpc(*t.stub, &Stub::RemoveObject, remove, removed).ok());
+  EXPECT_GT(removed.result().max_du(), 100.0);
+
+  for (const auto& [engine, key] : {std::pair<std::string, std::string>{"ode", "max_time"},
+                                    {"mujoco", "stiffness"}, {"simbody", "engine"}}) {
+    v1::CreateSessionRequest bad = req;
+    bad.mutable_physics()->set_engine(engine);
+    bad.mutable_physics()->mutable_params()->clear();
+    (*bad.mutable_physics()->mutable_params())[key] = 1.0;
+    const grpc::Status s = rpc(*t.stub, &Stub::CreateSession, bad, res);
+    EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT) << engine << " " << key;
+    EXPECT_NE(s.error_message().find("physics"), std::string::npos) << s.error_message();
+  }
+}
+
 TEST(Server, CreatesAGeneratedPileAndObservesItPartially) {
   TestServer t;
   v1::CreateSessionRequest req;
