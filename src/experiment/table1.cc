@@ -107,7 +107,8 @@ std::string table1_markdown(const std::vector<ResultRow>& rows, const Experiment
          " boxes each. dU and dS statistics are over individual remaining boxes; runtimes over "
          "selections" + (spec.timing ? "" : " (not recorded: --no-timing)") + ". Partial knowledge: " +
          (spec.hidden_contacts_known ? "observed boxes' contacts with hidden boxes are known"
-                                     : "contacts with hidden boxes are unknown") + ".\n\n";
+                                     : "contacts with hidden boxes are unknown") + ". Physics: the " +
+         spec.physics.engine + " engine (experiment.json lists every parameter).\n\n";
   out += head + "\n" + rule + "\n";
   out += line("Mean runtime (s)", [&](const Key&, const Column& c) { return num(seconds(c).mean()); });
   out += line("Std. dev.", [&](const Key&, const Column& c) { return num(seconds(c).std_dev()); });
