@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "adom/scene_io.h"
+#include "grpc/health/v1/health.pb.h"
 #include "plugins.h"
 
 namespace adom::server {
@@ -58,7 +59,12 @@ Result<std::unique_ptr<Server>> Server::start(const ServerOptions& o) {
   s->service_ = std::make_unique<PileService>(default_registry(), o.limits, o.physics, *tok);
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  // Reflection lists the health service; its descriptors must be linked in for it to describe it.
+  (void)grpc::health::v1::HealthCheckRequest::descriptor();
   grpc::ServerBuilder builder;
+  // gRPC turns SO_REUSEPORT on by default: a second server on a used port would "listen" and take
+  // a share of the first one's connections.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   builder.AddListeningPort(o.listen, *creds, &s->port_);
   builder.RegisterService(s->service_.get());
   builder.SetMaxReceiveMessageSize(o.max_message_bytes);

@@ -198,5 +198,33 @@ TEST(ServerLoad, ServesOverTls) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(ServerLoad, TheBinaryDescribesEveryServiceItLists) {
+  const Child server = spawn_server({});
+  ASSERT_GT(server.port, 0);
+  auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server.port), grpc::InsecureChannelCredentials());
+  const std::string bytes = testing::reflect(channel, testing::string_field(4, "grpc.health.v1.Health"));
+  EXPECT_NE(bytes.find("grpc/health/v1/health.proto"), std::string::npos) << "buf curl --list-methods needs it";
+  kill(server.pid, SIGTERM);
+  double seconds = 0;
+  EXPECT_EQ(wait_exit(server.pid, 15.0, seconds), 0);
+}
+
+TEST(ServerLoad, ASecondServerOnAPortInUseFailsWithASentence) {
+  const Child first = spawn_server({});
+  ASSERT_GT(first.port, 0);
+  const std::string err = (std::filesystem::temp_directory_path() / ("adom_port_" + std::to_string(getpid()))).string();
+  // `timeout`: before the fix the second server listened too (SO_REUSEPORT) and never exited.
+  const std::string cmd = "timeout 20 " + std::string(ADOM_SERVER) + " --listen 127.0.0.1:" + std::to_string(first.port) +
+                          " --log-level warn >/dev/null 2>" + err;
+  const int status = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0) << "a second server must not share the port";
+  EXPECT_NE(read_text_file(err)->find("cannot listen on 127.0.0.1:" + std::to_string(first.port)), std::string::npos)
+      << *read_text_file(err);
+  kill(first.pid, SIGTERM);
+  double seconds = 0;
+  EXPECT_EQ(wait_exit(first.pid, 15.0, seconds), 0);
+  std::filesystem::remove(err);
+}
+
 }  // namespace
 }  // namespace adom

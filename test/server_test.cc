@@ -413,39 +413,20 @@ TEST(Server, RefusesBadStartOptions) {
 namespace adom {
 namespace {
 
-// Server reflection, spoken with a generic stub and hand-encoded bytes (the reflection stubs are
-// not shipped for C++): ServerReflectionRequest{list_services: ""} is field 7, a string.
 TEST(Server, ReflectionListsThePileService) {
   TestServer t;
-  grpc::GenericStub generic(t.channel);
-  grpc::CompletionQueue cq;
-  grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
-  void* tag = nullptr;
-  bool ok = false;
-  auto call = generic.PrepareCall(&ctx, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
-  call->StartCall(reinterpret_cast<void*>(1));
-  ASSERT_TRUE(cq.Next(&tag, &ok) && ok);
-  const char request[] = {0x3a, 0x00};
-  grpc::Slice slice(request, sizeof request);
-  call->Write(grpc::ByteBuffer(&slice, 1), reinterpret_cast<void*>(2));
-  ASSERT_TRUE(cq.Next(&tag, &ok) && ok);
-  grpc::ByteBuffer reply;
-  call->Read(&reply, reinterpret_cast<void*>(3));
-  ASSERT_TRUE(cq.Next(&tag, &ok) && ok);
-  std::vector<grpc::Slice> slices;
-  ASSERT_TRUE(reply.Dump(&slices).ok());
-  std::string bytes;
-  for (const auto& s : slices) bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
+  const std::string bytes = testing::reflect(t.channel, testing::string_field(7, ""));  // list_services
   EXPECT_NE(bytes.find("adom.v1.PileService"), std::string::npos);
   EXPECT_NE(bytes.find("grpc.health.v1.Health"), std::string::npos);
-  call->WritesDone(reinterpret_cast<void*>(4));
-  cq.Next(&tag, &ok);
-  grpc::Status status;
-  call->Finish(&status, reinterpret_cast<void*>(5));
-  cq.Next(&tag, &ok);
-  cq.Shutdown();
-  while (cq.Next(&tag, &ok)) {}
+}
+
+TEST(Server, ReflectionDescribesEveryServiceItLists) {
+  TestServer t;
+  for (const auto& [symbol, file] : {std::pair<std::string, std::string>{"grpc.health.v1.Health", "grpc/health/v1/health.proto"},
+                                     {"adom.v1.PileService", "adom/v1/pile_service.proto"}}) {
+    const std::string bytes = testing::reflect(t.channel, testing::string_field(4, symbol));  // file_containing_symbol
+    EXPECT_NE(bytes.find(file), std::string::npos) << symbol << " is listed but not described";
+  }
 }
 
 }  // namespace

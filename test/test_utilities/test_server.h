@@ -1,6 +1,7 @@
 #pragma once
 // An adom server on a free loopback port inside the test process, and a stub to call it.
 
+#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <spdlog/spdlog.h>
 #include <gtest/gtest.h>
@@ -53,6 +54,42 @@ inline std::string create_session(v1::PileService::Stub& stub, const Scene& scen
   const grpc::Status s = rpc(stub, &v1::PileService::Stub::CreateSession, req, res);
   EXPECT_TRUE(s.ok()) << s.error_message();
   return res.session_id();
+}
+
+// Server reflection, spoken with a generic stub and hand-encoded bytes (the reflection stubs are
+// not shipped for C++): one ServerReflectionRequest, the raw bytes of the one response.
+inline std::string reflect(const std::shared_ptr<grpc::Channel>& channel, const std::string& request) {
+  grpc::GenericStub generic(channel);
+  grpc::CompletionQueue cq;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  void* tag = nullptr;
+  bool ok = false;
+  auto call = generic.PrepareCall(&ctx, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
+  call->StartCall(reinterpret_cast<void*>(1));
+  std::string bytes;
+  if (cq.Next(&tag, &ok) && ok) {
+    grpc::Slice slice(request.data(), request.size());
+    call->Write(grpc::ByteBuffer(&slice, 1), reinterpret_cast<void*>(2));
+    grpc::ByteBuffer reply;
+    if (cq.Next(&tag, &ok) && ok) call->Read(&reply, reinterpret_cast<void*>(3));
+    std::vector<grpc::Slice> slices;
+    if (cq.Next(&tag, &ok) && ok && reply.Dump(&slices).ok())
+      for (const auto& sl : slices) bytes.append(reinterpret_cast<const char*>(sl.begin()), sl.size());
+    call->WritesDone(reinterpret_cast<void*>(4));
+    cq.Next(&tag, &ok);
+  }
+  grpc::Status status;
+  call->Finish(&status, reinterpret_cast<void*>(5));
+  cq.Next(&tag, &ok);
+  cq.Shutdown();
+  while (cq.Next(&tag, &ok)) {}
+  return bytes;
+}
+
+// A string field of a hand-encoded message: tag (field << 3 | 2), a one-byte length, the bytes.
+inline std::string string_field(int field, const std::string& value) {
+  return std::string{static_cast<char>(field << 3 | 2), static_cast<char>(value.size())} + value;
 }
 
 }  // namespace adom::testing
