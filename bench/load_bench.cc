@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
   app.add_option("--clients", clients, "client counts")->delimiter(',')->capture_default_str();
   app.add_option("--seconds", seconds, "seconds per measurement")->capture_default_str();
   app.add_option("--objects", objects, "boxes in each session's pile")->capture_default_str();
-  app.add_option("--log-level", log_level, "the in-process server's log level (info logs every call)")->capture_default_str();
+  app.add_option("--log-level", log_level, "the in-process server's log level (info logs every call)")->capture_default_str()->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   CLI11_PARSE(app, argc, argv);
   spdlog::set_default_logger(spdlog::stderr_color_mt("adom-server"));  // stdout holds the table
   spdlog::set_level(spdlog::level::from_str(log_level));

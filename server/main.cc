@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-message-bytes", o.max_message_bytes, "largest request or response")->capture_default_str();
   app.add_option("--idle-expiry", idle, "seconds after which an unused session is closed")->capture_default_str();
   app.add_option("--grace", grace, "seconds running calls get to finish on shutdown")->capture_default_str();
-  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")->capture_default_str();
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")->capture_default_str()->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   adom::cli::PhysicsOptions physics;  // sessions' default; CreateSessionRequest.physics overrides it
   adom::cli::add_physics_options(&app, physics);
   try {

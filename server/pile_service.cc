@@ -1,5 +1,7 @@
 #include "pile_service.h"
 
+#include "deadline.h"
+
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -19,9 +21,7 @@ Status invalid(const std::string& message) { return {StatusCode::INVALID_ARGUMEN
 
 // The client's deadline on the steady clock, or none.
 std::optional<Clock::time_point> deadline_of(const grpc::ServerContext* ctx) {
-  const auto d = ctx->deadline();
-  if (d == std::chrono::system_clock::time_point::max()) return std::nullopt;
-  return Clock::now() + std::chrono::duration_cast<Clock::duration>(d - std::chrono::system_clock::now());
+  return deadline_from(ctx->raw_deadline());
 }
 
 Status stopped_status(const StopCondition& stop, const char* what) {

@@ -91,6 +91,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadArgs{"bad_rest_criterion", "run --physics max_time=-3", 2, "max_time must be in"},
         BadArgs{"physics_not_a_number", "select --scene " + support_scene() + " --selector dba --physics max_time=soon", 2,
                 "needs a number"},
+        BadArgs{"unknown_log_level", "--log-level nope run", 2, "nope"},
         BadArgs{"engine_as_physics_key", "generate --physics engine=1", 2, "--engine"},
         BadArgs{"negative_tolerance", "contacts --scene " + support_scene() + " --tolerance -1", 2, "tolerance"},
         BadArgs{"unwritable_out", "settle --scene " + support_scene() + " --physics max_time=0.1 --out /nonexistent/x.json", 2, "cannot write"}),

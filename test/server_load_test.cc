@@ -209,6 +209,12 @@ TEST(ServerLoad, TheBinaryDescribesEveryServiceItLists) {
   EXPECT_EQ(wait_exit(server.pid, 15.0, seconds), 0);
 }
 
+TEST(ServerLoad, AnUnknownLogLevelIsAnError) {
+  const std::string cmd = "timeout 20 " + std::string(ADOM_SERVER) + " --listen 127.0.0.1:0 --log-level nope >/dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << "it used to start with logging off";
+}
+
 TEST(ServerLoad, ASecondServerOnAPortInUseFailsWithASentence) {
   const Child first = spawn_server({});
   ASSERT_GT(first.port, 0);

@@ -12,6 +12,7 @@
 #include "adom/generator.h"
 #include "adom/observation.h"
 #include "adom/scene_io.h"
+#include "deadline.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "test_utilities/scenes.h"
 #include "test_utilities/test_server.h"
@@ -352,6 +353,31 @@ TEST(Server, ADeadlineShorterThanADbaSelectionReturnsQuickly) {
   ASSERT_TRUE(health->Check(&hctx, grpc::health::v1::HealthCheckRequest{}, &h).ok());
   EXPECT_EQ(h.status(), grpc::health::v1::HealthCheckResponse::SERVING);
   EXPECT_TRUE(rpc(*t.stub, &Stub::SelectObject, select_request(id, "kba"), sel, std::chrono::milliseconds(2000)).ok());
+}
+
+TEST(Deadline, CenturiesAwayIsNoneAndNearIsKept) {
+  const gpr_timespec now = gpr_now(GPR_CLOCK_REALTIME);
+  EXPECT_FALSE(server::deadline_from(gpr_time_add(now, gpr_time_from_hours(2562047, GPR_TIMESPAN))));
+  EXPECT_FALSE(server::deadline_from(gpr_inf_future(GPR_CLOCK_REALTIME)));
+  const auto soon = server::deadline_from(gpr_time_add(now, gpr_time_from_seconds(10, GPR_TIMESPAN)));
+  ASSERT_TRUE(soon);
+  const double left = std::chrono::duration<double>(*soon - std::chrono::steady_clock::now()).count();
+  EXPECT_NEAR(left, 10.0, 0.5);
+  const auto passed = server::deadline_from(gpr_time_sub(now, gpr_time_from_seconds(1, GPR_TIMESPAN)));
+  ASSERT_TRUE(passed);
+  EXPECT_LT(*passed, std::chrono::steady_clock::now());
+}
+
+TEST(Server, ADeadlineCenturiesAwayIsNoDeadline) {
+  TestServer t;
+  const std::string id = create_session(*t.stub, testing::support_and_lone_box());
+  grpc::ClientContext ctx;
+  // What a Go client sends for "no deadline": 2562047 hours, the most an int64 of ns holds.
+  ctx.set_deadline(gpr_time_add(gpr_now(GPR_CLOCK_REALTIME), gpr_time_from_hours(2562047, GPR_TIMESPAN)));
+  v1::SelectObjectResponse sel;
+  const grpc::Status s = t.stub->SelectObject(&ctx, select_request(id, "dba"), &sel);
+  EXPECT_TRUE(s.ok()) << s.error_message();
+  EXPECT_TRUE(sel.result().has_selected());
 }
 
 TEST(Server, EnforcesTheBearerToken) {

@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
   CLI::App app{"adom: disassembling randomly piled objects with minimal perturbation"};
   app.require_subcommand(1);
   std::string log_level = "info";
-  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")->capture_default_str();
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")->capture_default_str()->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 
   PhysicsOptions physics_options;
   adom::PileSpec spec;
