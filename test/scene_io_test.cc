@@ -35,7 +35,7 @@ TEST(SceneIo, RoundTripIsBitExact) {
   b.position.z() += 0.5;  // lifted so the tilt stays above the ground
   s.boxes.push_back(b);
   s.walls.push_back(Plane{{1, 0, 0}, -2.5, {}});
-  s.walls.push_back(Plane{{0, -1, 0}, 1.5, 0.2});
+  s.walls.push_back(Plane{{0, -1, 0}, -1.5, 0.2});  // solid beyond y = 1.5
   s.seed = 18446744073709551615ULL;
   s.friction = 0.45;
   auto back = scene_from_json(scene_to_json(s));
@@ -115,6 +115,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"string for a number", one_box(R"({"x": "big", "y": 0.3, "z": 0.2})", kPose), "JSON"},
         BadCase{"bad friction", R"({"friction": -1, "objects": []})", "friction"},
         BadCase{"bad wall friction", R"({"walls": [{"normal": {"x": 1, "y": 0, "z": 0}, "offset": 0, "friction": -2}]})", "friction"},
+        BadCase{"box inside a wall", R"({"walls": [{"normal": {"x": 1, "y": 0, "z": 0}, "offset": 100}], "objects": [{"id": 1, "size": )" +
+                                         kSize + R"(, "pose": )" + kPose + R"(, "density": 1}]})", "into walls[0]"},
+        BadCase{"too many walls", [] {
+                  std::string walls;
+                  for (int k = 0; k < 65; ++k) walls += std::string(k ? "," : "") + R"({"normal": {"x": 1, "y": 0, "z": 0}, "offset": -5})";
+                  return R"({"walls": [)" + walls + "]}";
+                }(), "too many walls: 65 > 64"},
+        BadCase{"far wall", R"({"walls": [{"normal": {"x": 1, "y": 0, "z": 0}, "offset": 1e9}]})", "within"},
         BadCase{"non-unit wall normal", R"({"walls": [{"normal": {"x": 2, "y": 0, "z": 0}, "offset": 0}]})", "unit vector"}),
     [](const ::testing::TestParamInfo<BadCase>& info) {
       std::string n = info.param.name;

@@ -17,11 +17,13 @@ struct SceneLimits {
   double max_density = 1e5;         // kg/m^3 (osmium is 22,590)
   double max_coordinate = 1e4;      // m from the origin
   size_t max_boxes = 10000;
+  size_t max_walls = 64;
 };
 
 /// Why `scene` is not physically admissible, or an empty string. Checks every rule the files
 /// obey: positive unique ids, finite numbers, sizes and densities in range, unit quaternions,
-/// nothing below the ground or overlapping beyond the tolerance.
+/// nothing below the ground, inside a wall or overlapping beyond the tolerance; walls of unit
+/// normal and finite offset within max_coordinate, at most max_walls of them.
 std::string invalid_scene_reason(const Scene& scene, const SceneLimits& limits = {});
 
 /// Parses and validates scene JSON. Quaternions within 1e-3 of unit length are normalised.

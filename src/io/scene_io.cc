@@ -47,10 +47,14 @@ std::string invalid_scene_reason(const Scene& scene, const SceneLimits& lim) {
            std::to_string(lim.max_boxes);
   if (!std::isfinite(scene.friction) || scene.friction < 0.0 || scene.friction > 10.0)
     return "friction must be in [0, 10]";
+  if (scene.walls.size() > lim.max_walls)
+    return "too many walls: " + std::to_string(scene.walls.size()) + " > " + std::to_string(lim.max_walls);
   for (size_t k = 0; k < scene.walls.size(); ++k) {
     const Plane& p = scene.walls[k];
-    if (!finite(p.normal) || !std::isfinite(p.offset) || std::abs(p.normal.norm() - 1.0) > 1e-3)
-      return "walls[" + std::to_string(k) + "]: normal must be a finite unit vector and offset finite";
+    if (!finite(p.normal) || !std::isfinite(p.offset) || std::abs(p.normal.norm() - 1.0) > 1e-3 ||
+        std::abs(p.offset) > lim.max_coordinate)
+      return "walls[" + std::to_string(k) + "]: normal must be a finite unit vector and offset finite, within " +
+             std::to_string(lim.max_coordinate) + " m";
     if (p.friction && !(*p.friction >= 0.0 && *p.friction <= 10.0))
       return "walls[" + std::to_string(k) + "]: friction must be in [0, 10]";
   }
@@ -59,6 +63,13 @@ std::string invalid_scene_reason(const Scene& scene, const SceneLimits& lim) {
     const Box& b = scene.boxes[i];
     if (auto e = invalid_box_reason(b, lim); !e.empty()) return where(b, i) + ": " + e;
     if (!ids.insert(b.id).second) return where(b, i) + ": duplicate id";
+    for (size_t k = 0; k < scene.walls.size(); ++k) {
+      const Plane& p = scene.walls[k];  // solid where normal . x < offset
+      double deepest = -INFINITY;
+      for (const Eigen::Vector3d& c : b.corners()) deepest = std::max(deepest, p.offset - p.normal.dot(c));
+      if (deepest > lim.overlap_tolerance)
+        return where(b, i) + ": reaches " + std::to_string(deepest) + " m into walls[" + std::to_string(k) + "]";
+    }
   }
   for (size_t i = 0; i < scene.boxes.size(); ++i) {
     const Box& a = scene.boxes[i];
