@@ -1,5 +1,6 @@
 #include "pile_service.h"
 
+#include "adom/quote.h"
 #include "deadline.h"
 
 #include <spdlog/spdlog.h>
@@ -92,7 +93,7 @@ Status PileService::call(const char* name, grpc::ServerContext* ctx, const std::
   }
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   const auto level = status.ok() ? spdlog::level::info : spdlog::level::warn;
-  spdlog::log(level, "rpc={} session={} ms={:.2f} status={}{}{}", name, session.empty() ? "-" : session, ms,
+  spdlog::log(level, "rpc={} session={} ms={:.2f} status={}{}{}", name, session.empty() ? "-" : quoted(session), ms,
               static_cast<int>(status.error_code()), status.ok() ? "" : " error=", status.error_message());
   return status;
 }
@@ -103,8 +104,8 @@ Status PileService::with_session(grpc::ServerContext* ctx, const std::string& id
   lock = std::unique_lock(session->busy, std::defer_lock);
   const auto deadline = deadline_of(ctx);
   if (deadline ? !lock.try_lock_until(*deadline) : (lock.lock(), false))
-    return {StatusCode::DEADLINE_EXCEEDED, "session " + id + " stayed busy with another call past the deadline"};
-  if (session->closed) return {StatusCode::NOT_FOUND, "session " + id + " was closed"};
+    return {StatusCode::DEADLINE_EXCEEDED, "session " + quoted(id) + " stayed busy with another call past the deadline"};
+  if (session->closed) return {StatusCode::NOT_FOUND, "session " + quoted(id) + " was closed"};
   return Status::OK;
 }
 
@@ -190,7 +191,7 @@ Status PileService::Observe(grpc::ServerContext* ctx, const v1::ObserveRequest* 
 Status PileService::SelectObject(grpc::ServerContext* ctx, const v1::SelectObjectRequest* req,
                                  v1::SelectObjectResponse* res) {
   return call("SelectObject", ctx, req->session_id(), [&]() -> Status {
-    if (!registry_.find(req->selector())) return {StatusCode::NOT_FOUND, "no selector named '" + req->selector() + "'"};
+    if (!registry_.find(req->selector())) return {StatusCode::NOT_FOUND, "no selector named " + quoted(req->selector())};
     ParamValues values(req->params().begin(), req->params().end());
     if (auto checked = registry_.create(req->selector(), values); !checked) return invalid(checked.error());
     std::shared_ptr<Session> session;

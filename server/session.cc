@@ -1,5 +1,7 @@
 #include "session.h"
 
+#include "adom/quote.h"
+
 #include <random>
 
 namespace adom::server {
@@ -74,7 +76,7 @@ grpc::Status SessionStore::add(Scene scene, v1::Backend backend, PhysicsParams p
 grpc::Status SessionStore::find(const std::string& id, std::shared_ptr<Session>& out) {
   std::lock_guard lock(mutex_);
   auto it = sessions_.find(id);
-  if (it == sessions_.end()) return {grpc::StatusCode::NOT_FOUND, "no session '" + id + "' (closed or expired?)"};
+  if (it == sessions_.end()) return {grpc::StatusCode::NOT_FOUND, "no session " + quoted(id) + " (closed or expired?)"};
   out = it->second;
   out->touch();
   return grpc::Status::OK;
@@ -91,7 +93,7 @@ void SessionStore::close_locked(std::map<std::string, std::shared_ptr<Session>>:
 grpc::Status SessionStore::close(const std::string& id) {
   std::lock_guard lock(mutex_);
   auto it = sessions_.find(id);
-  if (it == sessions_.end()) return {grpc::StatusCode::NOT_FOUND, "no session '" + id + "'"};
+  if (it == sessions_.end()) return {grpc::StatusCode::NOT_FOUND, "no session " + quoted(id)};
   close_locked(it);
   return grpc::Status::OK;
 }

@@ -12,6 +12,9 @@
 #include "adom/generator.h"
 #include "adom/observation.h"
 #include "adom/scene_io.h"
+#include <spdlog/sinks/ringbuffer_sink.h>
+
+#include "adom/quote.h"
 #include "deadline.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "test_utilities/scenes.h"
@@ -353,6 +356,42 @@ TEST(Server, ADeadlineShorterThanADbaSelectionReturnsQuickly) {
   ASSERT_TRUE(health->Check(&hctx, grpc::health::v1::HealthCheckRequest{}, &h).ok());
   EXPECT_EQ(h.status(), grpc::health::v1::HealthCheckResponse::SERVING);
   EXPECT_TRUE(rpc(*t.stub, &Stub::SelectObject, select_request(id, "kba"), sel, std::chrono::milliseconds(2000)).ok());
+}
+
+TEST(Server, UntrustedIdsAndNamesAreQuotedAndCutShortInStatusAndLog) {
+  TestServer t;
+  auto sink = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(16);
+  auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("capture", sink));
+  spdlog::set_level(spdlog::level::info);
+  const std::string huge(1 << 20, 'x'), forged = "s1\nrpc=CloseSession session=s2 status=0";
+  for (const std::string& id : {huge, forged}) {
+    v1::GetSceneRequest req;
+    req.set_session_id(id);
+    v1::GetSceneResponse res;
+    const grpc::Status s = rpc(*t.stub, &Stub::GetScene, req, res);
+    EXPECT_EQ(s.error_code(), StatusCode::NOT_FOUND);
+    EXPECT_LT(s.error_message().size(), 200u);
+    EXPECT_EQ(s.error_message().find('\n'), std::string::npos) << s.error_message();
+  }
+  v1::SelectObjectResponse sel;
+  const grpc::Status s = rpc(*t.stub, &Stub::SelectObject, select_request("nope", huge), sel);
+  EXPECT_EQ(s.error_code(), StatusCode::NOT_FOUND);
+  EXPECT_LT(s.error_message().size(), 200u);
+  const std::vector<std::string> lines = sink->last_formatted();
+  spdlog::set_default_logger(previous);
+  spdlog::set_level(spdlog::level::warn);
+  ASSERT_EQ(lines.size(), 3u);  // one line per call, none forged
+  for (const std::string& line : lines) {
+    EXPECT_LT(line.size(), 400u);
+    EXPECT_EQ(line.find('\n'), line.size() - 1) << line;  // only the line's own end
+  }
+}
+
+TEST(Quoted, EscapesAndCutsShort) {
+  EXPECT_EQ(quoted("abc"), "'abc'");
+  EXPECT_EQ(quoted("a'b\\c\n"), "'a\\'b\\\\c\\x0a'");
+  EXPECT_EQ(quoted(std::string(100, 'y'), 4), "'yyyy'...(100 bytes)");
 }
 
 TEST(Deadline, CenturiesAwayIsNoneAndNearIsKept) {

@@ -1,5 +1,7 @@
 #include "adom/params.h"
 
+#include "adom/quote.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -27,11 +29,11 @@ Result<ParamValues> complete_params(const std::vector<ParamSpec>& specs, const P
     if (spec == specs.end()) {
       std::string known;
       for (const ParamSpec& p : specs) known += (known.empty() ? "" : ", ") + p.name;
-      return Error{owner + " has no parameter '" + key + "'" +
+      return Error{owner + " has no parameter " + quoted(key) +
                    (known.empty() ? std::string(" (it has none)") : " (known: " + known + ")")};
     }
     if (!std::isfinite(value) || value < spec->min || value > spec->max)
-      return Error{"parameter '" + key + "' of " + owner + " must be in [" + number(spec->min) + ", " +
+      return Error{"parameter " + quoted(key) + " of " + owner + " must be in [" + number(spec->min) + ", " +
                    number(spec->max) + "], not " + number(value)};
     complete[key] = value;
   }
@@ -40,12 +42,12 @@ Result<ParamValues> complete_params(const std::vector<ParamSpec>& specs, const P
 
 Result<bool> parse_param(const std::string& text, ParamValues& values) {
   const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0) return Error{"a parameter is key=value, not '" + text + "'"};
+  if (eq == std::string::npos || eq == 0) return Error{"a parameter is key=value, not " + quoted(text)};
   const std::string key = text.substr(0, eq), value = text.substr(eq + 1);
   double v = 0.0;
   const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
   if (ec != std::errc() || end != value.data() + value.size())
-    return Error{"parameter '" + key + "' needs a number, not '" + value + "'"};
+    return Error{"parameter " + quoted(key) + " needs a number, not " + quoted(value)};
   values[key] = v;
   return true;
 }

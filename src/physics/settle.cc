@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "adom/physics.h"
+#include "adom/quote.h"
 
 namespace adom {
 
@@ -65,8 +66,8 @@ std::string RestCriteria::invalid_reason() const {
 std::string PhysicsParams::invalid_reason() const {
   if (auto e = rest.invalid_reason(); !e.empty()) return e;
   const PhysicsEngine* e = engine_registry().find(engine);
-  if (!e) return "unknown physics engine '" + engine + "' (known: " + engine_registry().names() + ")";
-  if (auto complete = complete_params(e->params, config, "engine '" + engine + "'"); !complete)
+  if (!e) return "unknown physics engine " + quoted(engine) + " (known: " + engine_registry().names() + ")";
+  if (auto complete = complete_params(e->params, config, "engine " + quoted(engine)); !complete)
     return complete.error();
   return {};
 }
@@ -96,8 +97,8 @@ std::vector<std::pair<std::string, double>> physics_param_list(const PhysicsPara
 
 Result<std::unique_ptr<Simulation>> start_simulation(const Scene& scene, const PhysicsParams& params) {
   const PhysicsEngine* e = engine_registry().find(params.engine);
-  if (!e) return Error{"unknown physics engine '" + params.engine + "'"};
-  auto config = complete_params(e->params, params.config, "engine '" + params.engine + "'");
+  if (!e) return Error{"unknown physics engine " + quoted(params.engine)};
+  auto config = complete_params(e->params, params.config, "engine " + quoted(params.engine));
   if (!config) return Error{config.error()};
   return e->start(scene, *config);
 }

@@ -1,5 +1,7 @@
 #include "adom/selector_registry.h"
 
+#include "adom/quote.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -26,9 +28,9 @@ Result<std::unique_ptr<Selector>> SelectorRegistry::create(const std::string& na
                                                            const ParamValues& values,
                                                            const SelectorContext& context) const {
   const SelectorInfo* info = find(name);
-  if (!info) return Error{"unknown selector '" + name + "' (known: " + names() + ")"};
+  if (!info) return Error{"unknown selector " + quoted(name) + " (known: " + names() + ")"};
   if (!info->make) return Error{"selector '" + name + "' has no factory"};
-  auto complete = complete_params(info->params, values, "selector '" + name + "'");
+  auto complete = complete_params(info->params, values, "selector " + quoted(name));
   if (!complete) return Error{complete.error()};
   if (auto e = context.physics.invalid_reason(); !e.empty()) return Error{e};
   return info->make(*complete, context);
