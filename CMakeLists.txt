@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(adom VERSION 0.1.0 LANGUAGES CXX)
+project(adom VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -34,6 +34,11 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+
+# The revision, when configured from a git checkout (empty otherwise), for --version.
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE ADOM_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+configure_file(src/version/version.h.in ${PROJECT_BINARY_DIR}/generated/adom/version.h @ONLY)
 
 add_subdirectory(proto)
 add_subdirectory(src)

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "adom/version.h"
 #include "adom/io/proto.h"
 #include "adom/scene_io.h"
 #include "adom/v1/pile_service.grpc.pb.h"
@@ -194,6 +195,7 @@ void print(const google::protobuf::Message& m) { std::printf("%s\n", adom::io::t
 
 int main(int argc, char** argv) {
   CLI::App app{"adom-client: scripted sessions against adom-server"};
+  app.set_version_flag("--version", std::string(adom::version_line()) + " (adom-client)");
   app.require_subcommand(1);
   Options o;
   app.add_option("--server", o.server, "HOST:PORT of adom-server")->capture_default_str();

@@ -10,6 +10,7 @@
 
 #include "cli/bad_input.h"
 #include "cli/physics_options.h"
+#include "adom/version.h"
 #include "server.h"
 
 int main(int argc, char** argv) {
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
 
   spdlog::set_default_logger(spdlog::stderr_color_mt("adom-server"));
   CLI::App app{"adom-server: piles, selectors and removals over gRPC (adom.v1.PileService)"};
+  app.set_version_flag("--version", std::string(adom::version_line()) + " (adom-server)");
   adom::server::ServerOptions o;
   std::string log_level = "info";
   double grace = 10.0, idle = 600.0;

@@ -50,7 +50,7 @@ add_library(adom
   $<TARGET_OBJECTS:adom_mujoco>
 )
 target_include_directories(adom
-  PUBLIC ${PROJECT_SOURCE_DIR}/include
+  PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/generated
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adom
   PUBLIC Eigen3::Eigen adom_proto spdlog::spdlog Threads::Threads

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "adom/version.h"
 #include "adom/io/proto.h"
 #include "adom/scene_io.h"
 #include "test_utilities/cli_run.h"
@@ -50,6 +51,12 @@ TEST(Cli, ContactsReportsTheDocumentedKeys) {
   EXPECT_EQ(parsed.objects(1).contacts(0).other(), 1);
   EXPECT_NEAR(parsed.objects(1).contacts(0).normal().z(), -1.0, 1e-6);
   EXPECT_NE(r.out.find("\"depth\""), std::string::npos);
+}
+
+TEST(Cli, VersionNamesTheProjectVersion) {
+  const CliRun r = adom("--version");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind(std::string("adom ") + kVersion, 0), 0u) << r.out;
 }
 
 TEST(Cli, SameSeedTwiceWritesIdenticalFiles) {

@@ -14,6 +14,7 @@
 #include "adom/removal.h"
 #include "adom/selector_registry.h"
 #include "adom/scene_io.h"
+#include "adom/version.h"
 #include "cli/bad_input.h"
 #include "cli/experiment_command.h"
 #include "cli/physics_options.h"
@@ -73,6 +74,7 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("adom"));
   CLI::App app{"adom: disassembling randomly piled objects with minimal perturbation"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", adom::version_line());
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")->capture_default_str()->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 
