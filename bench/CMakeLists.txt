@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Figures, not pass/fail: run by hand (see README's performance section).
 add_executable(adom_bench_physics physics_bench.cc)
 target_link_libraries(adom_bench_physics PRIVATE adom CLI11::CLI11)

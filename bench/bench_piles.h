@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Generated piles cached as scene files, because generating a 25-box pile with Simbody takes
 // tens of seconds. One cache entry per engine, size and seed.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Cross-engine agreement: on seeded piles certified at rest by both engines, every box is removed
 // in each engine from the same pile, and the outcomes are compared: the confusion matrix of safe
 // (max dU < 0.5 J) / in between / unsafe (> 5 J), the safe<->unsafe flips, and the per-pile rank

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Seconds per unit of engine work on a settled pile, through the library's own set-up
 // (start_simulation): a Simbody force evaluation, a MuJoCo time step.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Load generator for adom-server over loopback: p50/p99 latency and throughput of Observe and
 // KBA SelectObject with 1..16 concurrent clients, each on its own channel. Starts the server
 // in-process on a free port (or targets --server HOST:PORT).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Generation (with its rest certificate), remove+resettle and DBA on 15 boxes, per engine, side
 // by side. Figures for README's performance section.
 

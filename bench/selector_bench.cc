@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Per-selection runtime of every registered selector, full and partial knowledge, on generated
 // piles (cached, see bench_piles.h).
 

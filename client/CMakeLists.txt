@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The standard health service's stubs, from Debian's grpc-proto (for `adom-client health`).
 set(ADOM_HEALTH_PROTO_DIR /usr/share/grpc-proto)
 set(ADOM_HEALTH_OUT ${CMAKE_CURRENT_BINARY_DIR}/grpc/health/v1)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // adom-client: scripted sessions against adom-server. Responses go to stdout as protobuf JSON
 // (`clear` prints one line per step); errors go to stderr with the gRPC status, exit code 1
 // (2 for bad flags).

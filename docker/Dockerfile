@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # adom-server image: built on Debian bookworm, run on bookworm-slim with only the runtime
 # libraries, as a non-root user. Build: scripts/build-image (podman), or
 #   docker build -f docker/Dockerfile -t adom .

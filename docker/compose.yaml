@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The server plus one scripted client session that clears the default pile.
 #   docker compose -f docker/compose.yaml up --build
 services:

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The 500-pile experiment as a Kubernetes Indexed Job: 8 shards, one pod each. Every pod writes
 # its share to /results/shard-K on a shared volume; a failed pod restarts and resumes (finished
 # piles are kept). When all 8 complete, merge (docs/scale-out.md):

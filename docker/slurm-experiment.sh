@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: Apache-2.0
 # The 500-pile experiment as a Slurm job array: task K runs shard K of 8 into results/shard-K.
 #   jobid=$(sbatch --parsable docker/slurm-experiment.sh)
 #   sbatch --dependency=afterok:$jobid --wrap 'adom experiment merge results/shard-* --out results/merged'

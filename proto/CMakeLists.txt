@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # protobuf_generate names its outputs relative to this folder, so generated includes read
 # "adom/v1/scene.pb.h" (see TOOLCHAIN-NOTES).
 set(ADOM_PROTOS

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 version: v2
 lint:
   use:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A call's deadline as a steady-clock time point, from gRPC's own timespec.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // adom-server: serves adom.v1.PileService. Prints "listening on HOST:PORT" on stdout once ready;
 // SIGTERM or SIGINT: health NOT_SERVING, running calls get --grace seconds, exit 0.
 

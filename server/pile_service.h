@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // adom.v1.PileService over the core library: requests are validated here, at the boundary,
 // into the core's plain structs; every failure is a status with a sentence.

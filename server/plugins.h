@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Selector plug-ins: shared libraries exporting adom_register_selectors (adom/plugin.h).
 

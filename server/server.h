@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The adom gRPC server: PileService plus the standard health and reflection services, optional
 // TLS and bearer token, selector plug-ins, idle-session expiry, graceful shutdown.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The server's sessions: one pile each, its calls serialised by `busy`, watched by any number of
 // WatchSession streams. The store enforces the session limit and expires idle sessions.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Debian's Simbody 3.7 headers do not compile as C++20 (ambiguous rewritten operator==), so the
 # one translation unit that includes them is built as C++17 and talks to the rest through the
 # plain structs of physics/body_state.h.

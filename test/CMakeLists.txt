@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 include(GoogleTest)
 add_executable(adom_tests
   scene_io_test.cc

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The `adom` command line as scripts use it: exit codes, error sentences and output keys.
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One suite of analytic physics checks run over every registered engine (rest, free fall,
 // stacking, friction on inclines, tipping, energy, interpenetration, contact normals, the rest
 // certificate): a new engine gets it for free.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `adom experiment` on small runs. The CTest fixture `experiment` ran
 //   adom experiment --piles 6 --seed 11 --min-objects 5 --max-objects 8 --no-timing
 // into $ADOM_EXPERIMENT_RUN; these tests check its outputs and rerun parts of it.

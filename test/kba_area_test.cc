@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The spherical polygon of free directions against analytic areas and a Monte Carlo estimate.
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One suite run over every registered selector: a new selector gets it for free.
 
 #include <gtest/gtest.h>

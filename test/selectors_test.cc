@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The paper's selectors on scenes whose right answer is known by hand.
 
 #include <gtest/gtest.h>

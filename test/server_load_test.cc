@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // adom-server under load: 16 concurrent clients give the same answers as serial calls; SIGTERM
 // under load exits cleanly within the grace period; TLS end to end.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // adom-server end to end over loopback: every RPC, every bad-input class and its status code,
 // limits, deadlines, the token and the plug-in.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Contacts of every box in a scene: what KBA consumes and what a perception stage must supply.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The paper's Section IV experiment: for every pile, selector and knowledge mode, observe the true
 // pile, select, remove the chosen box from the true pile, settle and record each remaining box's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The paper's random piles (Section IV-A): 5-25 concrete boxes of 0.01-0.09 m^3 dropped into a
 // bounded region, settled, then left standing on their own. docs/generator.md has the details.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What a robot's sensor can know about a pile. A selector sees only an Observation, never the
 // Scene it came from.

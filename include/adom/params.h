@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Named numeric parameters with defaults and ranges: what selectors and physics engines declare,
 // and what `--param` / `--physics KEY=VALUE` and the server's requests set.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The physics model behind one interface: a PhysicsEngine starts a Simulation of a Scene; settle()
 // runs any Simulation until the engine-neutral RestCriteria hold. Engines: "simbody" (the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The one entry point of a selector plug-in (a shared library that adom-server --plugin-dir
 // loads). Write the selector like a built-in one (selector.h), then:

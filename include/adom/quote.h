@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Untrusted text (ids, names and keys from files and requests) as it may appear in an error
 // message or a log line: quoted, escaped, and cut short, so it can neither forge a line nor make

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Seeded randomness that gives the same numbers on every machine: std::mt19937_64 (whose output
 // the standard fixes) mapped to doubles with integer arithmetic and IEEE-exact operations only.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A list of named implementations (selectors, physics engines): the one place `adom selectors`,
 // the server's listings and the plug-in loaders read. Registration is explicit: each built-in

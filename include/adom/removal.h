@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Removing one box the way a robot lifting it clear would: instantly, touching nothing else,
 // then letting the rest settle.

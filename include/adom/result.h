@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A value or the sentence that says why there is none. Factories and boundary parsers return
 // this instead of throwing or half-constructing (the MuJoCo `Create()` habit).

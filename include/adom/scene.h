@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The ground truth: a pile of rectangular cuboids. Units SI (m, kg), world frame z up, gravity
 // (0, 0, -9.81), the ground is the plane z = 0.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Scene files: the protobuf JSON mapping of adom.v1.Scene. Parsed and validated here, once;
 // the rest of the library trusts a Scene it is given.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Object selectors: given an Observation, rank every observed box's removability and choose
 // one (or refuse). A selector is a small class behind this interface, registered by name in a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The one list of selectors that `adom selectors`, the server's ListSelectors and the plug-in
 // loader read. Built-in selectors are added by register_builtin_selectors(); plug-ins call

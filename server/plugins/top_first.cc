@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // An example selector plug-in: "top" removes the box whose highest corner is highest (a robot
 // clearing a pile from the top down). Rank: the height of the box's highest corner, m.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // How the CLI's commands report bad input: thrown, caught once in main, exit code 2.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "cli/experiment_command.h"
 
 #include <spdlog/spdlog.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // `adom experiment` and `adom experiment merge`: the paper's Section IV from the command line.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `adom`: the core library from the command line. Results go to stdout as protobuf JSON, logs to
 // stderr. Exit codes: 0 success, 1 a failure while running, 2 bad input.
 

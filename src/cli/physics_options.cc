@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "cli/physics_options.h"
 
 #include "cli/bad_input.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // `--engine NAME` and `--physics KEY=VALUE`, the same on every command that simulates.
 

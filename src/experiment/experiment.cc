@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The experiment's output directory (docs/experiment.md): experiment.json (the manifest),
 // piles/pile-NNNNN.json (each pile once generated), rows/pile-NNNNN.csv (each pile's rows, written
 // when the pile is done: resuming skips those piles), and the report (results.csv, table1.md,

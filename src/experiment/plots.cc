@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fig. 6 and Fig. 7 as PNG and SVG. The numbers go to plain data files (fig6.dat, fig7-*.dat)
 // and gnuplot only draws them, so the figures can be redrawn or restyled from the data alone.
 

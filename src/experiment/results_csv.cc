@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // results.csv: one row per pile x selector x mode x remaining box. Numbers are written in their
 // shortest round-trip form, so a merge that reads them back reproduces them bit for bit.
 

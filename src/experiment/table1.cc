@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // table1.md: the paper's Table I recomputed from the result rows, then the paper's figures.
 // Means and standard deviations (sample, n - 1) of dU and dS are over individual remaining boxes,
 // as the paper's sums (~14 boxes x 500 piles) imply; runtimes are over selections.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One pile's trials (paper IV-B): each selector sees the pile through each knowledge mode, and
 // its choice is removed from the *true* pile, which is then settled and measured.
 

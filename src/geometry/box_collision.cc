@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "geometry/box_collision.h"
 
 #include <fcl/narrowphase/detail/primitive_shape_algorithm/box_box.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Narrow-phase contact between boxes and between a box and a fixed plane. Box-box comes from
 // FCL's port of ODE's dBoxBox (up to 8 points per pair, one normal per pair).

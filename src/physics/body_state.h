@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Plain arrays shared by the Simbody translation unit and the Eigen/FCL one. Debian's Simbody
 // and Eigen clash when both are visible in one translation unit (operator!=), so the two sides

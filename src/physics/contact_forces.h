@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Compliant contact between boxes, the ground and fixed walls: per contact point a Hunt-Crossley
 // normal force k d (1 + c d') and Coulomb friction from an anchored tangential spring (true

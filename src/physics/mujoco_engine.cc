@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The "mujoco" engine: MuJoCo 2.2.2 (Debian libmujoco-dev) with its native box-box and
 // box-plane contact, soft constraints and, by default, elliptic friction cones with no-slip
 // iterations, which hold a box on a slope without creep. The model is written as MJCF and

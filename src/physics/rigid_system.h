@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Free rigid bodies under gravity and a ForceField, integrated by Simbody. Eigen-free on
 // purpose: see body_state.h.

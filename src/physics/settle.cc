@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Engine-neutral physics: parameters, the engine list, settling to rest and certifying it.
 
 #include <cmath>

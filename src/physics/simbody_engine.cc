@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The "simbody" engine: boxes as Simbody free bodies (rigid_system.cc) under the compliant
 // contact of contact_forces.cc. docs/physics.md gives the model and its measured accuracy.
 

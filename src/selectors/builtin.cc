@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The one list of built-in selectors. A new selector is a new file with its register_*()
 // function and one line here.
 

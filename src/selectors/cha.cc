@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Centroid-Height Algorithm (paper III-A): remove the observed box whose centroid is highest.
 
 #include "adom/selector_registry.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Dynamics-Based Algorithm (paper III-B): simulate the observed pile without each candidate; its
 // rank is the largest individual |dU| of the other observed boxes; choose the lowest.
 //

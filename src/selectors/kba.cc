@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Kinematics-Based Algorithm (paper III-C): rank a box by the area of its spherical polygon of
 // free translation directions; a box with a contact normal pointing up carries something and
 // ranks 0; refuse when every rank is 0.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The free translation directions of a box held by unilateral contacts: the spherical polygon
 // F = {d : |d| = 1, d . n_i <= 0 for every outward contact normal n_i}. docs/selectors.md.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target for everything a client or a file can hand adom before any physics runs:
 // scene JSON (files, `adom --scene`), CreateSessionRequest and SelectObjectRequest bytes (the
 // server's requests), validated into core structs, observed, and selector parameters checked.

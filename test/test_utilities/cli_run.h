@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Runs the `adom` binary the way a script does: stdout, stderr and the exit code.
 

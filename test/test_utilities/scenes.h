@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Hand-built scenes for tests: every pose below is computed by hand, so tests can compare the
 // library with independent expectations.

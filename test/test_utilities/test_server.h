@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // An adom server on a free loopback port inside the test process, and a stub to call it.
 

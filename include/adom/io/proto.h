@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The one boundary between generated protobuf types and the core's plain structs. Used by the
 // scene files, the CLI's JSON output and the gRPC server.
