@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Cross-engine agreement: on seeded piles certified at rest by both engines, every box is removed
-// in each engine from the same pile, and the outcomes are compared: the confusion matrix of safe
+// in each engine from the same pile (settled to that engine's contact equilibrium first), and the
+// outcomes are compared: the confusion matrix of safe
 // (max dU < 0.5 J) / in between / unsafe (> 5 J), the safe<->unsafe flips, and the per-pile rank
 // correlation (Spearman) of max dU. Targets (issue 9): >= 95% same class, <= 1% flips.
 
@@ -77,11 +78,15 @@ int main(int argc, char** argv) {
       ++skipped;
       continue;
     }
+    // Each engine removes from its own equilibrium of the shared pile: the engines' contacts differ
+    // in compliance (a 170 kg box sinks 0.3 mm more in simbody, 0.5 J), which is not what the
+    // comparison is about.
+    const adom::Scene pile_a = adom::settle(g->pile, a).scene, pile_b = adom::settle(g->pile, b).scene;
     std::vector<double> du_a, du_b;
     int same = 0, flips = 0;
     for (const adom::Box& box : g->pile.boxes) {
-      const double x = adom::remove_box(g->pile, box.id, a)->disturbance.max_dU;
-      const double y = adom::remove_box(g->pile, box.id, b)->disturbance.max_dU;
+      const double x = adom::remove_box(pile_a, box.id, a)->disturbance.max_dU;
+      const double y = adom::remove_box(pile_b, box.id, b)->disturbance.max_dU;
       du_a.push_back(x);
       du_b.push_back(y);
       const int ca = outcome_class(x), cb = outcome_class(y);

@@ -142,6 +142,9 @@ TEST(Registry, RejectsUnknownSelectorsAndParameters) {
   EXPECT_FALSE(default_registry().create("dba", {{"horizon", -1}}));
   EXPECT_FALSE(default_registry().add(
       {"kba", "again", {}, [](const ParamValues&, const SelectorContext&) { return nullptr; }}));
+  SelectorRegistry own;
+  ASSERT_TRUE(own.add({"null", "makes nothing", {}, [](const ParamValues&, const SelectorContext&) { return nullptr; }}));
+  EXPECT_FALSE(own.create("null"));
   PhysicsParams unknown;
   unknown.engine = "ode";
   const auto dba = default_registry().create("dba", {}, {unknown});

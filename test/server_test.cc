@@ -457,6 +457,7 @@ TEST(Server, LoadsThePluginAndSelectsWithIt) {
   ASSERT_TRUE(rpc(*t.stub, &Stub::SelectObject, select_request(id, "top"), sel).ok());
   EXPECT_EQ(sel.result().selected(), 2);
   EXPECT_NEAR(sel.result().ranks(1).rank(), 0.6, 1e-12);
+  EXPECT_GT(sel.result().seconds(), 0.0);  // timed by the framework: the plug-in does not time itself
 
   EXPECT_FALSE(server::Server::start(server::ServerOptions{.listen = "127.0.0.1:0", .plugin_dir = "/nonexistent"}));
 }

@@ -46,7 +46,7 @@ struct Selection {
   std::optional<int> selected;  // empty: no safe option (or stopped)
   std::vector<Rank> ranks;      // one per observed box, in observation order
   std::optional<Eigen::Vector3d> direction;  // suggested unit removal direction (KBA)
-  double seconds = 0.0;         // wall time of rank()
+  double seconds = 0.0;         // wall time of rank(), measured by the registry's wrapper
   bool stopped = false;         // the StopCondition fired before the selection finished
 };
 

@@ -2,7 +2,6 @@
 // Centroid-Height Algorithm (paper III-A): remove the observed box whose centroid is highest.
 
 #include "adom/selector_registry.h"
-#include "selectors/timer.h"
 
 namespace adom {
 namespace {
@@ -11,11 +10,9 @@ class Cha final : public Selector {
  public:
   std::string name() const override { return "cha"; }
   Selection rank(const Observation& obs, const StopCondition&) const override {
-    Stopwatch clock;
     Selection s;
     for (const ObservedBox& b : obs.boxes) s.ranks.push_back({b.box.id, b.box.position.z(), true});
     s.selected = best_of(s.ranks, /*higher_is_better=*/true);
-    s.seconds = clock.seconds();
     return s;
   }
 };

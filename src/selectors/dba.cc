@@ -19,7 +19,6 @@
 #include "adom/metrics.h"
 #include "adom/physics.h"
 #include "adom/selector_registry.h"
-#include "selectors/timer.h"
 
 namespace adom {
 namespace {
@@ -46,7 +45,6 @@ class Dba final : public Selector {
   std::string name() const override { return "dba"; }
 
   Selection rank(const Observation& obs, const StopCondition& stop) const override {
-    Stopwatch clock;
     const Scene observed = obs.as_scene();
     std::vector<size_t> order(obs.boxes.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -74,7 +72,6 @@ class Dba final : public Selector {
     }
     s.stopped = stopped || stop.should_stop();
     if (!s.stopped) s.selected = best_of(s.ranks, /*higher_is_better=*/false, p_.resolution);
-    s.seconds = clock.seconds();
     return s;
   }
 

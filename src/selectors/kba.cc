@@ -5,7 +5,6 @@
 
 #include "adom/selector_registry.h"
 #include "selectors/spherical_polygon.h"
-#include "selectors/timer.h"
 
 namespace adom {
 namespace {
@@ -17,7 +16,6 @@ class Kba final : public Selector {
   std::string name() const override { return "kba"; }
 
   Selection rank(const Observation& obs, const StopCondition&) const override {
-    Stopwatch clock;
     Selection s;
     std::vector<std::optional<Eigen::Vector3d>> directions;
     std::vector<Eigen::Vector3d> normals;
@@ -41,7 +39,6 @@ class Kba final : public Selector {
         s.selected = best;
         s.direction = directions[i];
       }
-    s.seconds = clock.seconds();
     return s;
   }
 

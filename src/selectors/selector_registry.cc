@@ -4,6 +4,7 @@
 #include "adom/quote.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace adom {
@@ -25,6 +26,26 @@ std::optional<int> best_of(const std::vector<Rank>& ranks, bool higher_is_better
   return id;
 }
 
+namespace {
+
+// Every selector, built-in or plug-in, is timed the same way: the wall time of its rank().
+class Timed final : public Selector {
+ public:
+  explicit Timed(std::unique_ptr<Selector> inner) : inner_(std::move(inner)) {}
+  std::string name() const override { return inner_->name(); }
+  Selection rank(const Observation& observation, const StopCondition& stop) const override {
+    const auto start = std::chrono::steady_clock::now();
+    Selection s = inner_->rank(observation, stop);
+    s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return s;
+  }
+
+ private:
+  std::unique_ptr<Selector> inner_;
+};
+
+}  // namespace
+
 Result<std::unique_ptr<Selector>> SelectorRegistry::create(const std::string& name,
                                                            const ParamValues& values,
                                                            const SelectorContext& context) const {
@@ -34,7 +55,9 @@ Result<std::unique_ptr<Selector>> SelectorRegistry::create(const std::string& na
   auto complete = complete_params(info->params, values, "selector " + quoted(name));
   if (!complete) return Error{complete.error()};
   if (auto e = context.physics.invalid_reason(); !e.empty()) return Error{e};
-  return info->make(*complete, context);
+  std::unique_ptr<Selector> made = info->make(*complete, context);
+  if (!made) return Error{"selector " + quoted(name) + "'s factory made nothing"};
+  return std::unique_ptr<Selector>(std::make_unique<Timed>(std::move(made)));
 }
 
 SelectorRegistry& default_registry() {
