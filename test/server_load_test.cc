@@ -145,7 +145,9 @@ TEST(ServerLoad, SigtermUnderLoadExitsCleanlyWithinTheGracePeriod) {
   ASSERT_GT(server.port, 0);
   auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server.port), grpc::InsecureChannelCredentials());
   auto stub = v1::PileService::NewStub(channel);
-  const std::string id = testing::create_session(*stub, small_pile());
+  // DBA works on a session of its own, so the KBA calls are not queued behind it.
+  const std::string kba_session = testing::create_session(*stub, small_pile());
+  const std::string dba_session = testing::create_session(*stub, small_pile());
   std::atomic<int> answered{0}, unexpected{0};
   {
     std::vector<std::jthread> clients;
@@ -154,7 +156,7 @@ TEST(ServerLoad, SigtermUnderLoadExitsCleanlyWithinTheGracePeriod) {
         auto own = v1::PileService::NewStub(channel);
         for (int i = 0; i < 200; ++i) {
           v1::SelectObjectRequest req;
-          req.set_session_id(id);
+          req.set_session_id(c == 0 ? dba_session : kba_session);
           req.set_selector(c == 0 ? "dba" : "kba");
           (*req.mutable_params())[c == 0 ? "horizon" : "up_tolerance"] = c == 0 ? 20 : 0.05;
           v1::SelectObjectResponse res;
@@ -165,7 +167,10 @@ TEST(ServerLoad, SigtermUnderLoadExitsCleanlyWithinTheGracePeriod) {
             ++unexpected;
         }
       });
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    // Under load means: calls are being answered. Waiting for that, not a fixed time, keeps the
+    // test deterministic on a busy machine.
+    for (int k = 0; k < 1000 && answered.load() == 0; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
     ASSERT_EQ(kill(server.pid, SIGTERM), 0);
     double seconds = 0;
     EXPECT_EQ(wait_exit(server.pid, 10.0, seconds), 0);
