@@ -12,10 +12,11 @@
 
 namespace adom::bench {
 
-inline Scene cached_pile(const std::string& dir, int objects, uint64_t seed, const PhysicsParams& physics = {}) {
+inline Scene cached_pile(const std::string& dir, int objects, uint64_t seed,
+                         const PhysicsParams& physics = {}) {
   std::filesystem::create_directories(dir);
-  const std::string path =
-      dir + "/pile-" + physics.engine + "-" + std::to_string(objects) + "-" + std::to_string(seed) + ".json";
+  const std::string path = dir + "/pile-" + physics.engine + "-" + std::to_string(objects) + "-" +
+                           std::to_string(seed) + ".json";
   if (auto s = load_scene(path)) return *s;
   PileSpec spec;
   spec.objects = objects;

@@ -35,7 +35,8 @@ std::vector<double> ranks_of(const std::vector<double>& v) {
 double spearman(const std::vector<double>& a, const std::vector<double>& b) {
   const std::vector<double> ra = ranks_of(a), rb = ranks_of(b);
   const double n = static_cast<double>(a.size());
-  const double ma = std::accumulate(ra.begin(), ra.end(), 0.0) / n, mb = std::accumulate(rb.begin(), rb.end(), 0.0) / n;
+  const double ma = std::accumulate(ra.begin(), ra.end(), 0.0) / n,
+               mb = std::accumulate(rb.begin(), rb.end(), 0.0) / n;
   double sab = 0, saa = 0, sbb = 0;
   for (size_t i = 0; i < ra.size(); ++i) {
     sab += (ra[i] - ma) * (rb[i] - mb);
@@ -55,7 +56,8 @@ int main(int argc, char** argv) {
   app.add_option("--first-seed", first_seed)->capture_default_str();
   app.add_option("--min-objects", min_objects)->capture_default_str();
   app.add_option("--max-objects", max_objects)->capture_default_str();
-  app.add_option("--generator", generator, "engine that generates the piles")->capture_default_str();
+  app.add_option("--generator", generator, "engine that generates the piles")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   adom::PhysicsParams a, b;
@@ -81,7 +83,8 @@ int main(int argc, char** argv) {
     // Each engine removes from its own equilibrium of the shared pile: the engines' contacts differ
     // in compliance (a 170 kg box sinks 0.3 mm more in simbody, 0.5 J), which is not what the
     // comparison is about.
-    const adom::Scene pile_a = adom::settle(g->pile, a).scene, pile_b = adom::settle(g->pile, b).scene;
+    const adom::Scene pile_a = adom::settle(g->pile, a).scene,
+                      pile_b = adom::settle(g->pile, b).scene;
     std::vector<double> du_a, du_b;
     int same = 0, flips = 0;
     for (const adom::Box& box : g->pile.boxes) {
@@ -96,12 +99,13 @@ int main(int argc, char** argv) {
     }
     candidates += static_cast<int>(du_a.size());
     correlations.push_back(spearman(du_a, du_b));
-    std::printf("%6d %6zu %8d %8d %10.3f\n", first_seed + k, du_a.size(), same, flips, correlations.back());
+    std::printf("%6d %6zu %8d %8d %10.3f\n", first_seed + k, du_a.size(), same, flips,
+                correlations.back());
     std::fflush(stdout);
   }
   const char* names[3] = {"safe", "between", "unsafe"};
-  std::printf("\nrows simbody, columns mujoco (%d candidates on %d piles, %d skipped)\n%10s", candidates,
-              piles - skipped, skipped, "");
+  std::printf("\nrows simbody, columns mujoco (%d candidates on %d piles, %d skipped)\n%10s",
+              candidates, piles - skipped, skipped, "");
   for (const char* n : names) std::printf(" %9s", n);
   std::printf("\n");
   int same = 0;
@@ -113,7 +117,9 @@ int main(int argc, char** argv) {
   }
   const int flips = confusion[0][2] + confusion[2][0];
   std::sort(correlations.begin(), correlations.end());
-  std::printf("same class %.1f%% (target >= 95%%), safe<->unsafe flips %.2f%% (target <= 1%%), median spearman %.3f\n",
-              candidates ? 100.0 * same / candidates : 0.0, candidates ? 100.0 * flips / candidates : 0.0,
-              correlations.empty() ? 0.0 : correlations[correlations.size() / 2]);
+  std::printf(
+      "same class %.1f%% (target >= 95%%), safe<->unsafe flips %.2f%% (target <= 1%%), median "
+      "spearman %.3f\n",
+      candidates ? 100.0 * same / candidates : 0.0, candidates ? 100.0 * flips / candidates : 0.0,
+      correlations.empty() ? 0.0 : correlations[correlations.size() / 2]);
 }

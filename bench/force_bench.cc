@@ -11,8 +11,8 @@ namespace {
 void BM_EngineWork(benchmark::State& state, const std::string& engine) {
   adom::PhysicsParams params;
   params.engine = engine;
-  const adom::Scene pile =
-      adom::bench::cached_pile(adom::bench::pile_cache(), static_cast<int>(state.range(0)), 2000, params);
+  const adom::Scene pile = adom::bench::cached_pile(adom::bench::pile_cache(),
+                                                    static_cast<int>(state.range(0)), 2000, params);
   auto sim = std::move(adom::start_simulation(pile, params)).value();
   long work = 0;
   for (auto _ : state) {
@@ -23,8 +23,16 @@ void BM_EngineWork(benchmark::State& state, const std::string& engine) {
   state.counters["s_per_unit"] = benchmark::Counter(
       static_cast<double>(work), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK_CAPTURE(BM_EngineWork, simbody, std::string("simbody"))->Arg(5)->Arg(15)->Arg(25)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_EngineWork, mujoco, std::string("mujoco"))->Arg(5)->Arg(15)->Arg(25)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EngineWork, simbody, std::string("simbody"))
+    ->Arg(5)
+    ->Arg(15)
+    ->Arg(25)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EngineWork, mujoco, std::string("mujoco"))
+    ->Arg(5)
+    ->Arg(15)
+    ->Arg(25)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

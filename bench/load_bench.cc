@@ -44,23 +44,26 @@ grpc::Status one_call(Stub& stub, const std::string& kind, const std::string& se
   return stub.SelectObject(&ctx, req, &res);
 }
 
-Run load(const std::string& address, const std::vector<std::string>& sessions, const std::string& kind, int clients,
-         double seconds) {
+Run load(const std::string& address, const std::vector<std::string>& sessions,
+         const std::string& kind, int clients, double seconds) {
   std::vector<Run> per(clients);
-  const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(seconds));
   {
     std::vector<std::jthread> threads;
     for (int c = 0; c < clients; ++c)
       threads.emplace_back([&, c] {
         grpc::ChannelArguments args;
         args.SetInt("adom.bench.client", c);  // one connection per client
-        auto stub = adom::v1::PileService::NewStub(grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args));
+        auto stub = adom::v1::PileService::NewStub(
+            grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args));
         one_call(*stub, kind, sessions[c]);  // connect outside the measurement
         const auto t0 = Clock::now();
         while (Clock::now() < end) {
           const auto a = Clock::now();
           const bool ok = one_call(*stub, kind, sessions[c]).ok();
-          per[c].latencies_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - a).count());
+          per[c].latencies_ms.push_back(
+              std::chrono::duration<double, std::milli>(Clock::now() - a).count());
           per[c].errors += !ok;
         }
         per[c].seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -84,11 +87,15 @@ int main(int argc, char** argv) {
   std::vector<int> clients{1, 2, 4, 8, 16};
   double seconds = 3.0;
   int objects = 15;
-  app.add_option("--server", address, "HOST:PORT of a running server (default: start one in-process)");
+  app.add_option("--server", address,
+                 "HOST:PORT of a running server (default: start one in-process)");
   app.add_option("--clients", clients, "client counts")->delimiter(',')->capture_default_str();
   app.add_option("--seconds", seconds, "seconds per measurement")->capture_default_str();
   app.add_option("--objects", objects, "boxes in each session's pile")->capture_default_str();
-  app.add_option("--log-level", log_level, "the in-process server's log level (info logs every call)")->capture_default_str()->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.add_option("--log-level", log_level,
+                 "the in-process server's log level (info logs every call)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   CLI11_PARSE(app, argc, argv);
   spdlog::set_default_logger(spdlog::stderr_color_mt("adom-server"));  // stdout holds the table
   spdlog::set_level(spdlog::level::from_str(log_level));
@@ -104,7 +111,8 @@ int main(int argc, char** argv) {
   spec.seed = 2000;
   spec.objects = objects;
   const adom::Scene pile = adom::generate_pile(spec, adom::PhysicsParams{}).value().pile;
-  auto stub = adom::v1::PileService::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  auto stub = adom::v1::PileService::NewStub(
+      grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
   const int most = *std::max_element(clients.begin(), clients.end());
   std::vector<std::string> sessions;
   for (int c = 0; c < most; ++c) {
@@ -112,17 +120,20 @@ int main(int argc, char** argv) {
     adom::v1::CreateSessionRequest req;
     *req.mutable_scene() = adom::io::to_proto(pile);
     adom::v1::CreateSessionResponse res;
-    if (!stub->CreateSession(&ctx, req, &res).ok()) return std::fprintf(stderr, "CreateSession failed\n"), 1;
+    if (!stub->CreateSession(&ctx, req, &res).ok())
+      return std::fprintf(stderr, "CreateSession failed\n"), 1;
     sessions.push_back(res.session_id());
   }
-  std::printf("%zu-box pile, %g s per row, server log level %s\n", pile.boxes.size(), seconds, log_level.c_str());
-  std::printf("%-8s %8s %10s %10s %12s %8s\n", "call", "clients", "p50 ms", "p99 ms", "calls/s", "errors");
+  std::printf("%zu-box pile, %g s per row, server log level %s\n", pile.boxes.size(), seconds,
+              log_level.c_str());
+  std::printf("%-8s %8s %10s %10s %12s %8s\n", "call", "clients", "p50 ms", "p99 ms", "calls/s",
+              "errors");
   for (const char* kind : {"observe", "kba"})
     for (int c : clients) {
       const Run r = load(address, sessions, kind, c, seconds);
       const auto& l = r.latencies_ms;
-      std::printf("%-8s %8d %10.3f %10.3f %12.0f %8ld\n", kind, c, l[l.size() / 2], l[l.size() * 99 / 100],
-                  static_cast<double>(l.size()) / r.seconds, r.errors);
+      std::printf("%-8s %8d %10.3f %10.3f %12.0f %8ld\n", kind, c, l[l.size() / 2],
+                  l[l.size() * 99 / 100], static_cast<double>(l.size()) / r.seconds, r.errors);
       std::fflush(stdout);
     }
 }

@@ -22,7 +22,9 @@ double median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
-double largest(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
+double largest(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+}
 
 }  // namespace
 
@@ -34,14 +36,15 @@ int main(int argc, char** argv) {
   app.add_option("--engines", engines, "engines to compare")->delimiter(',')->capture_default_str();
   app.add_option("--sizes", sizes, "pile sizes")->delimiter(',')->capture_default_str();
   app.add_option("--seeds", seeds, "seeds per size")->capture_default_str();
-  app.add_option("--removals", removals, "boxes removed from the 15-box pile (and DBA runs)")->capture_default_str();
+  app.add_option("--removals", removals, "boxes removed from the 15-box pile (and DBA runs)")
+      ->capture_default_str();
   app.add_option("--first-seed", first_seed)->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   const std::string cache = adom::bench::pile_cache();
 
   std::printf("generate+settle+certify (drop, settle in walls, settle without, re-settle check)\n");
-  std::printf("%8s %8s %9s %9s %9s %8s %9s %9s\n", "engine", "objects", "median s", "min s", "max s",
-              "sim s", "resettle", "redraws");
+  std::printf("%8s %8s %9s %9s %9s %8s %9s %9s\n", "engine", "objects", "median s", "min s",
+              "max s", "sim s", "resettle", "redraws");
   for (const std::string& engine : engines) {
     adom::PhysicsParams params;
     params.engine = engine;
@@ -56,7 +59,8 @@ int main(int argc, char** argv) {
         const auto g = adom::generate_pile(spec, params);
         wall.push_back(seconds_since(t0));
         if (!g) {
-          std::printf("%8s %8d seed %d: %s\n", engine.c_str(), n, first_seed + k, g.error().c_str());
+          std::printf("%8s %8d seed %d: %s\n", engine.c_str(), n, first_seed + k,
+                      g.error().c_str());
           continue;
         }
         sim.push_back(g->settle_time);
@@ -68,13 +72,16 @@ int main(int argc, char** argv) {
                                     adom::scene_to_json(g->pile));
       }
       std::printf("%8s %8d %9.2f %9.2f %9.2f %8.2f %9d %9d\n", engine.c_str(), n, median(wall),
-                  *std::min_element(wall.begin(), wall.end()), largest(wall), median(sim), resettles, redraws);
+                  *std::min_element(wall.begin(), wall.end()), largest(wall), median(sim),
+                  resettles, redraws);
       std::fflush(stdout);
     }
   }
 
-  std::printf("\nremove+resettle+certify and DBA (full knowledge) on the 15-box pile of seed %d\n", first_seed);
-  std::printf("%8s %8s %10s %10s %10s %8s\n", "engine", "box", "wall s", "sim s", "max dU J", "rest");
+  std::printf("\nremove+resettle+certify and DBA (full knowledge) on the 15-box pile of seed %d\n",
+              first_seed);
+  std::printf("%8s %8s %10s %10s %10s %8s\n", "engine", "box", "wall s", "sim s", "max dU J",
+              "rest");
   for (const std::string& engine : engines) {
     adom::PhysicsParams params;
     params.engine = engine;
@@ -85,16 +92,17 @@ int main(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       const auto r = adom::remove_box(pile15, id, params);
       wall.push_back(seconds_since(t0));
-      std::printf("%8s %8d %10.3f %10.2f %10.3f %8s\n", engine.c_str(), id, wall.back(), r->settle_time,
-                  r->disturbance.max_dU, r->rest ? "yes" : "no");
+      std::printf("%8s %8d %10.3f %10.2f %10.3f %8s\n", engine.c_str(), id, wall.back(),
+                  r->settle_time, r->disturbance.max_dU, r->rest ? "yes" : "no");
     }
     std::printf("%8s median remove+resettle+certify: %.3f s\n", engine.c_str(), median(wall));
     const auto dba = adom::default_registry().create("dba", {}, {params});
     const adom::Observation obs = *adom::observe(pile15, {});
     std::vector<double> dba_s;
-    for (int k = 0; k < std::max(1, removals / 2); ++k) dba_s.push_back(dba.value()->rank(obs, {}).seconds);
-    std::printf("%8s DBA on 15 boxes: median %.3f s, max %.3f s (%zu runs)\n", engine.c_str(), median(dba_s),
-                largest(dba_s), dba_s.size());
+    for (int k = 0; k < std::max(1, removals / 2); ++k)
+      dba_s.push_back(dba.value()->rank(obs, {}).seconds);
+    std::printf("%8s DBA on 15 boxes: median %.3f s, max %.3f s (%zu runs)\n", engine.c_str(),
+                median(dba_s), largest(dba_s), dba_s.size());
     std::fflush(stdout);
   }
 }

@@ -49,10 +49,11 @@ int main(int argc, char** argv) {
           opt.knowledge = mode;
           const adom::Observation obs = *adom::observe(s, opt);
           const int r = name == "dba" ? 1 : reps;
-          for (int i = 0; i < r; ++i) times.push_back((*selector)->rank(obs, adom::StopCondition{}).seconds);
+          for (int i = 0; i < r; ++i)
+            times.push_back((*selector)->rank(obs, adom::StopCondition{}).seconds);
         }
-        std::printf("%8d %9s %8s %14.3e %14.3e\n", n, name.c_str(), adom::to_string(mode), median(times),
-                    *std::max_element(times.begin(), times.end()));
+        std::printf("%8d %9s %8s %14.3e %14.3e\n", n, name.c_str(), adom::to_string(mode),
+                    median(times), *std::max_element(times.begin(), times.end()));
         std::fflush(stdout);
       }
     }

@@ -10,10 +10,10 @@
 #include <cstdio>
 #include <iostream>
 
-#include "adom/version.h"
 #include "adom/io/proto.h"
 #include "adom/scene_io.h"
 #include "adom/v1/pile_service.grpc.pb.h"
+#include "adom/version.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 namespace {
@@ -48,7 +48,8 @@ class Client {
     }
     if (!o.token_file.empty()) {
       token_ = need_file(o.token_file);
-      while (!token_.empty() && std::isspace(static_cast<unsigned char>(token_.back()))) token_.pop_back();
+      while (!token_.empty() && std::isspace(static_cast<unsigned char>(token_.back())))
+        token_.pop_back();
     }
     channel_ = grpc::CreateChannel(o.server, creds);
     stub_ = PileService::NewStub(channel_);
@@ -65,7 +66,8 @@ class Client {
   }
 
   void prepare(grpc::ClientContext& ctx) const {
-    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(static_cast<long>(o_.timeout * 1000)));
+    ctx.set_deadline(std::chrono::system_clock::now() +
+                     std::chrono::milliseconds(static_cast<long>(o_.timeout * 1000)));
     if (!token_.empty()) ctx.AddMetadata("authorization", "Bearer " + token_);
   }
 
@@ -86,9 +88,12 @@ class Client {
 
 adom::v1::Knowledge knowledge_of(const std::string& name) {
   adom::v1::Knowledge k;
-  if (name == "full") k.set_mode(adom::v1::KNOWLEDGE_MODE_FULL);
-  else if (name == "partial") k.set_mode(adom::v1::KNOWLEDGE_MODE_PARTIAL);
-  else throw CLI::ValidationError("--knowledge", "takes full or partial, not '" + name + "'");
+  if (name == "full")
+    k.set_mode(adom::v1::KNOWLEDGE_MODE_FULL);
+  else if (name == "partial")
+    k.set_mode(adom::v1::KNOWLEDGE_MODE_PARTIAL);
+  else
+    throw CLI::ValidationError("--knowledge", "takes full or partial, not '" + name + "'");
   return k;
 }
 
@@ -105,10 +110,14 @@ std::string create(Client& c, const Options& o) {
   if (!o.engine.empty()) req.mutable_physics()->set_engine(o.engine);
   for (const std::string& p : o.physics) {
     adom::ParamValues values;
-    if (auto r = adom::parse_param(p, values); !r) throw CLI::ValidationError("--physics", r.error());
+    if (auto r = adom::parse_param(p, values); !r)
+      throw CLI::ValidationError("--physics", r.error());
     for (const auto& [k, v] : values) (*req.mutable_physics()->mutable_params())[k] = v;
   }
-  return c.call<adom::v1::CreateSessionRequest, adom::v1::CreateSessionResponse>("CreateSession", req, &PileService::Stub::CreateSession).session_id();
+  return c
+      .call<adom::v1::CreateSessionRequest, adom::v1::CreateSessionResponse>(
+          "CreateSession", req, &PileService::Stub::CreateSession)
+      .session_id();
 }
 
 adom::v1::SelectObjectRequest select_request(const Options& o, const std::string& session) {
@@ -124,18 +133,21 @@ adom::v1::SelectObjectRequest select_request(const Options& o, const std::string
   return req;
 }
 
-adom::v1::RemoveObjectResponse remove(Client& c, const Options& o, const std::string& session, int id) {
+adom::v1::RemoveObjectResponse remove(Client& c, const Options& o, const std::string& session,
+                                      int id) {
   adom::v1::RemoveObjectRequest req;
   req.set_session_id(session);
   req.set_object_id(id);
   req.set_max_du(o.max_du);
-  return c.call<adom::v1::RemoveObjectRequest, adom::v1::RemoveObjectResponse>("RemoveObject", req, &PileService::Stub::RemoveObject);
+  return c.call<adom::v1::RemoveObjectRequest, adom::v1::RemoveObjectResponse>(
+      "RemoveObject", req, &PileService::Stub::RemoveObject);
 }
 
 // Select and remove until the pile is gone or the selector refuses.
 int clear(Client& c, const Options& o) {
   const std::string session = o.session.empty() ? create(c, o) : o.session;
-  std::printf("session %s: clearing with %s (%s knowledge)\n", session.c_str(), o.selector.c_str(), o.knowledge.c_str());
+  std::printf("session %s: clearing with %s (%s knowledge)\n", session.c_str(), o.selector.c_str(),
+              o.knowledge.c_str());
   double total = 0.0;
   for (int step = 1; step <= o.max_steps; ++step) {
     const auto sel = c.call<adom::v1::SelectObjectRequest, adom::v1::SelectObjectResponse>(
@@ -145,16 +157,17 @@ int clear(Client& c, const Options& o) {
       return 0;
     }
     if (!sel.result().has_selected()) {
-      std::printf("step %d: %s found no safe option among %d boxes; stopping\n", step, o.selector.c_str(),
-                  sel.result().observed_size());
+      std::printf("step %d: %s found no safe option among %d boxes; stopping\n", step,
+                  o.selector.c_str(), sel.result().observed_size());
       return 0;
     }
     const int id = sel.result().selected();
     const auto rem = remove(c, o, session, id);
     total += rem.result().sum_du();
-    std::printf("step %d: removed box %d (selection %.3g s): max dU %.4g J, sum dU %.4g J, %s, %d left\n", step, id,
-                sel.result().seconds(), rem.result().max_du(), rem.result().sum_du(),
-                rem.within_threshold() ? "within threshold" : "OVER threshold", rem.scene().objects_size());
+    std::printf(
+        "step %d: removed box %d (selection %.3g s): max dU %.4g J, sum dU %.4g J, %s, %d left\n",
+        step, id, sel.result().seconds(), rem.result().max_du(), rem.result().sum_du(),
+        rem.within_threshold() ? "within threshold" : "OVER threshold", rem.scene().objects_size());
     std::fflush(stdout);
   }
   return 0;
@@ -168,12 +181,14 @@ int watch(Client& c, const Options& o) {
   auto reader = c.stub().WatchSession(&ctx, req);
   adom::v1::WatchSessionResponse event;
   while (reader->Read(&event)) {
-    std::printf("%s sim_time=%.2f object=%d boxes=%d\n", adom::v1::SessionEventKind_Name(event.kind()).c_str(),
-                event.sim_time(), event.object_id(), event.scene().objects_size());
+    std::printf("%s sim_time=%.2f object=%d boxes=%d\n",
+                adom::v1::SessionEventKind_Name(event.kind()).c_str(), event.sim_time(),
+                event.object_id(), event.scene().objects_size());
     std::fflush(stdout);
   }
   const grpc::Status s = reader->Finish();
-  if (!s.ok() && s.error_code() != grpc::StatusCode::DEADLINE_EXCEEDED) throw CallFailed{"WatchSession", s};
+  if (!s.ok() && s.error_code() != grpc::StatusCode::DEADLINE_EXCEEDED)
+    throw CallFailed{"WatchSession", s};
   return 0;
 }
 
@@ -190,7 +205,9 @@ int health(Client& c) {
   return serving ? 0 : 1;
 }
 
-void print(const google::protobuf::Message& m) { std::printf("%s\n", adom::io::to_json(m).c_str()); }
+void print(const google::protobuf::Message& m) {
+  std::printf("%s\n", adom::io::to_json(m).c_str());
+}
 
 }  // namespace
 
@@ -200,23 +217,28 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   Options o;
   app.add_option("--server", o.server, "HOST:PORT of adom-server")->capture_default_str();
-  app.add_option("--token-file", o.token_file, "send this file's token as 'authorization: Bearer ...'");
+  app.add_option("--token-file", o.token_file,
+                 "send this file's token as 'authorization: Bearer ...'");
   app.add_option("--tls-ca", o.tls_ca, "PEM root certificate: connect with TLS");
   app.add_option("--timeout", o.timeout, "deadline per call, s")->capture_default_str();
-  auto add_session = [&](CLI::App* cmd) { cmd->add_option("--session", o.session, "session id")->required(); };
+  auto add_session = [&](CLI::App* cmd) {
+    cmd->add_option("--session", o.session, "session id")->required();
+  };
   auto add_pile = [&](CLI::App* cmd) {
     cmd->add_option("--seed", o.seed, "generator seed")->capture_default_str();
     cmd->add_option("--objects", o.objects, "boxes (0: uniform in [5, 25])")->capture_default_str();
     cmd->add_option("--scene", o.scene_path, "scene file instead of a generated pile");
     cmd->add_option("--engine", o.engine, "the session's physics engine (default: the server's)");
-    cmd->add_option("--physics", o.physics, "the session's physics parameter key=value (repeatable)");
+    cmd->add_option("--physics", o.physics,
+                    "the session's physics parameter key=value (repeatable)");
   };
   auto add_selection = [&](CLI::App* cmd) {
     cmd->add_option("--selector", o.selector, "selector name")->capture_default_str();
     cmd->add_option("--knowledge", o.knowledge, "full|partial")->capture_default_str();
     cmd->add_option("--param", o.params, "selector parameter key=value (repeatable)");
   };
-  auto* health_cmd = app.add_subcommand("health", "ask the gRPC health service (exit 0 when SERVING)");
+  auto* health_cmd =
+      app.add_subcommand("health", "ask the gRPC health service (exit 0 when SERVING)");
   auto* create_cmd = app.add_subcommand("create", "create a session; prints its id");
   add_pile(create_cmd);
   auto* observe_cmd = app.add_subcommand("observe", "what a sensor sees of the session's pile");
@@ -229,7 +251,8 @@ int main(int argc, char** argv) {
   add_session(remove_cmd);
   remove_cmd->add_option("--object", o.object, "box id")->required();
   remove_cmd->add_option("--max-du", o.max_du, "perturbation threshold, J")->capture_default_str();
-  auto* clear_cmd = app.add_subcommand("clear", "select and remove until the pile is cleared or the selector refuses");
+  auto* clear_cmd = app.add_subcommand(
+      "clear", "select and remove until the pile is cleared or the selector refuses");
   clear_cmd->add_option("--session", o.session, "an existing session (default: create one)");
   add_pile(clear_cmd);
   add_selection(clear_cmd);
@@ -259,23 +282,27 @@ int main(int argc, char** argv) {
       print(c.call<ObserveRequest, ObserveResponse>("Observe", req, &PileService::Stub::Observe));
     }
     if (select_cmd->parsed())
-      print(c.call<SelectObjectRequest, SelectObjectResponse>("SelectObject", select_request(o, o.session),
-                                                              &PileService::Stub::SelectObject));
+      print(c.call<SelectObjectRequest, SelectObjectResponse>(
+          "SelectObject", select_request(o, o.session), &PileService::Stub::SelectObject));
     if (remove_cmd->parsed()) print(remove(c, o, o.session, o.object));
     if (scene_cmd->parsed()) {
       GetSceneRequest req;
       req.set_session_id(o.session);
-      print(c.call<GetSceneRequest, GetSceneResponse>("GetScene", req, &PileService::Stub::GetScene));
+      print(
+          c.call<GetSceneRequest, GetSceneResponse>("GetScene", req, &PileService::Stub::GetScene));
     }
     if (close_cmd->parsed()) {
       CloseSessionRequest req;
       req.set_session_id(o.session);
-      c.call<CloseSessionRequest, CloseSessionResponse>("CloseSession", req, &PileService::Stub::CloseSession);
+      c.call<CloseSessionRequest, CloseSessionResponse>("CloseSession", req,
+                                                        &PileService::Stub::CloseSession);
     }
     if (sessions_cmd->parsed())
-      print(c.call<ListSessionsRequest, ListSessionsResponse>("ListSessions", {}, &PileService::Stub::ListSessions));
+      print(c.call<ListSessionsRequest, ListSessionsResponse>("ListSessions", {},
+                                                              &PileService::Stub::ListSessions));
     if (selectors_cmd->parsed())
-      print(c.call<ListSelectorsRequest, ListSelectorsResponse>("ListSelectors", {}, &PileService::Stub::ListSelectors));
+      print(c.call<ListSelectorsRequest, ListSelectorsResponse>("ListSelectors", {},
+                                                                &PileService::Stub::ListSelectors));
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   } catch (const CallFailed& f) {

@@ -9,9 +9,9 @@
 #include <csignal>
 #include <iostream>
 
+#include "adom/version.h"
 #include "cli/bad_input.h"
 #include "cli/physics_options.h"
-#include "adom/version.h"
 #include "server.h"
 
 int main(int argc, char** argv) {
@@ -28,18 +28,27 @@ int main(int argc, char** argv) {
   adom::server::ServerOptions o;
   std::string log_level = "info";
   double grace = 10.0, idle = 600.0;
-  app.add_option("--listen", o.listen, "HOST:PORT to listen on (port 0: a free one, printed)")->capture_default_str();
+  app.add_option("--listen", o.listen, "HOST:PORT to listen on (port 0: a free one, printed)")
+      ->capture_default_str();
   app.add_option("--tls-cert", o.tls_cert, "PEM certificate chain (with --tls-key: TLS)");
   app.add_option("--tls-key", o.tls_key, "PEM private key");
-  app.add_option("--token-file", o.token_file, "file holding the bearer token every call must carry");
+  app.add_option("--token-file", o.token_file,
+                 "file holding the bearer token every call must carry");
   app.add_option("--plugin-dir", o.plugin_dir, "load selector plug-ins (*.so) from this directory");
-  app.add_option("--max-sessions", o.limits.max_sessions, "sessions held at once")->capture_default_str();
+  app.add_option("--max-sessions", o.limits.max_sessions, "sessions held at once")
+      ->capture_default_str();
   app.add_option("--max-boxes", o.limits.max_boxes, "boxes per pile")->capture_default_str();
-  app.add_option("--max-message-bytes", o.max_message_bytes, "largest request or response")->capture_default_str();
-  app.add_option("--idle-expiry", idle, "seconds after which an unused session is closed")->capture_default_str();
-  app.add_option("--grace", grace, "seconds running calls get to finish on shutdown")->capture_default_str();
-  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")->capture_default_str()->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
-  adom::cli::PhysicsOptions physics;  // sessions' default; CreateSessionRequest.physics overrides it
+  app.add_option("--max-message-bytes", o.max_message_bytes, "largest request or response")
+      ->capture_default_str();
+  app.add_option("--idle-expiry", idle, "seconds after which an unused session is closed")
+      ->capture_default_str();
+  app.add_option("--grace", grace, "seconds running calls get to finish on shutdown")
+      ->capture_default_str();
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  adom::cli::PhysicsOptions
+      physics;  // sessions' default; CreateSessionRequest.physics overrides it
   adom::cli::add_physics_options(&app, physics);
   try {
     app.parse(argc, argv);
@@ -66,8 +75,8 @@ int main(int argc, char** argv) {
   }
   const std::string host = o.listen.substr(0, o.listen.rfind(':'));
   std::cout << "listening on " << host << ":" << (*server)->port() << std::endl;
-  spdlog::info("listening on {}:{}{}{}", host, (*server)->port(), o.tls_cert.empty() ? "" : " (TLS)",
-               o.token_file.empty() ? "" : " (token required)");
+  spdlog::info("listening on {}:{}{}{}", host, (*server)->port(),
+               o.tls_cert.empty() ? "" : " (TLS)", o.token_file.empty() ? "" : " (token required)");
 
   int sig = 0;
   sigwait(&signals, &sig);

@@ -1,9 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "pile_service.h"
 
-#include "adom/quote.h"
-#include "deadline.h"
-
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -11,7 +8,9 @@
 #include "adom/generator.h"
 #include "adom/io/proto.h"
 #include "adom/observation.h"
+#include "adom/quote.h"
 #include "adom/removal.h"
+#include "deadline.h"
 
 namespace adom::server {
 namespace {
@@ -27,16 +26,22 @@ std::optional<Clock::time_point> deadline_of(const grpc::ServerContext* ctx) {
 }
 
 Status stopped_status(const StopCondition& stop, const char* what) {
-  if (stop.past_deadline()) return {StatusCode::DEADLINE_EXCEEDED, std::string(what) + " passed the call's deadline"};
+  if (stop.past_deadline())
+    return {StatusCode::DEADLINE_EXCEEDED, std::string(what) + " passed the call's deadline"};
   return {StatusCode::CANCELLED, std::string(what) + " was cancelled"};
 }
 
 Status read_knowledge(const v1::Knowledge& k, ObserveOptions& options) {
   switch (k.mode()) {
     case v1::KNOWLEDGE_MODE_UNSPECIFIED:
-    case v1::KNOWLEDGE_MODE_FULL: options.knowledge = Knowledge::kFull; break;
-    case v1::KNOWLEDGE_MODE_PARTIAL: options.knowledge = Knowledge::kPartial; break;
-    default: return invalid("unknown knowledge mode " + std::to_string(k.mode()));
+    case v1::KNOWLEDGE_MODE_FULL:
+      options.knowledge = Knowledge::kFull;
+      break;
+    case v1::KNOWLEDGE_MODE_PARTIAL:
+      options.knowledge = Knowledge::kPartial;
+      break;
+    default:
+      return invalid("unknown knowledge mode " + std::to_string(k.mode()));
   }
   if (k.has_viewpoint()) {
     const v1::Vec3& v = k.viewpoint();
@@ -61,8 +66,12 @@ bool equal_in_constant_time(const std::string& a, const std::string& b) {
 
 }  // namespace
 
-PileService::PileService(const SelectorRegistry& registry, ServiceLimits limits, PhysicsParams physics, std::string token)
-    : registry_(registry), limits_(limits), physics_(physics), token_(std::move(token)),
+PileService::PileService(const SelectorRegistry& registry, ServiceLimits limits,
+                         PhysicsParams physics, std::string token)
+    : registry_(registry),
+      limits_(limits),
+      physics_(physics),
+      token_(std::move(token)),
       sessions_(limits.max_sessions, limits.idle_expiry) {}
 
 void PileService::stop() {
@@ -77,12 +86,14 @@ Status PileService::authorize(const grpc::ServerContext* ctx) const {
   const auto it = md.find("authorization");
   const std::string given = it == md.end() ? "" : std::string(it->second.data(), it->second.size());
   if (!equal_in_constant_time(given, "Bearer " + token_))
-    return {StatusCode::UNAUTHENTICATED, "this server needs the metadata 'authorization: Bearer <token>'"};
+    return {StatusCode::UNAUTHENTICATED,
+            "this server needs the metadata 'authorization: Bearer <token>'"};
   return Status::OK;
 }
 
 template <class Work>
-Status PileService::call(const char* name, grpc::ServerContext* ctx, const std::string& session, Work&& work) {
+Status PileService::call(const char* name, grpc::ServerContext* ctx, const std::string& session,
+                         Work&& work) {
   const auto t0 = Clock::now();
   Status status = authorize(ctx);
   if (status.ok()) {
@@ -94,25 +105,29 @@ Status PileService::call(const char* name, grpc::ServerContext* ctx, const std::
   }
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   const auto level = status.ok() ? spdlog::level::info : spdlog::level::warn;
-  spdlog::log(level, "rpc={} session={} ms={:.2f} status={}{}{}", name, session.empty() ? "-" : quoted(session), ms,
-              static_cast<int>(status.error_code()), status.ok() ? "" : " error=", status.error_message());
+  spdlog::log(level, "rpc={} session={} ms={:.2f} status={}{}{}", name,
+              session.empty() ? "-" : quoted(session), ms, static_cast<int>(status.error_code()),
+              status.ok() ? "" : " error=", status.error_message());
   return status;
 }
 
-Status PileService::with_session(grpc::ServerContext* ctx, const std::string& id, std::shared_ptr<Session>& session,
+Status PileService::with_session(grpc::ServerContext* ctx, const std::string& id,
+                                 std::shared_ptr<Session>& session,
                                  std::unique_lock<std::timed_mutex>& lock) {
   if (Status s = sessions_.find(id, session); !s.ok()) return s;
   lock = std::unique_lock(session->busy, std::defer_lock);
   const auto deadline = deadline_of(ctx);
   if (deadline ? !lock.try_lock_until(*deadline) : (lock.lock(), false))
-    return {StatusCode::DEADLINE_EXCEEDED, "session " + quoted(id) + " stayed busy with another call past the deadline"};
+    return {StatusCode::DEADLINE_EXCEEDED,
+            "session " + quoted(id) + " stayed busy with another call past the deadline"};
   if (session->closed) return {StatusCode::NOT_FOUND, "session " + quoted(id) + " was closed"};
   return Status::OK;
 }
 
-Status PileService::observe_session(grpc::ServerContext* ctx, const std::string& id, const v1::Knowledge& knowledge,
-                                    std::shared_ptr<Session>& session, std::unique_lock<std::timed_mutex>& lock,
-                                    Observation& out) {
+Status PileService::observe_session(grpc::ServerContext* ctx, const std::string& id,
+                                    const v1::Knowledge& knowledge,
+                                    std::shared_ptr<Session>& session,
+                                    std::unique_lock<std::timed_mutex>& lock, Observation& out) {
   ObserveOptions options;
   if (Status s = read_knowledge(knowledge, options); !s.ok()) return s;
   if (Status s = with_session(ctx, id, session, lock); !s.ok()) return s;
@@ -137,14 +152,16 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
     if (req->has_physics()) {
       if (!req->physics().engine().empty()) physics.engine = req->physics().engine();
       for (const auto& [key, value] : req->physics().params())
-        if (auto set = set_physics_param(physics, key, value); !set) return invalid("physics: " + set.error());
+        if (auto set = set_physics_param(physics, key, value); !set)
+          return invalid("physics: " + set.error());
       if (auto e = physics.invalid_reason(); !e.empty()) return invalid("physics: " + e);
     }
     Scene scene;
     if (req->has_scene()) {
       if (req->scene().objects_size() > limits_.max_boxes)
-        return {StatusCode::RESOURCE_EXHAUSTED, "the scene has " + std::to_string(req->scene().objects_size()) +
-                                                    " boxes; this server takes at most " + std::to_string(limits_.max_boxes)};
+        return {StatusCode::RESOURCE_EXHAUSTED,
+                "the scene has " + std::to_string(req->scene().objects_size()) +
+                    " boxes; this server takes at most " + std::to_string(limits_.max_boxes)};
       auto parsed = io::validated_scene(req->scene());
       if (!parsed) return invalid("scene: " + parsed.error());
       scene = std::move(parsed).value();
@@ -153,7 +170,8 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
       spec.seed = req->generator().seed();
       spec.objects = req->generator().objects();
       if (spec.objects > limits_.max_boxes)
-        return {StatusCode::RESOURCE_EXHAUSTED, "this server generates at most " + std::to_string(limits_.max_boxes) + " boxes"};
+        return {StatusCode::RESOURCE_EXHAUSTED,
+                "this server generates at most " + std::to_string(limits_.max_boxes) + " boxes"};
       if (auto e = spec.invalid_reason(); !e.empty()) return invalid("generator: " + e);
       auto made = generate_pile(spec, physics);
       if (!made) return invalid("generator: " + made.error());
@@ -169,12 +187,16 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
   });
 }
 
-Status PileService::Observe(grpc::ServerContext* ctx, const v1::ObserveRequest* req, v1::ObserveResponse* res) {
+Status PileService::Observe(grpc::ServerContext* ctx, const v1::ObserveRequest* req,
+                            v1::ObserveResponse* res) {
   return call("Observe", ctx, req->session_id(), [&]() -> Status {
     std::shared_ptr<Session> session;
     std::unique_lock<std::timed_mutex> lock;
     Observation observation;
-    if (Status s = observe_session(ctx, req->session_id(), req->knowledge(), session, lock, observation); !s.ok()) return s;
+    if (Status s =
+            observe_session(ctx, req->session_id(), req->knowledge(), session, lock, observation);
+        !s.ok())
+      return s;
     res->set_mode(mode_of(observation.knowledge));
     *res->mutable_viewpoint() = io::to_proto(observation.viewpoint);
     for (const ObservedBox& b : observation.boxes) {
@@ -192,13 +214,18 @@ Status PileService::Observe(grpc::ServerContext* ctx, const v1::ObserveRequest* 
 Status PileService::SelectObject(grpc::ServerContext* ctx, const v1::SelectObjectRequest* req,
                                  v1::SelectObjectResponse* res) {
   return call("SelectObject", ctx, req->session_id(), [&]() -> Status {
-    if (!registry_.find(req->selector())) return {StatusCode::NOT_FOUND, "no selector named " + quoted(req->selector())};
+    if (!registry_.find(req->selector()))
+      return {StatusCode::NOT_FOUND, "no selector named " + quoted(req->selector())};
     ParamValues values(req->params().begin(), req->params().end());
-    if (auto checked = registry_.create(req->selector(), values); !checked) return invalid(checked.error());
+    if (auto checked = registry_.create(req->selector(), values); !checked)
+      return invalid(checked.error());
     std::shared_ptr<Session> session;
     std::unique_lock<std::timed_mutex> lock;
     Observation observation;
-    if (Status s = observe_session(ctx, req->session_id(), req->knowledge(), session, lock, observation); !s.ok()) return s;
+    if (Status s =
+            observe_session(ctx, req->session_id(), req->knowledge(), session, lock, observation);
+        !s.ok())
+      return s;
     auto selector = registry_.create(req->selector(), values, {session->physics});
     if (!selector) return invalid(selector.error());
     const StopCondition stop = stop_condition(ctx);
@@ -213,14 +240,17 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
                                  v1::RemoveObjectResponse* res) {
   return call("RemoveObject", ctx, req->session_id(), [&]() -> Status {
     const double threshold = req->has_max_du() ? req->max_du() : 1.0;
-    if (!std::isfinite(threshold) || threshold < 0) return invalid("max_du must be a finite number of J >= 0");
+    if (!std::isfinite(threshold) || threshold < 0)
+      return invalid("max_du must be a finite number of J >= 0");
     std::shared_ptr<Session> session;
     std::unique_lock<std::timed_mutex> lock;
     if (Status s = with_session(ctx, req->session_id(), session, lock); !s.ok()) return s;
     const int id = req->object_id();
     if (std::find(session->removed.begin(), session->removed.end(), id) != session->removed.end())
-      return {StatusCode::FAILED_PRECONDITION, "box " + std::to_string(id) + " was already removed"};
-    if (!session->scene.find(id)) return {StatusCode::NOT_FOUND, "the pile has no box " + std::to_string(id)};
+      return {StatusCode::FAILED_PRECONDITION,
+              "box " + std::to_string(id) + " was already removed"};
+    if (!session->scene.find(id))
+      return {StatusCode::NOT_FOUND, "the pile has no box " + std::to_string(id)};
 
     v1::WatchSessionResponse event;
     event.set_kind(v1::SESSION_EVENT_KIND_REMOVING);
@@ -229,17 +259,18 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
     const StopCondition stop = stop_condition(ctx);
     bool stopped = false;
     int checks = 0;
-    const auto removal = remove_box(session->scene, id, session->physics, [&](const Simulation& sim) {
-      if (++checks % 5 == 0 && session->watched()) {  // every 50 ms of simulated time
-        v1::WatchSessionResponse poses;
-        poses.set_kind(v1::SESSION_EVENT_KIND_POSES);
-        poses.set_object_id(id);
-        poses.set_sim_time(sim.time());
-        *poses.mutable_scene() = io::to_proto(sim.scene());
-        session->publish(poses);
-      }
-      return !(stopped = stop.should_stop());
-    });
+    const auto removal =
+        remove_box(session->scene, id, session->physics, [&](const Simulation& sim) {
+          if (++checks % 5 == 0 && session->watched()) {  // every 50 ms of simulated time
+            v1::WatchSessionResponse poses;
+            poses.set_kind(v1::SESSION_EVENT_KIND_POSES);
+            poses.set_object_id(id);
+            poses.set_sim_time(sim.time());
+            *poses.mutable_scene() = io::to_proto(sim.scene());
+            session->publish(poses);
+          }
+          return !(stopped = stop.should_stop());
+        });
     if (!removal) return {StatusCode::INTERNAL, removal.error()};
     if (stopped) return stopped_status(stop, "the removal");
     {
@@ -289,14 +320,16 @@ Status PileService::WatchSession(grpc::ServerContext* ctx, const v1::WatchSessio
   });
 }
 
-Status PileService::ListSelectors(grpc::ServerContext* ctx, const v1::ListSelectorsRequest*, v1::ListSelectorsResponse* res) {
+Status PileService::ListSelectors(grpc::ServerContext* ctx, const v1::ListSelectorsRequest*,
+                                  v1::ListSelectorsResponse* res) {
   return call("ListSelectors", ctx, "", [&]() -> Status {
     *res->mutable_selectors() = io::to_proto(registry_.list()).selectors();
     return Status::OK;
   });
 }
 
-Status PileService::GetScene(grpc::ServerContext* ctx, const v1::GetSceneRequest* req, v1::GetSceneResponse* res) {
+Status PileService::GetScene(grpc::ServerContext* ctx, const v1::GetSceneRequest* req,
+                             v1::GetSceneResponse* res) {
   return call("GetScene", ctx, req->session_id(), [&]() -> Status {
     std::shared_ptr<Session> session;
     if (Status s = sessions_.find(req->session_id(), session); !s.ok()) return s;
@@ -307,11 +340,14 @@ Status PileService::GetScene(grpc::ServerContext* ctx, const v1::GetSceneRequest
   });
 }
 
-Status PileService::CloseSession(grpc::ServerContext* ctx, const v1::CloseSessionRequest* req, v1::CloseSessionResponse*) {
-  return call("CloseSession", ctx, req->session_id(), [&] { return sessions_.close(req->session_id()); });
+Status PileService::CloseSession(grpc::ServerContext* ctx, const v1::CloseSessionRequest* req,
+                                 v1::CloseSessionResponse*) {
+  return call("CloseSession", ctx, req->session_id(),
+              [&] { return sessions_.close(req->session_id()); });
 }
 
-Status PileService::ListSessions(grpc::ServerContext* ctx, const v1::ListSessionsRequest*, v1::ListSessionsResponse* res) {
+Status PileService::ListSessions(grpc::ServerContext* ctx, const v1::ListSessionsRequest*,
+                                 v1::ListSessionsResponse* res) {
   return call("ListSessions", ctx, "", [&]() -> Status {
     for (const auto& s : sessions_.list()) {
       v1::SessionInfo* info = res->add_sessions();

@@ -21,7 +21,8 @@ struct ServiceLimits {
 
 class PileService final : public v1::PileService::Service {
  public:
-  PileService(const SelectorRegistry& registry, ServiceLimits limits, PhysicsParams physics, std::string token);
+  PileService(const SelectorRegistry& registry, ServiceLimits limits, PhysicsParams physics,
+              std::string token);
 
   /// Ends every watch stream (first step of a shutdown: they never finish on their own).
   void stop_watches() { watches_ending_ = true; }
@@ -29,27 +30,37 @@ class PileService final : public v1::PileService::Service {
   void stop();
   SessionStore& sessions() { return sessions_; }
 
-  grpc::Status CreateSession(grpc::ServerContext*, const v1::CreateSessionRequest*, v1::CreateSessionResponse*) override;
-  grpc::Status Observe(grpc::ServerContext*, const v1::ObserveRequest*, v1::ObserveResponse*) override;
+  grpc::Status CreateSession(grpc::ServerContext*, const v1::CreateSessionRequest*,
+                             v1::CreateSessionResponse*) override;
+  grpc::Status Observe(grpc::ServerContext*, const v1::ObserveRequest*,
+                       v1::ObserveResponse*) override;
   grpc::Status WatchSession(grpc::ServerContext*, const v1::WatchSessionRequest*,
                             grpc::ServerWriter<v1::WatchSessionResponse>*) override;
-  grpc::Status SelectObject(grpc::ServerContext*, const v1::SelectObjectRequest*, v1::SelectObjectResponse*) override;
-  grpc::Status RemoveObject(grpc::ServerContext*, const v1::RemoveObjectRequest*, v1::RemoveObjectResponse*) override;
-  grpc::Status ListSelectors(grpc::ServerContext*, const v1::ListSelectorsRequest*, v1::ListSelectorsResponse*) override;
-  grpc::Status GetScene(grpc::ServerContext*, const v1::GetSceneRequest*, v1::GetSceneResponse*) override;
-  grpc::Status CloseSession(grpc::ServerContext*, const v1::CloseSessionRequest*, v1::CloseSessionResponse*) override;
-  grpc::Status ListSessions(grpc::ServerContext*, const v1::ListSessionsRequest*, v1::ListSessionsResponse*) override;
+  grpc::Status SelectObject(grpc::ServerContext*, const v1::SelectObjectRequest*,
+                            v1::SelectObjectResponse*) override;
+  grpc::Status RemoveObject(grpc::ServerContext*, const v1::RemoveObjectRequest*,
+                            v1::RemoveObjectResponse*) override;
+  grpc::Status ListSelectors(grpc::ServerContext*, const v1::ListSelectorsRequest*,
+                             v1::ListSelectorsResponse*) override;
+  grpc::Status GetScene(grpc::ServerContext*, const v1::GetSceneRequest*,
+                        v1::GetSceneResponse*) override;
+  grpc::Status CloseSession(grpc::ServerContext*, const v1::CloseSessionRequest*,
+                            v1::CloseSessionResponse*) override;
+  grpc::Status ListSessions(grpc::ServerContext*, const v1::ListSessionsRequest*,
+                            v1::ListSessionsResponse*) override;
 
  private:
   template <class Work>
-  grpc::Status call(const char* name, grpc::ServerContext* ctx, const std::string& session, Work&& work);
+  grpc::Status call(const char* name, grpc::ServerContext* ctx, const std::string& session,
+                    Work&& work);
   grpc::Status authorize(const grpc::ServerContext* ctx) const;
-  grpc::Status with_session(grpc::ServerContext* ctx, const std::string& id, std::shared_ptr<Session>& session,
+  grpc::Status with_session(grpc::ServerContext* ctx, const std::string& id,
+                            std::shared_ptr<Session>& session,
                             std::unique_lock<std::timed_mutex>& lock);
   // Locks the session and observes its pile under `knowledge`.
-  grpc::Status observe_session(grpc::ServerContext* ctx, const std::string& id, const v1::Knowledge& knowledge,
-                               std::shared_ptr<Session>& session, std::unique_lock<std::timed_mutex>& lock,
-                               Observation& out);
+  grpc::Status observe_session(grpc::ServerContext* ctx, const std::string& id,
+                               const v1::Knowledge& knowledge, std::shared_ptr<Session>& session,
+                               std::unique_lock<std::timed_mutex>& lock, Observation& out);
   StopCondition stop_condition(grpc::ServerContext* ctx) const;
 
   const SelectorRegistry& registry_;

@@ -39,13 +39,15 @@ bool valid_listen_address(const std::string& listen) {
   const size_t colon = listen.rfind(':');
   if (colon == std::string::npos || colon == 0 || colon + 1 == listen.size()) return false;
   const std::string port = listen.substr(colon + 1);
-  return port.size() <= 5 && std::all_of(port.begin(), port.end(), ::isdigit) && std::stoi(port) <= 65535;
+  return port.size() <= 5 && std::all_of(port.begin(), port.end(), ::isdigit) &&
+         std::stoi(port) <= 65535;
 }
 
 }  // namespace
 
 Result<std::unique_ptr<Server>> Server::start(const ServerOptions& o) {
-  if (!valid_listen_address(o.listen)) return Error{"--listen takes HOST:PORT with a port in [0, 65535], not '" + o.listen + "'"};
+  if (!valid_listen_address(o.listen))
+    return Error{"--listen takes HOST:PORT with a port in [0, 65535], not '" + o.listen + "'"};
   if (auto e = o.physics.invalid_reason(); !e.empty()) return Error{e};
   if (o.limits.max_sessions < 1 || o.limits.max_boxes < 1 || o.max_message_bytes < 1024)
     return Error{"limits must be positive (and messages at least 1 KiB)"};
@@ -71,12 +73,14 @@ Result<std::unique_ptr<Server>> Server::start(const ServerOptions& o) {
   builder.SetMaxReceiveMessageSize(o.max_message_bytes);
   builder.SetMaxSendMessageSize(o.max_message_bytes);
   s->grpc_ = builder.BuildAndStart();
-  if (!s->grpc_ || s->port_ == 0) return Error{"cannot listen on " + o.listen + " (address in use or malformed?)"};
+  if (!s->grpc_ || s->port_ == 0)
+    return Error{"cannot listen on " + o.listen + " (address in use or malformed?)"};
   s->grpc_->GetHealthCheckService()->SetServingStatus(true);
   s->reaper_ = std::jthread([svc = s->service_.get()](std::stop_token stop) {
     while (!stop.stop_requested()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
-      if (int n = svc->sessions().expire_idle(); n > 0) spdlog::info("expired {} idle session(s)", n);
+      if (int n = svc->sessions().expire_idle(); n > 0)
+        spdlog::info("expired {} idle session(s)", n);
     }
   });
   return s;
@@ -93,7 +97,9 @@ void Server::shutdown(std::chrono::milliseconds grace) {
   service_->stop();
   grpc_->Wait();
   reaper_.request_stop();
-  spdlog::info("server stopped after {:.0f} ms", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  spdlog::info(
+      "server stopped after {:.0f} ms",
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
 }
 
 Server::~Server() {

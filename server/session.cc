@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "session.h"
 
-#include "adom/quote.h"
-
 #include <random>
+
+#include "adom/quote.h"
 
 namespace adom::server {
 
@@ -11,10 +11,13 @@ void EventQueue::push(const v1::WatchSessionResponse& event) {
   {
     std::lock_guard lock(mutex_);
     if (events_.size() >= kMaxQueued) {
-      auto pose = std::find_if(events_.begin(), events_.end(),
-                               [](const auto& e) { return e.kind() == v1::SESSION_EVENT_KIND_POSES; });
-      if (pose != events_.end()) events_.erase(pose);
-      else if (event.kind() == v1::SESSION_EVENT_KIND_POSES) return;
+      auto pose = std::find_if(events_.begin(), events_.end(), [](const auto& e) {
+        return e.kind() == v1::SESSION_EVENT_KIND_POSES;
+      });
+      if (pose != events_.end())
+        events_.erase(pose);
+      else if (event.kind() == v1::SESSION_EVENT_KIND_POSES)
+        return;
     }
     events_.push_back(event);
   }
@@ -30,7 +33,9 @@ bool EventQueue::pop(v1::WatchSessionResponse& event, std::chrono::milliseconds 
 }
 
 double Session::idle_seconds() const {
-  return std::chrono::duration<double>(Clock::now().time_since_epoch() - Clock::duration(last_used.load())).count();
+  return std::chrono::duration<double>(Clock::now().time_since_epoch() -
+                                       Clock::duration(last_used.load()))
+      .count();
 }
 
 void Session::publish(const v1::WatchSessionResponse& event) {
@@ -54,11 +59,12 @@ bool Session::watched() {
 }
 
 grpc::Status SessionStore::add(Scene scene, v1::Backend backend, PhysicsParams physics,
-                                std::shared_ptr<Session>& out) {
+                               std::shared_ptr<Session>& out) {
   std::lock_guard lock(mutex_);
   if (static_cast<int>(sessions_.size()) >= max_sessions_)
-    return {grpc::StatusCode::RESOURCE_EXHAUSTED,
-            "the server holds its maximum of " + std::to_string(max_sessions_) + " sessions; close one first"};
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED, "the server holds its maximum of " +
+                                                      std::to_string(max_sessions_) +
+                                                      " sessions; close one first"};
   // Ids are not guessable from one another: a counter for uniqueness plus random bits.
   static thread_local std::mt19937_64 random{std::random_device{}()};
   char id[40];
@@ -77,7 +83,8 @@ grpc::Status SessionStore::add(Scene scene, v1::Backend backend, PhysicsParams p
 grpc::Status SessionStore::find(const std::string& id, std::shared_ptr<Session>& out) {
   std::lock_guard lock(mutex_);
   auto it = sessions_.find(id);
-  if (it == sessions_.end()) return {grpc::StatusCode::NOT_FOUND, "no session " + quoted(id) + " (closed or expired?)"};
+  if (it == sessions_.end())
+    return {grpc::StatusCode::NOT_FOUND, "no session " + quoted(id) + " (closed or expired?)"};
   out = it->second;
   out->touch();
   return grpc::Status::OK;
@@ -111,7 +118,8 @@ int SessionStore::expire_idle() {
   int n = 0;
   for (auto it = sessions_.begin(); it != sessions_.end();) {
     auto next = std::next(it);
-    if (it->second->idle_seconds() > static_cast<double>(idle_expiry_.count())) close_locked(it), ++n;
+    if (it->second->idle_seconds() > static_cast<double>(idle_expiry_.count()))
+      close_locked(it), ++n;
     it = next;
   }
   return n;

@@ -40,8 +40,8 @@ class EventQueue {
 struct Session {
   std::string id;
   v1::Backend backend = v1::BACKEND_SIMULATED;
-  PhysicsParams physics;   // of its removals and DBA rollouts; fixed at creation
-  std::timed_mutex busy;   // held by the call working on this session
+  PhysicsParams physics;  // of its removals and DBA rollouts; fixed at creation
+  std::timed_mutex busy;  // held by the call working on this session
   // The truth. Written only by a call holding busy, and then under scene_mutex too, so that
   // cheap readers (GetScene, WatchSession, ListSessions) need not wait for a long call.
   std::mutex scene_mutex;
@@ -67,7 +67,8 @@ class SessionStore {
       : max_sessions_(max_sessions), idle_expiry_(idle_expiry) {}
 
   /// RESOURCE_EXHAUSTED when the store is full.
-  grpc::Status add(Scene scene, v1::Backend backend, PhysicsParams physics, std::shared_ptr<Session>& out);
+  grpc::Status add(Scene scene, v1::Backend backend, PhysicsParams physics,
+                   std::shared_ptr<Session>& out);
   /// NOT_FOUND for an unknown (or expired, or closed) id.
   grpc::Status find(const std::string& id, std::shared_ptr<Session>& out);
   grpc::Status close(const std::string& id);

@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "adom/version.h"
 #include "adom/io/proto.h"
 #include "adom/scene_io.h"
+#include "adom/version.h"
 #include "test_utilities/cli_run.h"
 #include "test_utilities/scenes.h"
 
@@ -34,7 +34,8 @@ std::string support_scene() {
 TEST(Cli, RemoveReportsTheDocumentedKeys) {
   const CliRun r = adom("remove --scene " + support_scene() + " --object 1");
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* key : {"\"removed\": 1", "\"rest\"", "\"maxDU\"", "\"sumDU\"", "\"objects\"", "\"dU\"", "\"dS\""})
+  for (const char* key :
+       {"\"removed\": 1", "\"rest\"", "\"maxDU\"", "\"sumDU\"", "\"objects\"", "\"dU\"", "\"dS\""})
     EXPECT_NE(r.out.find(key), std::string::npos) << key << " missing from " << r.out;
   v1::RemoveResult parsed;
   ASSERT_TRUE(io::parse_json(r.out, parsed));
@@ -87,22 +88,33 @@ TEST_P(CliRejects, WithAnExitCodeAndASentence) {
 INSTANTIATE_TEST_SUITE_P(
     BadInput, CliRejects,
     ::testing::Values(
-        BadArgs{"malformed_json", "settle --scene " + write("bad.json", "{\"objects\": ["), 2, "JSON"},
+        BadArgs{"malformed_json", "settle --scene " + write("bad.json", "{\"objects\": ["), 2,
+                "JSON"},
         BadArgs{"missing_file", "contacts --scene /nonexistent.json", 2, "cannot read"},
-        BadArgs{"unknown_object", "remove --scene " + support_scene() + " --object 42", 2, "no box with id 42"},
+        BadArgs{"unknown_object", "remove --scene " + support_scene() + " --object 42", 2,
+                "no box with id 42"},
         BadArgs{"bad_number", "generate --objects lots", 2, "lots"},
-        BadArgs{"unknown_engine", "generate --objects 5 --engine ode", 2, "unknown physics engine 'ode'"},
-        BadArgs{"unknown_physics_key", "settle --scene " + support_scene() + " --engine mujoco --physics stiffness=1", 2,
+        BadArgs{"unknown_engine", "generate --objects 5 --engine ode", 2,
+                "unknown physics engine 'ode'"},
+        BadArgs{"unknown_physics_key",
+                "settle --scene " + support_scene() + " --engine mujoco --physics stiffness=1", 2,
                 "engine 'mujoco' has no parameter 'stiffness'"},
-        BadArgs{"physics_out_of_range", "remove --scene " + support_scene() + " --object 1 --physics timestep=1 --engine mujoco",
+        BadArgs{"physics_out_of_range",
+                "remove --scene " + support_scene() +
+                    " --object 1 --physics timestep=1 --engine mujoco",
                 2, "parameter 'timestep' of engine 'mujoco' must be in"},
         BadArgs{"bad_rest_criterion", "run --physics max_time=-3", 2, "max_time must be in"},
-        BadArgs{"physics_not_a_number", "select --scene " + support_scene() + " --selector dba --physics max_time=soon", 2,
+        BadArgs{"physics_not_a_number",
+                "select --scene " + support_scene() + " --selector dba --physics max_time=soon", 2,
                 "needs a number"},
         BadArgs{"unknown_log_level", "--log-level nope run", 2, "nope"},
         BadArgs{"engine_as_physics_key", "generate --physics engine=1", 2, "--engine"},
-        BadArgs{"negative_tolerance", "contacts --scene " + support_scene() + " --tolerance -1", 2, "tolerance"},
-        BadArgs{"unwritable_out", "settle --scene " + support_scene() + " --physics max_time=0.1 --out /nonexistent/x.json", 2, "cannot write"}),
+        BadArgs{"negative_tolerance", "contacts --scene " + support_scene() + " --tolerance -1", 2,
+                "tolerance"},
+        BadArgs{"unwritable_out",
+                "settle --scene " + support_scene() +
+                    " --physics max_time=0.1 --out /nonexistent/x.json",
+                2, "cannot write"}),
     [](const ::testing::TestParamInfo<BadArgs>& info) { return std::string(info.param.name); });
 
 }  // namespace

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
+#include "adom/contacts.h"
+
 #include <gtest/gtest.h>
 
-#include "adom/contacts.h"
 #include "test_utilities/scenes.h"
 
 namespace adom {

@@ -157,7 +157,8 @@ TEST_P(Engine, BoxWhoseCentroidIsOverItsSupportStaysAndIsCertifiedAtRest) {
   const Scene s = overhang(-0.03);
   const Scene after = advanced(s, 1.5);
   EXPECT_LT((after.boxes[1].position - s.boxes[1].position).norm(), 1e-3);
-  EXPECT_LT(testing::angle_between(after.boxes[1].rotation().col(2), Eigen::Vector3d::UnitZ()), deg(0.5));
+  EXPECT_LT(testing::angle_between(after.boxes[1].rotation().col(2), Eigen::Vector3d::UnitZ()),
+            deg(0.5));
   EXPECT_TRUE(certify_rest(s, params()).at_rest);
 }
 
@@ -183,9 +184,10 @@ TEST_P(Engine, FallingBoxFollowsFreeFallAndConservesEnergy) {
   b.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 1, 0).normalized()));
   auto sim = start(single(b));
   const double e0 = sim->energy(), t = 0.3;
-  sim->advance(t);  // falls 0.44 m, still in the air
+  sim->advance(t);                                        // falls 0.44 m, still in the air
   const double step_error = kGravity * fixed_step() * t;  // m, see fixed_step()
-  EXPECT_NEAR(sim->scene().boxes[0].position.z(), b.position.z() - 0.5 * kGravity * t * t, 1e-4 + step_error);
+  EXPECT_NEAR(sim->scene().boxes[0].position.z(), b.position.z() - 0.5 * kGravity * t * t,
+              1e-4 + step_error);
   EXPECT_NEAR(sim->energy(), e0, 1e-3 * std::abs(e0) + b.mass() * kGravity * step_error);
 }
 
@@ -213,8 +215,10 @@ TEST_P(Engine, SettledStackTouchesAlongTheVerticalNormal) {
   for (const BoxContacts& bc : contacts)
     for (const Contact& c : bc.contacts) {
       const Eigen::Vector3d down(0, 0, -1);
-      const Eigen::Vector3d expected = bc.id == 2 || c.other == kGroundId ? down : Eigen::Vector3d(-down);
-      EXPECT_LT(testing::angle_between(c.normal, expected), deg(1)) << "box " << bc.id << " - " << c.other;
+      const Eigen::Vector3d expected =
+          bc.id == 2 || c.other == kGroundId ? down : Eigen::Vector3d(-down);
+      EXPECT_LT(testing::angle_between(c.normal, expected), deg(1))
+          << "box " << bc.id << " - " << c.other;
     }
 }
 
@@ -237,7 +241,8 @@ TEST_P(Engine, UnknownAndOutOfRangeParametersAreNamed) {
 
 INSTANTIATE_TEST_SUITE_P(AllEngines, Engine, ::testing::ValuesIn([] {
                            std::vector<std::string> names;
-                           for (const PhysicsEngine& e : engine_registry().list()) names.push_back(e.name);
+                           for (const PhysicsEngine& e : engine_registry().list())
+                             names.push_back(e.name);
                            return names;
                          }()),
                          [](const auto& info) { return info.param; });
@@ -273,7 +278,8 @@ TEST(Physics, ParameterListHoldsEveryRestCriterionAndEngineKeyWithDefaults) {
   p.engine = "mujoco";
   p.config["timestep"] = 1e-3;
   const auto list = physics_param_list(p);
-  EXPECT_EQ(list.size(), rest_criteria_params().size() + engine_registry().find("mujoco")->params.size());
+  EXPECT_EQ(list.size(),
+            rest_criteria_params().size() + engine_registry().find("mujoco")->params.size());
   auto value = [&](const std::string& key) {
     for (const auto& [k, v] : list)
       if (k == key) return v;

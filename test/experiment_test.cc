@@ -3,6 +3,8 @@
 //   adom experiment --piles 6 --seed 11 --min-objects 5 --max-objects 8 --no-timing
 // into $ADOM_EXPERIMENT_RUN; these tests check its outputs and rerun parts of it.
 
+#include "adom/experiment.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,7 +15,6 @@
 #include <set>
 #include <sstream>
 
-#include "adom/experiment.h"
 #include "adom/scene_io.h"
 #include "test_utilities/cli_run.h"
 
@@ -75,8 +76,9 @@ class Experiment : public ::testing::Test {
 TEST_F(Experiment, CsvHasOneRowPerRemainingBoxOrRefusal) {
   const auto rows = csv_fields(read(fixture() + "/results.csv"));
   ASSERT_FALSE(rows.empty());
-  const std::vector<std::string> header{"pile", "seed", "objects", "selector", "knowledge", "selected",
-                                        "refused", "seconds", "rest", "object", "dU", "dS"};
+  const std::vector<std::string> header{"pile",      "seed",     "objects", "selector",
+                                        "knowledge", "selected", "refused", "seconds",
+                                        "rest",      "object",   "dU",      "dS"};
   EXPECT_EQ(rows[0], header);
   // Per pile x selector x mode: the removed box is absent and every other box appears once.
   std::map<std::tuple<std::string, std::string, std::string>, std::set<int>> objects;
@@ -103,8 +105,10 @@ TEST_F(Experiment, CsvHasOneRowPerRemainingBoxOrRefusal) {
     ASSERT_TRUE(pile_scene) << pile_scene.error();
     EXPECT_EQ(static_cast<int>(pile_scene->boxes.size()), n);
   }
-  for (const auto& [key, ids] : objects) EXPECT_EQ(static_cast<int>(ids.size()), counts[std::get<0>(key)] - 1);
-  EXPECT_EQ(objects.size() + 0, 6u * 6u) << "6 piles x 3 selectors x 2 modes (no refusals expected)";
+  for (const auto& [key, ids] : objects)
+    EXPECT_EQ(static_cast<int>(ids.size()), counts[std::get<0>(key)] - 1);
+  EXPECT_EQ(objects.size() + 0, 6u * 6u)
+      << "6 piles x 3 selectors x 2 modes (no refusals expected)";
 }
 
 TEST_F(Experiment, TableMeansEqualMeansRecomputedFromTheCsv) {
@@ -134,7 +138,8 @@ TEST_F(Experiment, TableMeansEqualMeansRecomputedFromTheCsv) {
     const std::string name = head[c].substr(1, head[c].size() - 2);
     ASSERT_TRUE(du.count(name)) << name;
     const double mean = du[name].first / du[name].second;
-    EXPECT_NEAR(std::stod(means[c]), mean, 0.006 * mean + 1e-300) << name;  // the table prints 3 digits
+    EXPECT_NEAR(std::stod(means[c]), mean, 0.006 * mean + 1e-300)
+        << name;  // the table prints 3 digits
   }
 }
 
@@ -182,7 +187,8 @@ TEST_F(Experiment, AResumedRunEqualsAnUninterruptedOne) {
   EXPECT_EQ(first->piles_done, 2);
   EXPECT_FALSE(fs::exists(dir + "/table1.md"));
   int resumed = -1;
-  const auto second = run_experiment(spec, dir, [&](const Progress& p) { return resumed = p.resumed, true; });
+  const auto second =
+      run_experiment(spec, dir, [&](const Progress& p) { return resumed = p.resumed, true; });
   ASSERT_TRUE(second) << second.error();
   EXPECT_TRUE(second->complete);
   EXPECT_EQ(resumed, 2);
@@ -201,7 +207,8 @@ TEST_F(Experiment, RefusesADirectoryHoldingAnotherExperiment) {
 TEST_F(Experiment, ManifestRecordsTheEngineAndEveryPhysicsParameter) {
   const std::string manifest = read(fixture() + "/experiment.json");
   const ExperimentSpec spec = fixture_spec();
-  EXPECT_NE(manifest.find("\"engine\": \"" + spec.physics.engine + "\""), std::string::npos) << manifest;
+  EXPECT_NE(manifest.find("\"engine\": \"" + spec.physics.engine + "\""), std::string::npos)
+      << manifest;
   for (const auto& [key, value] : physics_param_list(spec.physics))
     EXPECT_NE(manifest.find("\"" + key + "="), std::string::npos) << key;
 }
@@ -223,7 +230,8 @@ TEST_F(Experiment, RefusesToMergeShardsOfAnotherEngine) {
   ASSERT_NE(manifest.find(engine), std::string::npos);
   manifest.replace(manifest.find(engine), engine.size(), "\"engine\": \"elsewhere\"");
   std::ofstream(other + "/experiment.json") << manifest;
-  const CliRun r = adom("experiment merge " + fixture() + " " + other + " --out " + fresh_dir("mixed"));
+  const CliRun r =
+      adom("experiment merge " + fixture() + " " + other + " --out " + fresh_dir("mixed"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("engine elsewhere vs"), std::string::npos) << r.err;
 }

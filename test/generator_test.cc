@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
+#include "adom/generator.h"
+
 #include <gtest/gtest.h>
 
 #include "adom/contacts.h"
-#include "adom/generator.h"
 #include "adom/random.h"
 #include "adom/scene_io.h"
 
@@ -66,7 +67,8 @@ TEST(Generator, DropFollowsThePapersDistributionWithoutOverlap) {
       EXPECT_DOUBLE_EQ(b.density, 2300.0);
       EXPECT_LE(b.size.maxCoeff() / b.size.minCoeff(), 2.0 * std::sqrt(2.0) + 1e-9);
     }
-    EXPECT_EQ(invalid_scene_reason(s, SceneLimits{.overlap_tolerance = 0.0}), "") << "seed " << seed;
+    EXPECT_EQ(invalid_scene_reason(s, SceneLimits{.overlap_tolerance = 0.0}), "")
+        << "seed " << seed;
     EXPECT_EQ(max_penetration(s), 0.0) << "seed " << seed;
   }
 }
@@ -116,7 +118,8 @@ TEST_P(GeneratedBy, PilesStandOnTheirOwnInEveryEngine) {
       auto sim = std::move(start_simulation(g->pile, other)).value();
       sim->advance(2.0);
       const Drift d = max_drift(g->pile, sim->scene());
-      EXPECT_LT(d.distance, 1e-3) << "seed " << seed << ": box " << d.id << " moved in " << checker.name;
+      EXPECT_LT(d.distance, 1e-3) << "seed " << seed << ": box " << d.id << " moved in "
+                                  << checker.name;
     }
     for (const BoxContacts& bc : find_contacts(g->pile))
       carrying += std::any_of(bc.contacts.begin(), bc.contacts.end(), [](const Contact& c) {

@@ -87,7 +87,8 @@ TEST(KbaArea, AgreesWithMonteCarloOnRandomNormalSets) {
       if (free) ++inside, mean += d;
     }
     const auto exact = kba::free_directions(normals);
-    EXPECT_NEAR(exact.area / (4 * kPi), static_cast<double>(inside) / kSamples, 1e-2) << "set " << set;
+    EXPECT_NEAR(exact.area / (4 * kPi), static_cast<double>(inside) / kSamples, 1e-2)
+        << "set " << set;
     if (exact.area > 0.5) {
       ++nonempty;
       ASSERT_TRUE(exact.centroid);

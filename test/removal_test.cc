@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
+#include "adom/removal.h"
+
 #include <gtest/gtest.h>
 
-#include "adom/removal.h"
 #include "test_utilities/scenes.h"
 
 namespace adom {
@@ -12,8 +13,9 @@ using testing::support_and_lone_box;
 TEST(Removal, RemovingABoxThatSupportsNothingBarelyDisturbs) {
   const auto r = remove_box(support_and_lone_box(), 3, PhysicsParams{});
   ASSERT_TRUE(r) << r.error();
-  EXPECT_TRUE(r->rest) << "drift " << r->certificate.drift.distance << " of box " << r->certificate.drift.id
-                       << " in " << r->certificate.time << " s, settled in " << r->settle_time;
+  EXPECT_TRUE(r->rest) << "drift " << r->certificate.drift.distance << " of box "
+                       << r->certificate.drift.id << " in " << r->certificate.time
+                       << " s, settled in " << r->settle_time;
   EXPECT_EQ(r->removed, 3);
   ASSERT_EQ(r->disturbance.boxes.size(), 2u);
   EXPECT_LT(r->disturbance.max_dU, 0.5);

@@ -1,15 +1,17 @@
 // SPDX-License-Identifier: Apache-2.0
+#include "adom/scene_io.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "adom/scene_io.h"
 #include "test_utilities/scenes.h"
 
 namespace adom {
 namespace {
 
-std::string one_box(const std::string& size, const std::string& pose, const std::string& extra = "") {
+std::string one_box(const std::string& size, const std::string& pose,
+                    const std::string& extra = "") {
   return R"({"objects": [{"id": 1, "size": )" + size + R"(, "pose": )" + pose +
          R"(, "density": 2300)" + extra + "}]}";
 }
@@ -76,14 +78,15 @@ TEST_P(SceneIoRejects, WithAClearSentence) {
       << GetParam().name << ": " << scene.error();
 }
 
-const std::string kPoseAt = R"({"position": {"x": 0, "y": 0, "z": Z}, "orientation": {"w": 1, "x": 0, "y": 0, "z": 0}})";
+const std::string kPoseAt =
+    R"({"position": {"x": 0, "y": 0, "z": Z}, "orientation": {"w": 1, "x": 0, "y": 0, "z": 0}})";
 std::string pose_at(const std::string& z) {
   std::string p = kPoseAt;
   return p.replace(p.find('Z'), 1, z);
 }
 std::string two_boxes(const std::string& second_x, int second_id = 2) {
-  return R"({"objects": [{"id": 1, "size": {"x": 0.4, "y": 0.4, "z": 0.4}, "pose": )" + pose_at("0.2") +
-         R"(, "density": 2300}, {"id": )" + std::to_string(second_id) +
+  return R"({"objects": [{"id": 1, "size": {"x": 0.4, "y": 0.4, "z": 0.4}, "pose": )" +
+         pose_at("0.2") + R"(, "density": 2300}, {"id": )" + std::to_string(second_id) +
          R"(, "size": {"x": 0.4, "y": 0.4, "z": 0.4}, "pose": {"position": {"x": )" + second_x +
          R"(, "y": 0, "z": 0.2}, "orientation": {"w": 1, "x": 0, "y": 0, "z": 0}}, "density": 2300}]})";
 }
@@ -94,40 +97,89 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"malformed", R"({"objects": [ {"id": 1,)", "JSON"},
         BadCase{"not an object", "[1, 2]", "JSON"},
         BadCase{"unknown field", one_box(kSize, kPose, R"(, "colour": "red")"), "colour"},
-        BadCase{"missing size", R"({"objects": [{"id": 1, "pose": )" + kPose + R"(, "density": 1}]})", "size is missing"},
+        BadCase{"missing size",
+                R"({"objects": [{"id": 1, "pose": )" + kPose + R"(, "density": 1}]})",
+                "size is missing"},
         BadCase{"missing size.z", one_box(R"({"x": 0.4, "y": 0.3})", kPose), "size.z is missing"},
-        BadCase{"missing density", R"({"objects": [{"id": 1, "size": )" + kSize + R"(, "pose": )" + kPose + "}]}", "density is missing"},
-        BadCase{"missing id", R"({"objects": [{"size": )" + kSize + R"(, "pose": )" + kPose + R"(, "density": 1}]})", "id is missing"},
-        BadCase{"missing orientation", one_box(kSize, R"({"position": {"x": 0, "y": 0, "z": 0.1}})"), "orientation is missing"},
-        BadCase{"NaN size", one_box(R"({"x": "NaN", "y": 0.3, "z": 0.2})", kPose), "NaN or infinite"},
+        BadCase{"missing density",
+                R"({"objects": [{"id": 1, "size": )" + kSize + R"(, "pose": )" + kPose + "}]}",
+                "density is missing"},
+        BadCase{
+            "missing id",
+            R"({"objects": [{"size": )" + kSize + R"(, "pose": )" + kPose + R"(, "density": 1}]})",
+            "id is missing"},
+        BadCase{"missing orientation",
+                one_box(kSize, R"({"position": {"x": 0, "y": 0, "z": 0.1}})"),
+                "orientation is missing"},
+        BadCase{"NaN size", one_box(R"({"x": "NaN", "y": 0.3, "z": 0.2})", kPose),
+                "NaN or infinite"},
         BadCase{"infinite position", one_box(kSize, pose_at(R"("Infinity")")), "NaN or infinite"},
-        BadCase{"zero size", one_box(R"({"x": 0, "y": 0.3, "z": 0.2})", kPose), "size must be within"},
-        BadCase{"negative size", one_box(R"({"x": -0.4, "y": 0.3, "z": 0.2})", kPose), "size must be within"},
-        BadCase{"absurd size", one_box(R"({"x": 1e6, "y": 0.3, "z": 0.2})", kPose), "size must be within"},
-        BadCase{"zero quaternion", one_box(kSize, R"({"position": {"x": 0, "y": 0, "z": 0.1}, "orientation": {"w": 0, "x": 0, "y": 0, "z": 0}})"), "unit quaternion"},
-        BadCase{"non-unit quaternion", one_box(kSize, R"({"position": {"x": 0, "y": 0, "z": 0.1}, "orientation": {"w": 2, "x": 0, "y": 0, "z": 0}})"), "unit quaternion"},
-        BadCase{"zero density", R"({"objects": [{"id": 1, "size": )" + kSize + R"(, "pose": )" + kPose + R"(, "density": 0}]})", "density must be"},
-        BadCase{"negative density", R"({"objects": [{"id": 1, "size": )" + kSize + R"(, "pose": )" + kPose + R"(, "density": -5}]})", "density must be"},
+        BadCase{"zero size", one_box(R"({"x": 0, "y": 0.3, "z": 0.2})", kPose),
+                "size must be within"},
+        BadCase{"negative size", one_box(R"({"x": -0.4, "y": 0.3, "z": 0.2})", kPose),
+                "size must be within"},
+        BadCase{"absurd size", one_box(R"({"x": 1e6, "y": 0.3, "z": 0.2})", kPose),
+                "size must be within"},
+        BadCase{
+            "zero quaternion",
+            one_box(
+                kSize,
+                R"({"position": {"x": 0, "y": 0, "z": 0.1}, "orientation": {"w": 0, "x": 0, "y": 0, "z": 0}})"),
+            "unit quaternion"},
+        BadCase{
+            "non-unit quaternion",
+            one_box(
+                kSize,
+                R"({"position": {"x": 0, "y": 0, "z": 0.1}, "orientation": {"w": 2, "x": 0, "y": 0, "z": 0}})"),
+            "unit quaternion"},
+        BadCase{"zero density",
+                R"({"objects": [{"id": 1, "size": )" + kSize + R"(, "pose": )" + kPose +
+                    R"(, "density": 0}]})",
+                "density must be"},
+        BadCase{"negative density",
+                R"({"objects": [{"id": 1, "size": )" + kSize + R"(, "pose": )" + kPose +
+                    R"(, "density": -5}]})",
+                "density must be"},
         BadCase{"below the ground", one_box(kSize, pose_at("0.05")), "below the ground"},
         BadCase{"overlapping boxes", two_boxes("0.3"), "overlap"},
         BadCase{"duplicate ids", two_boxes("0.4", 1), "duplicate id"},
-        BadCase{"ground id", R"({"objects": [{"id": 0, "size": )" + kSize + R"(, "pose": )" + kPose + R"(, "density": 1}]})", "id must be > 0"},
-        BadCase{"negative id", R"({"objects": [{"id": -3, "size": )" + kSize + R"(, "pose": )" + kPose + R"(, "density": 1}]})", "id must be > 0"},
-        BadCase{"string for a number", one_box(R"({"x": "big", "y": 0.3, "z": 0.2})", kPose), "JSON"},
+        BadCase{"ground id",
+                R"({"objects": [{"id": 0, "size": )" + kSize + R"(, "pose": )" + kPose +
+                    R"(, "density": 1}]})",
+                "id must be > 0"},
+        BadCase{"negative id",
+                R"({"objects": [{"id": -3, "size": )" + kSize + R"(, "pose": )" + kPose +
+                    R"(, "density": 1}]})",
+                "id must be > 0"},
+        BadCase{"string for a number", one_box(R"({"x": "big", "y": 0.3, "z": 0.2})", kPose),
+                "JSON"},
         BadCase{"bad friction", R"({"friction": -1, "objects": []})", "friction"},
-        BadCase{"bad wall friction", R"({"walls": [{"normal": {"x": 1, "y": 0, "z": 0}, "offset": 0, "friction": -2}]})", "friction"},
-        BadCase{"box inside a wall", R"({"walls": [{"normal": {"x": 1, "y": 0, "z": 0}, "offset": 100}], "objects": [{"id": 1, "size": )" +
-                                         kSize + R"(, "pose": )" + kPose + R"(, "density": 1}]})", "into walls[0]"},
-        BadCase{"too many walls", [] {
+        BadCase{"bad wall friction",
+                R"({"walls": [{"normal": {"x": 1, "y": 0, "z": 0}, "offset": 0, "friction": -2}]})",
+                "friction"},
+        BadCase{
+            "box inside a wall",
+            R"({"walls": [{"normal": {"x": 1, "y": 0, "z": 0}, "offset": 100}], "objects": [{"id": 1, "size": )" +
+                kSize + R"(, "pose": )" + kPose + R"(, "density": 1}]})",
+            "into walls[0]"},
+        BadCase{"too many walls",
+                [] {
                   std::string walls;
-                  for (int k = 0; k < 65; ++k) walls += std::string(k ? "," : "") + R"({"normal": {"x": 1, "y": 0, "z": 0}, "offset": -5})";
+                  for (int k = 0; k < 65; ++k)
+                    walls += std::string(k ? "," : "") +
+                             R"({"normal": {"x": 1, "y": 0, "z": 0}, "offset": -5})";
                   return R"({"walls": [)" + walls + "]}";
-                }(), "too many walls: 65 > 64"},
-        BadCase{"far wall", R"({"walls": [{"normal": {"x": 1, "y": 0, "z": 0}, "offset": 1e9}]})", "within"},
-        BadCase{"non-unit wall normal", R"({"walls": [{"normal": {"x": 2, "y": 0, "z": 0}, "offset": 0}]})", "unit vector"}),
+                }(),
+                "too many walls: 65 > 64"},
+        BadCase{"far wall", R"({"walls": [{"normal": {"x": 1, "y": 0, "z": 0}, "offset": 1e9}]})",
+                "within"},
+        BadCase{"non-unit wall normal",
+                R"({"walls": [{"normal": {"x": 2, "y": 0, "z": 0}, "offset": 0}]})",
+                "unit vector"}),
     [](const ::testing::TestParamInfo<BadCase>& info) {
       std::string n = info.param.name;
-      for (char& c : n) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+      for (char& c : n)
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
       return n;
     });
 

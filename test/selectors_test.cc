@@ -112,14 +112,17 @@ TEST_P(DbaShortcuts, DoNotChangeTheChoiceOnGeneratedPiles) {
     ASSERT_TRUE(pile);
     const Observation obs = *observe(pile->pile, {});
     const auto fast = default_registry().create("dba", {{"horizon", 0.5}}, {physics});
-    const auto slow = default_registry().create("dba", {{"horizon", 0.5}, {"shortcuts", 0}}, {physics});
+    const auto slow =
+        default_registry().create("dba", {{"horizon", 0.5}, {"shortcuts", 0}}, {physics});
     const Selection a = (*fast)->rank(obs, StopCondition{});
     const Selection b = (*slow)->rank(obs, StopCondition{});
     EXPECT_EQ(a.selected, b.selected) << "seed " << seed;
     for (size_t i = 0; i < b.ranks.size(); ++i) {
       EXPECT_TRUE(b.ranks[i].exact);
-      if (a.ranks[i].exact) EXPECT_EQ(a.ranks[i].rank, b.ranks[i].rank) << "seed " << seed;
-      else EXPECT_LE(a.ranks[i].rank, b.ranks[i].rank) << "a bound above the true rank, seed " << seed;
+      if (a.ranks[i].exact)
+        EXPECT_EQ(a.ranks[i].rank, b.ranks[i].rank) << "seed " << seed;
+      else
+        EXPECT_LE(a.ranks[i].rank, b.ranks[i].rank) << "a bound above the true rank, seed " << seed;
     }
   }
 }
@@ -143,7 +146,9 @@ TEST(Registry, RejectsUnknownSelectorsAndParameters) {
   EXPECT_FALSE(default_registry().add(
       {"kba", "again", {}, [](const ParamValues&, const SelectorContext&) { return nullptr; }}));
   SelectorRegistry own;
-  ASSERT_TRUE(own.add({"null", "makes nothing", {}, [](const ParamValues&, const SelectorContext&) { return nullptr; }}));
+  ASSERT_TRUE(own.add({"null", "makes nothing", {}, [](const ParamValues&, const SelectorContext&) {
+                         return nullptr;
+                       }}));
   EXPECT_FALSE(own.create("null"));
   PhysicsParams unknown;
   unknown.engine = "ode";

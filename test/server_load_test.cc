@@ -41,7 +41,8 @@ std::vector<std::string> scripted_session(Stub& stub) {
     if (i % 4 == 0) {
       v1::ObserveRequest req;
       req.set_session_id(id);
-      req.mutable_knowledge()->set_mode(i % 8 == 0 ? v1::KNOWLEDGE_MODE_FULL : v1::KNOWLEDGE_MODE_PARTIAL);
+      req.mutable_knowledge()->set_mode(i % 8 == 0 ? v1::KNOWLEDGE_MODE_FULL
+                                                   : v1::KNOWLEDGE_MODE_PARTIAL);
       v1::ObserveResponse res;
       s = rpc(stub, &Stub::Observe, req, res);
       transcript.push_back(res.SerializeAsString());
@@ -89,7 +90,8 @@ TEST(ServerLoad, SixteenConcurrentClientsMatchSerialCalls) {
   }
   for (size_t c = 0; c < concurrent.size(); ++c) {
     ASSERT_EQ(concurrent[c].size(), 500u) << "client " << c << ": " << concurrent[c].front();
-    for (size_t i = 0; i < 500; ++i) ASSERT_EQ(concurrent[c][i], serial[i]) << "client " << c << ", answer " << i;
+    for (size_t i = 0; i < 500; ++i)
+      ASSERT_EQ(concurrent[c][i], serial[i]) << "client " << c << ", answer " << i;
   }
 }
 
@@ -143,7 +145,8 @@ int wait_exit(pid_t pid, double timeout_s, double& seconds) {
 TEST(ServerLoad, SigtermUnderLoadExitsCleanlyWithinTheGracePeriod) {
   const Child server = spawn_server({"--grace", "1"});
   ASSERT_GT(server.port, 0);
-  auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server.port), grpc::InsecureChannelCredentials());
+  auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server.port),
+                                     grpc::InsecureChannelCredentials());
   auto stub = v1::PileService::NewStub(channel);
   // DBA works on a session of its own, so the KBA calls are not queued behind it.
   const std::string kba_session = testing::create_session(*stub, small_pile());
@@ -160,16 +163,20 @@ TEST(ServerLoad, SigtermUnderLoadExitsCleanlyWithinTheGracePeriod) {
           req.set_selector(c == 0 ? "dba" : "kba");
           (*req.mutable_params())[c == 0 ? "horizon" : "up_tolerance"] = c == 0 ? 20 : 0.05;
           v1::SelectObjectResponse res;
-          const grpc::Status s = rpc(*own, &Stub::SelectObject, req, res, std::chrono::seconds(10), false);
-          if (s.ok()) ++answered;
-          else if (s.error_code() != grpc::StatusCode::UNAVAILABLE && s.error_code() != grpc::StatusCode::CANCELLED &&
+          const grpc::Status s =
+              rpc(*own, &Stub::SelectObject, req, res, std::chrono::seconds(10), false);
+          if (s.ok())
+            ++answered;
+          else if (s.error_code() != grpc::StatusCode::UNAVAILABLE &&
+                   s.error_code() != grpc::StatusCode::CANCELLED &&
                    s.error_code() != grpc::StatusCode::DEADLINE_EXCEEDED)
             ++unexpected;
         }
       });
     // Under load means: calls are being answered. Waiting for that, not a fixed time, keeps the
     // test deterministic on a busy machine.
-    for (int k = 0; k < 1000 && answered.load() == 0; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    for (int k = 0; k < 1000 && answered.load() == 0; ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     ASSERT_EQ(kill(server.pid, SIGTERM), 0);
     double seconds = 0;
@@ -181,23 +188,30 @@ TEST(ServerLoad, SigtermUnderLoadExitsCleanlyWithinTheGracePeriod) {
 }
 
 TEST(ServerLoad, ServesOverTls) {
-  const std::string dir = (std::filesystem::temp_directory_path() / ("adom_tls_" + std::to_string(getpid()))).string();
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("adom_tls_" + std::to_string(getpid()))).string();
   std::filesystem::create_directories(dir);
-  const std::string make = "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost "
-                           "-addext subjectAltName=DNS:localhost,IP:127.0.0.1 -keyout " + dir + "/key.pem -out " +
-                           dir + "/cert.pem 2>/dev/null";
+  const std::string make =
+      "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost "
+      "-addext subjectAltName=DNS:localhost,IP:127.0.0.1 -keyout " +
+      dir + "/key.pem -out " + dir + "/cert.pem 2>/dev/null";
   ASSERT_EQ(std::system(make.c_str()), 0) << "openssl (scripts/setup installs it)";
-  const Child server = spawn_server({"--tls-cert", dir + "/cert.pem", "--tls-key", dir + "/key.pem"});
+  const Child server =
+      spawn_server({"--tls-cert", dir + "/cert.pem", "--tls-key", dir + "/key.pem"});
   ASSERT_GT(server.port, 0);
   grpc::SslCredentialsOptions ssl;
   ssl.pem_root_certs = *read_text_file(dir + "/cert.pem");
   auto stub = v1::PileService::NewStub(
       grpc::CreateChannel("localhost:" + std::to_string(server.port), grpc::SslCredentials(ssl)));
   v1::ListSelectorsResponse res;
-  EXPECT_TRUE(rpc(*stub, &Stub::ListSelectors, v1::ListSelectorsRequest{}, res, std::chrono::seconds(10)).ok());
-  auto plain = v1::PileService::NewStub(
-      grpc::CreateChannel("127.0.0.1:" + std::to_string(server.port), grpc::InsecureChannelCredentials()));
-  EXPECT_FALSE(rpc(*plain, &Stub::ListSelectors, v1::ListSelectorsRequest{}, res, std::chrono::seconds(5), false).ok());
+  EXPECT_TRUE(
+      rpc(*stub, &Stub::ListSelectors, v1::ListSelectorsRequest{}, res, std::chrono::seconds(10))
+          .ok());
+  auto plain = v1::PileService::NewStub(grpc::CreateChannel(
+      "127.0.0.1:" + std::to_string(server.port), grpc::InsecureChannelCredentials()));
+  EXPECT_FALSE(rpc(*plain, &Stub::ListSelectors, v1::ListSelectorsRequest{}, res,
+                   std::chrono::seconds(5), false)
+                   .ok());
   kill(server.pid, SIGTERM);
   double seconds = 0;
   EXPECT_EQ(wait_exit(server.pid, 15.0, seconds), 0);
@@ -207,16 +221,20 @@ TEST(ServerLoad, ServesOverTls) {
 TEST(ServerLoad, TheBinaryDescribesEveryServiceItLists) {
   const Child server = spawn_server({});
   ASSERT_GT(server.port, 0);
-  auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server.port), grpc::InsecureChannelCredentials());
-  const std::string bytes = testing::reflect(channel, testing::string_field(4, "grpc.health.v1.Health"));
-  EXPECT_NE(bytes.find("grpc/health/v1/health.proto"), std::string::npos) << "buf curl --list-methods needs it";
+  auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server.port),
+                                     grpc::InsecureChannelCredentials());
+  const std::string bytes =
+      testing::reflect(channel, testing::string_field(4, "grpc.health.v1.Health"));
+  EXPECT_NE(bytes.find("grpc/health/v1/health.proto"), std::string::npos)
+      << "buf curl --list-methods needs it";
   kill(server.pid, SIGTERM);
   double seconds = 0;
   EXPECT_EQ(wait_exit(server.pid, 15.0, seconds), 0);
 }
 
 TEST(ServerLoad, AnUnknownLogLevelIsAnError) {
-  const std::string cmd = "timeout 20 " + std::string(ADOM_SERVER) + " --listen 127.0.0.1:0 --log-level nope >/dev/null 2>&1";
+  const std::string cmd = "timeout 20 " + std::string(ADOM_SERVER) +
+                          " --listen 127.0.0.1:0 --log-level nope >/dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << "it used to start with logging off";
 }
@@ -224,13 +242,17 @@ TEST(ServerLoad, AnUnknownLogLevelIsAnError) {
 TEST(ServerLoad, ASecondServerOnAPortInUseFailsWithASentence) {
   const Child first = spawn_server({});
   ASSERT_GT(first.port, 0);
-  const std::string err = (std::filesystem::temp_directory_path() / ("adom_port_" + std::to_string(getpid()))).string();
+  const std::string err =
+      (std::filesystem::temp_directory_path() / ("adom_port_" + std::to_string(getpid()))).string();
   // `timeout`: before the fix the second server listened too (SO_REUSEPORT) and never exited.
-  const std::string cmd = "timeout 20 " + std::string(ADOM_SERVER) + " --listen 127.0.0.1:" + std::to_string(first.port) +
+  const std::string cmd = "timeout 20 " + std::string(ADOM_SERVER) +
+                          " --listen 127.0.0.1:" + std::to_string(first.port) +
                           " --log-level warn >/dev/null 2>" + err;
   const int status = std::system(cmd.c_str());
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0) << "a second server must not share the port";
-  EXPECT_NE(read_text_file(err)->find("cannot listen on 127.0.0.1:" + std::to_string(first.port)), std::string::npos)
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0)
+      << "a second server must not share the port";
+  EXPECT_NE(read_text_file(err)->find("cannot listen on 127.0.0.1:" + std::to_string(first.port)),
+            std::string::npos)
       << *read_text_file(err);
   kill(first.pid, SIGTERM);
   double seconds = 0;

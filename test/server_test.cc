@@ -2,9 +2,9 @@
 // adom-server end to end over loopback: every RPC, every bad-input class and its status code,
 // limits, deadlines, the token and the plug-in.
 
-#include <gtest/gtest.h>
-
 #include <grpcpp/generic/generic_stub.h>
+#include <gtest/gtest.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
 
 #include <cmath>
 #include <filesystem>
@@ -12,10 +12,8 @@
 
 #include "adom/generator.h"
 #include "adom/observation.h"
-#include "adom/scene_io.h"
-#include <spdlog/sinks/ringbuffer_sink.h>
-
 #include "adom/quote.h"
+#include "adom/scene_io.h"
 #include "deadline.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "test_utilities/scenes.h"
@@ -145,7 +143,8 @@ TEST(Server, ASessionRunsOnTheEngineItAsksForAndBadPhysicsIsRefused) {
   EXPECT_GT(removed.result().max_du(), 100.0);
 
   for (const auto& [engine, key] : {std::pair<std::string, std::string>{"ode", "max_time"},
-                                    {"mujoco", "stiffness"}, {"simbody", "engine"}}) {
+                                    {"mujoco", "stiffness"},
+                                    {"simbody", "engine"}}) {
     v1::CreateSessionRequest bad = req;
     bad.mutable_physics()->set_engine(engine);
     bad.mutable_physics()->mutable_params()->clear();
@@ -193,7 +192,9 @@ TEST(Server, CreatesAGeneratedPileAndObservesItPartially) {
     ASSERT_EQ(obs.objects_size(), static_cast<int>(expected->boxes.size()));
     for (int i = 0; i < obs.objects_size(); ++i) {
       EXPECT_EQ(obs.objects(i).box().id(), expected->boxes[i].box.id);
-      EXPECT_EQ(obs.objects(i).contacts_size(), static_cast<int>(expected->boxes[i].contacts.size())) << known;
+      EXPECT_EQ(obs.objects(i).contacts_size(),
+                static_cast<int>(expected->boxes[i].contacts.size()))
+          << known;
       contacts[known] += obs.objects(i).contacts_size();
     }
   }
@@ -206,17 +207,24 @@ TEST(Server, RejectsEveryBadSceneClassWithInvalidArgument) {
   const v1::Scene good = io::to_proto(testing::support_and_lone_box());
   std::vector<std::pair<std::string, std::function<void(v1::Scene&)>>> cases{
       {"nan size", [](v1::Scene& s) { s.mutable_objects(0)->mutable_size()->set_x(NAN); }},
-      {"infinite position", [](v1::Scene& s) { s.mutable_objects(0)->mutable_pose()->mutable_position()->set_x(INFINITY); }},
+      {"infinite position",
+       [](v1::Scene& s) {
+         s.mutable_objects(0)->mutable_pose()->mutable_position()->set_x(INFINITY);
+       }},
       {"zero size", [](v1::Scene& s) { s.mutable_objects(0)->mutable_size()->set_y(0); }},
       {"absurd size", [](v1::Scene& s) { s.mutable_objects(0)->mutable_size()->set_z(1e6); }},
-      {"zero quaternion", [](v1::Scene& s) {
+      {"zero quaternion",
+       [](v1::Scene& s) {
          auto* q = s.mutable_objects(0)->mutable_pose()->mutable_orientation();
          q->set_w(0), q->set_x(0), q->set_y(0), q->set_z(0);
        }},
-      {"non-unit quaternion", [](v1::Scene& s) { s.mutable_objects(0)->mutable_pose()->mutable_orientation()->set_w(2); }},
+      {"non-unit quaternion",
+       [](v1::Scene& s) { s.mutable_objects(0)->mutable_pose()->mutable_orientation()->set_w(2); }},
       {"zero density", [](v1::Scene& s) { s.mutable_objects(0)->set_density(0); }},
-      {"below ground", [](v1::Scene& s) { s.mutable_objects(2)->mutable_pose()->mutable_position()->set_z(0.0); }},
-      {"overlap", [](v1::Scene& s) { s.mutable_objects(2)->mutable_pose()->mutable_position()->set_x(0.1); }},
+      {"below ground",
+       [](v1::Scene& s) { s.mutable_objects(2)->mutable_pose()->mutable_position()->set_z(0.0); }},
+      {"overlap",
+       [](v1::Scene& s) { s.mutable_objects(2)->mutable_pose()->mutable_position()->set_x(0.1); }},
       {"duplicate id", [](v1::Scene& s) { s.mutable_objects(1)->set_id(1); }},
       {"zero id", [](v1::Scene& s) { s.mutable_objects(1)->set_id(0); }},
       {"missing density", [](v1::Scene& s) { s.mutable_objects(1)->clear_density(); }},
@@ -232,38 +240,47 @@ TEST(Server, RejectsEveryBadSceneClassWithInvalidArgument) {
     EXPECT_FALSE(s.error_message().empty()) << name;
   }
   v1::CreateSessionResponse res;
-  EXPECT_EQ(rpc(*t.stub, &Stub::CreateSession, v1::CreateSessionRequest{}, res).error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(rpc(*t.stub, &Stub::CreateSession, v1::CreateSessionRequest{}, res).error_code(),
+            StatusCode::INVALID_ARGUMENT);
   v1::CreateSessionRequest hw;
   *hw.mutable_scene() = good;
   hw.set_backend(v1::BACKEND_HARDWARE);
   EXPECT_EQ(rpc(*t.stub, &Stub::CreateSession, hw, res).error_code(), StatusCode::UNIMPLEMENTED);
   v1::CreateSessionRequest gen;
   gen.mutable_generator()->set_objects(-3);
-  EXPECT_EQ(rpc(*t.stub, &Stub::CreateSession, gen, res).error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(rpc(*t.stub, &Stub::CreateSession, gen, res).error_code(),
+            StatusCode::INVALID_ARGUMENT);
 }
 
 TEST(Server, AnswersBadRequestsWithTheirStatusCodes) {
   TestServer t;
   const std::string id = create_session(*t.stub, testing::support_and_lone_box());
   v1::SelectObjectResponse sel;
-  EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, select_request("nope", "kba"), sel).error_code(), StatusCode::NOT_FOUND);
-  EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, select_request(id, "xyz"), sel).error_code(), StatusCode::NOT_FOUND);
+  EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, select_request("nope", "kba"), sel).error_code(),
+            StatusCode::NOT_FOUND);
+  EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, select_request(id, "xyz"), sel).error_code(),
+            StatusCode::NOT_FOUND);
   auto bad_param = select_request(id, "kba");
   (*bad_param.mutable_params())["up_tolerance"] = 7;
-  EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, bad_param, sel).error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, bad_param, sel).error_code(),
+            StatusCode::INVALID_ARGUMENT);
   (*bad_param.mutable_params()).clear();
   (*bad_param.mutable_params())["nonsense"] = 1;
-  EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, bad_param, sel).error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, bad_param, sel).error_code(),
+            StatusCode::INVALID_ARGUMENT);
   auto bad_mode = select_request(id, "kba");
   bad_mode.mutable_knowledge()->set_mode(static_cast<v1::KnowledgeMode>(42));
-  EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, bad_mode, sel).error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, bad_mode, sel).error_code(),
+            StatusCode::INVALID_ARGUMENT);
   auto inside = select_request(id, "kba");
   inside.mutable_knowledge()->set_mode(v1::KNOWLEDGE_MODE_PARTIAL);
   auto* v = inside.mutable_knowledge()->mutable_viewpoint();
   v->set_x(0), v->set_y(0), v->set_z(0.2);  // inside the support
-  EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, inside, sel).error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, inside, sel).error_code(),
+            StatusCode::INVALID_ARGUMENT);
   v->clear_z();
-  EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, inside, sel).error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, inside, sel).error_code(),
+            StatusCode::INVALID_ARGUMENT);
 
   v1::RemoveObjectRequest rreq;
   rreq.set_session_id(id);
@@ -272,7 +289,8 @@ TEST(Server, AnswersBadRequestsWithTheirStatusCodes) {
   EXPECT_EQ(rpc(*t.stub, &Stub::RemoveObject, rreq, rres).error_code(), StatusCode::NOT_FOUND);
   rreq.set_object_id(3);
   rreq.set_max_du(NAN);
-  EXPECT_EQ(rpc(*t.stub, &Stub::RemoveObject, rreq, rres).error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(rpc(*t.stub, &Stub::RemoveObject, rreq, rres).error_code(),
+            StatusCode::INVALID_ARGUMENT);
   rreq.clear_max_du();
   ASSERT_TRUE(rpc(*t.stub, &Stub::RemoveObject, rreq, rres).ok());
   EXPECT_TRUE(rres.within_threshold());  // the lone box supports nothing
@@ -298,16 +316,19 @@ TEST(Server, EnforcesItsLimits) {
   v1::CreateSessionRequest req;
   *req.mutable_scene() = io::to_proto(pile);
   v1::CreateSessionResponse res;
-  EXPECT_EQ(rpc(*t.stub, &Stub::CreateSession, req, res).error_code(), StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(rpc(*t.stub, &Stub::CreateSession, req, res).error_code(),
+            StatusCode::RESOURCE_EXHAUSTED);
 
   Scene four = pile;
   four.boxes.push_back(testing::aligned_box(4, {0.2, 0.2, 0.2}, -2, 0, 0));
   *req.mutable_scene() = io::to_proto(four);
-  EXPECT_EQ(rpc(*t.stub, &Stub::CreateSession, req, res).error_code(), StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(rpc(*t.stub, &Stub::CreateSession, req, res).error_code(),
+            StatusCode::RESOURCE_EXHAUSTED);
 
   v1::SelectObjectRequest big = select_request(a, std::string(100 * 1024, 'x'));
   v1::SelectObjectResponse sel;
-  EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, big, sel).error_code(), StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, big, sel).error_code(),
+            StatusCode::RESOURCE_EXHAUSTED);
 
   // Idle sessions expire: after 2.5 s both are gone and a new one fits.
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
@@ -346,8 +367,10 @@ TEST(Server, ADeadlineShorterThanADbaSelectionReturnsQuickly) {
   (*slow.mutable_params())["peak"] = 0;
   v1::SelectObjectResponse sel;
   const auto t0 = std::chrono::steady_clock::now();
-  const grpc::Status s = rpc(*t.stub, &Stub::SelectObject, slow, sel, std::chrono::milliseconds(100));
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const grpc::Status s =
+      rpc(*t.stub, &Stub::SelectObject, slow, sel, std::chrono::milliseconds(100));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(s.error_code(), StatusCode::DEADLINE_EXCEEDED);
   EXPECT_LT(seconds, 1.0);  // the rollouts poll the deadline every 10 ms of simulated time
   // The server is still healthy and the session usable (its lock was released).
@@ -356,7 +379,9 @@ TEST(Server, ADeadlineShorterThanADbaSelectionReturnsQuickly) {
   grpc::ClientContext hctx;
   ASSERT_TRUE(health->Check(&hctx, grpc::health::v1::HealthCheckRequest{}, &h).ok());
   EXPECT_EQ(h.status(), grpc::health::v1::HealthCheckResponse::SERVING);
-  EXPECT_TRUE(rpc(*t.stub, &Stub::SelectObject, select_request(id, "kba"), sel, std::chrono::milliseconds(2000)).ok());
+  EXPECT_TRUE(rpc(*t.stub, &Stub::SelectObject, select_request(id, "kba"), sel,
+                  std::chrono::milliseconds(2000))
+                  .ok());
 }
 
 TEST(Server, UntrustedIdsAndNamesAreQuotedAndCutShortInStatusAndLog) {
@@ -397,13 +422,17 @@ TEST(Quoted, EscapesAndCutsShort) {
 
 TEST(Deadline, CenturiesAwayIsNoneAndNearIsKept) {
   const gpr_timespec now = gpr_now(GPR_CLOCK_REALTIME);
-  EXPECT_FALSE(server::deadline_from(gpr_time_add(now, gpr_time_from_hours(2562047, GPR_TIMESPAN))));
+  EXPECT_FALSE(
+      server::deadline_from(gpr_time_add(now, gpr_time_from_hours(2562047, GPR_TIMESPAN))));
   EXPECT_FALSE(server::deadline_from(gpr_inf_future(GPR_CLOCK_REALTIME)));
-  const auto soon = server::deadline_from(gpr_time_add(now, gpr_time_from_seconds(10, GPR_TIMESPAN)));
+  const auto soon =
+      server::deadline_from(gpr_time_add(now, gpr_time_from_seconds(10, GPR_TIMESPAN)));
   ASSERT_TRUE(soon);
-  const double left = std::chrono::duration<double>(*soon - std::chrono::steady_clock::now()).count();
+  const double left =
+      std::chrono::duration<double>(*soon - std::chrono::steady_clock::now()).count();
   EXPECT_NEAR(left, 10.0, 0.5);
-  const auto passed = server::deadline_from(gpr_time_sub(now, gpr_time_from_seconds(1, GPR_TIMESPAN)));
+  const auto passed =
+      server::deadline_from(gpr_time_sub(now, gpr_time_from_seconds(1, GPR_TIMESPAN)));
   ASSERT_TRUE(passed);
   EXPECT_LT(*passed, std::chrono::steady_clock::now());
 }
@@ -413,7 +442,8 @@ TEST(Server, ADeadlineCenturiesAwayIsNoDeadline) {
   const std::string id = create_session(*t.stub, testing::support_and_lone_box());
   grpc::ClientContext ctx;
   // What a Go client sends for "no deadline": 2562047 hours, the most an int64 of ns holds.
-  ctx.set_deadline(gpr_time_add(gpr_now(GPR_CLOCK_REALTIME), gpr_time_from_hours(2562047, GPR_TIMESPAN)));
+  ctx.set_deadline(
+      gpr_time_add(gpr_now(GPR_CLOCK_REALTIME), gpr_time_from_hours(2562047, GPR_TIMESPAN)));
   v1::SelectObjectResponse sel;
   const grpc::Status s = t.stub->SelectObject(&ctx, select_request(id, "dba"), &sel);
   EXPECT_TRUE(s.ok()) << s.error_message();
@@ -421,7 +451,9 @@ TEST(Server, ADeadlineCenturiesAwayIsNoDeadline) {
 }
 
 TEST(Server, EnforcesTheBearerToken) {
-  const std::string token_file = (std::filesystem::temp_directory_path() / ("adom_token_" + std::to_string(getpid()))).string();
+  const std::string token_file =
+      (std::filesystem::temp_directory_path() / ("adom_token_" + std::to_string(getpid())))
+          .string();
   ASSERT_TRUE(write_text_file(token_file, "s3cret-token\n"));
   server::ServerOptions o;
   o.token_file = token_file;
@@ -431,8 +463,10 @@ TEST(Server, EnforcesTheBearerToken) {
     grpc::ClientContext ctx;
     if (*header) ctx.AddMetadata("authorization", header);
     const grpc::Status s = t.stub->ListSelectors(&ctx, v1::ListSelectorsRequest{}, &res);
-    if (std::string(header) == "Bearer s3cret-token") EXPECT_TRUE(s.ok()) << s.error_message();
-    else EXPECT_EQ(s.error_code(), StatusCode::UNAUTHENTICATED) << header;
+    if (std::string(header) == "Bearer s3cret-token")
+      EXPECT_TRUE(s.ok()) << s.error_message();
+    else
+      EXPECT_EQ(s.error_code(), StatusCode::UNAUTHENTICATED) << header;
   }
   // Health stays open so that probes need no secret.
   auto health = grpc::health::v1::Health::NewStub(t.channel);
@@ -451,15 +485,18 @@ TEST(Server, LoadsThePluginAndSelectsWithIt) {
   bool found = false;
   for (const auto& s : list.selectors()) found |= s.name() == "top";
   EXPECT_TRUE(found);
-  // support_and_lone_box: the carried box's top is at 0.6 m, the support's at 0.4, the lone box's at 0.3.
+  // support_and_lone_box: the carried box's top is at 0.6 m, the support's at 0.4, the lone box's
+  // at 0.3.
   const std::string id = create_session(*t.stub, testing::support_and_lone_box());
   v1::SelectObjectResponse sel;
   ASSERT_TRUE(rpc(*t.stub, &Stub::SelectObject, select_request(id, "top"), sel).ok());
   EXPECT_EQ(sel.result().selected(), 2);
   EXPECT_NEAR(sel.result().ranks(1).rank(), 0.6, 1e-12);
-  EXPECT_GT(sel.result().seconds(), 0.0);  // timed by the framework: the plug-in does not time itself
+  EXPECT_GT(sel.result().seconds(),
+            0.0);  // timed by the framework: the plug-in does not time itself
 
-  EXPECT_FALSE(server::Server::start(server::ServerOptions{.listen = "127.0.0.1:0", .plugin_dir = "/nonexistent"}));
+  EXPECT_FALSE(server::Server::start(
+      server::ServerOptions{.listen = "127.0.0.1:0", .plugin_dir = "/nonexistent"}));
 }
 
 TEST(Server, RefusesBadStartOptions) {
@@ -482,16 +519,19 @@ namespace {
 
 TEST(Server, ReflectionListsThePileService) {
   TestServer t;
-  const std::string bytes = testing::reflect(t.channel, testing::string_field(7, ""));  // list_services
+  const std::string bytes =
+      testing::reflect(t.channel, testing::string_field(7, ""));  // list_services
   EXPECT_NE(bytes.find("adom.v1.PileService"), std::string::npos);
   EXPECT_NE(bytes.find("grpc.health.v1.Health"), std::string::npos);
 }
 
 TEST(Server, ReflectionDescribesEveryServiceItLists) {
   TestServer t;
-  for (const auto& [symbol, file] : {std::pair<std::string, std::string>{"grpc.health.v1.Health", "grpc/health/v1/health.proto"},
-                                     {"adom.v1.PileService", "adom/v1/pile_service.proto"}}) {
-    const std::string bytes = testing::reflect(t.channel, testing::string_field(4, symbol));  // file_containing_symbol
+  for (const auto& [symbol, file] :
+       {std::pair<std::string, std::string>{"grpc.health.v1.Health", "grpc/health/v1/health.proto"},
+        {"adom.v1.PileService", "adom/v1/pile_service.proto"}}) {
+    const std::string bytes =
+        testing::reflect(t.channel, testing::string_field(4, symbol));  // file_containing_symbol
     EXPECT_NE(bytes.find(file), std::string::npos) << symbol << " is listed but not described";
   }
 }

@@ -29,11 +29,11 @@ struct ExperimentSpec {
   std::vector<SelectorChoice> selectors{{"cha", {}}, {"dba", {}}, {"kba", {}}};
   std::vector<Knowledge> knowledge{Knowledge::kFull, Knowledge::kPartial};
   int min_objects = 5, max_objects = 25;
-  int shard = 0, shards = 1;  // this run does piles k with (k - 1) % shards == shard
-  int threads = 0;            // piles in parallel; 0: one per core
+  int shard = 0, shards = 1;           // this run does piles k with (k - 1) % shards == shard
+  int threads = 0;                     // piles in parallel; 0: one per core
   bool hidden_contacts_known = false;  // partial knowledge's reading (ObserveOptions)
-  bool timing = true;         // false: runtimes recorded as 0, so outputs compare byte for byte
-  std::string piles_from;     // a directory of saved piles (DIR/piles/); empty: generate
+  bool timing = true;      // false: runtimes recorded as 0, so outputs compare byte for byte
+  std::string piles_from;  // a directory of saved piles (DIR/piles/); empty: generate
   PhysicsParams physics;
 
   /// Why this spec cannot run (unknown selector, bad parameter, bad shard...), or "".
@@ -61,7 +61,8 @@ uint64_t pile_seed(uint64_t seed, int pile);
 
 /// Every selector x knowledge trial on one settled pile, in spec order, remaining boxes in pile
 /// order.
-Result<std::vector<ResultRow>> run_trials(const Scene& pile, int pile_index, const ExperimentSpec& spec);
+Result<std::vector<ResultRow>> run_trials(const Scene& pile, int pile_index,
+                                          const ExperimentSpec& spec);
 
 /// results.csv: header `pile,seed,objects,selector,knowledge,selected,refused,seconds,rest,
 /// object,dU,dS`; numbers in shortest round-trip form.

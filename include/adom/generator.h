@@ -13,14 +13,15 @@ namespace adom {
 
 struct PileSpec {
   uint64_t seed = 1;
-  int objects = 0;             // 0: uniform in [min_objects, max_objects]
+  int objects = 0;  // 0: uniform in [min_objects, max_objects]
   int min_objects = 5, max_objects = 25;
-  double min_volume = 0.01;    // m^3
-  double max_volume = 0.09;    // m^3
-  double max_stretch = 1.41421356237309515;  // each of two edges is V^(1/3) times a factor in [1/s, s]
-  double density = 2300.0;     // kg/m^3, concrete
+  double min_volume = 0.01;  // m^3
+  double max_volume = 0.09;  // m^3
+  double max_stretch =
+      1.41421356237309515;  // each of two edges is V^(1/3) times a factor in [1/s, s]
+  double density = 2300.0;  // kg/m^3, concrete
   double friction = kDefaultFriction;
-  double layers = 1.0;         // the drop region's floor holds about total footprint / layers
+  double layers = 1.0;  // the drop region's floor holds about total footprint / layers
 
   std::string invalid_reason() const;
 };
@@ -30,11 +31,11 @@ struct PileSpec {
 Scene drop_boxes(const PileSpec& spec);
 
 struct GeneratedPile {
-  Scene pile;                // settled without walls; its seed is the spec's
-  bool rest = false;         // settled and certified at rest (certify_rest)
-  double settle_time = 0.0;  // simulated s, all settles of the pile kept
-  int resettles = 0;         // settles after the first that certification asked for
-  int redraws = 0;           // piles drawn and rejected before this one
+  Scene pile;                   // settled without walls; its seed is the spec's
+  bool rest = false;            // settled and certified at rest (certify_rest)
+  double settle_time = 0.0;     // simulated s, all settles of the pile kept
+  int resettles = 0;            // settles after the first that certification asked for
+  int redraws = 0;              // piles drawn and rejected before this one
   RestCertificate certificate;  // the check that passed (or the last that failed)
 };
 

@@ -21,16 +21,16 @@ namespace adom {
 
 /// When a settle counts as at rest, and when it gives up. The same for every engine.
 struct RestCriteria {
-  double rest_speed = 0.01;      // m/s: every box slower than this ...
-  double rest_spin = 0.05;       // rad/s: ... and turning slower than this ...
-  double rest_hold = 0.2;        // s: ... for this long ...
-  double rest_drift = 2e-4;      // m: ... and no box moved more than this in that time (creep fails)
-  double max_time = 20.0;        // s of simulated time before settle gives up
+  double rest_speed = 0.01;  // m/s: every box slower than this ...
+  double rest_spin = 0.05;   // rad/s: ... and turning slower than this ...
+  double rest_hold = 0.2;    // s: ... for this long ...
+  double rest_drift = 2e-4;  // m: ... and no box moved more than this in that time (creep fails)
+  double max_time = 20.0;    // s of simulated time before settle gives up
   double check_interval = 0.01;  // s between rest checks and monitor calls
   /// The independent check (certify_rest): a fresh simulation of the settled scene runs at
   /// least this long and must move no box more than certify_drift.
-  double certify_time = 1.0;     // s
-  double certify_drift = 1e-3;   // m
+  double certify_time = 1.0;    // s
+  double certify_drift = 1e-3;  // m
 
   std::string invalid_reason() const;
 };
@@ -61,11 +61,11 @@ std::vector<std::pair<std::string, double>> physics_param_list(const PhysicsPara
 class Simulation {
  public:
   virtual ~Simulation() = default;
-  virtual void advance(double dt) = 0;  // s
-  virtual double time() const = 0;      // s since start
-  virtual Scene scene() const = 0;      // the boxes where they are now
-  virtual double max_speed() const = 0; // m/s, fastest box centroid
-  virtual double max_spin() const = 0;  // rad/s
+  virtual void advance(double dt) = 0;   // s
+  virtual double time() const = 0;       // s since start
+  virtual Scene scene() const = 0;       // the boxes where they are now
+  virtual double max_speed() const = 0;  // m/s, fastest box centroid
+  virtual double max_spin() const = 0;   // rad/s
   /// Kinetic + gravitational energy plus whatever the engine's contacts store, J.
   virtual double energy() const = 0;
   /// The engine's unit of work (force evaluations, time steps): for benchmarks.
@@ -87,15 +87,16 @@ using EngineRegistry = Registry<PhysicsEngine>;
 const EngineRegistry& engine_registry();
 
 /// Starts the engine of `params` (valid) on `scene` (valid).
-Result<std::unique_ptr<Simulation>> start_simulation(const Scene& scene, const PhysicsParams& params);
+Result<std::unique_ptr<Simulation>> start_simulation(const Scene& scene,
+                                                     const PhysicsParams& params);
 
 struct SettleOutcome {
-  Scene scene;           // where the boxes ended
-  bool rest = false;     // true when the rest criteria held, false when max_time ran out
-  bool stopped = false;  // true when the monitor asked to stop early
-  double time = 0.0;     // simulated s
+  Scene scene;             // where the boxes ended
+  bool rest = false;       // true when the rest criteria held, false when max_time ran out
+  bool stopped = false;    // true when the monitor asked to stop early
+  double time = 0.0;       // simulated s
   double max_speed = 0.0;  // m/s, fastest box at the end
-  long work = 0;         // the engine's work units
+  long work = 0;           // the engine's work units
 };
 
 /// Called every check_interval; returning false stops the settle early.
@@ -103,7 +104,8 @@ using SettleMonitor = std::function<bool(const Simulation&)>;
 
 /// Integrates until every box is at rest (params.rest) or max_time passes. Throws
 /// std::runtime_error when the engine cannot start or integrate the scene.
-SettleOutcome settle(const Scene& scene, const PhysicsParams& params, const SettleMonitor& monitor = {});
+SettleOutcome settle(const Scene& scene, const PhysicsParams& params,
+                     const SettleMonitor& monitor = {});
 
 /// The largest centroid displacement between two scenes with the same boxes, m, and whose.
 struct Drift {

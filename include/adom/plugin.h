@@ -22,11 +22,11 @@ using AdomRegisterSelectors = int (*)(SelectorRegistry*);
 
 }  // namespace adom
 
-#define ADOM_SELECTOR_PLUGIN(registry)                                                 \
-  static void adom_plugin_register(adom::SelectorRegistry& registry);                 \
-  extern "C" __attribute__((visibility("default"))) int adom_register_selectors(     \
-      adom::SelectorRegistry* r) {                                                     \
-    adom_plugin_register(*r);                                                          \
-    return adom::kPluginAbiVersion;                                                    \
-  }                                                                                    \
+#define ADOM_SELECTOR_PLUGIN(registry)                                           \
+  static void adom_plugin_register(adom::SelectorRegistry& registry);            \
+  extern "C" __attribute__((visibility("default"))) int adom_register_selectors( \
+      adom::SelectorRegistry* r) {                                               \
+    adom_plugin_register(*r);                                                    \
+    return adom::kPluginAbiVersion;                                              \
+  }                                                                              \
   static void adom_plugin_register(adom::SelectorRegistry& registry)

@@ -24,7 +24,8 @@ class Registry {
     return true;
   }
   const Info* find(const std::string& name) const {
-    auto it = std::find_if(infos_.begin(), infos_.end(), [&](const Info& i) { return i.name == name; });
+    auto it =
+        std::find_if(infos_.begin(), infos_.end(), [&](const Info& i) { return i.name == name; });
     return it == infos_.end() ? nullptr : &*it;
   }
   const std::vector<Info>& list() const { return infos_; }

@@ -11,9 +11,10 @@ namespace adom {
 
 struct Removal {
   int removed = 0;
-  bool rest = false;        // the remaining boxes came to rest within max_time and passed certify_rest
-  RestCertificate certificate;  // the independent check of that rest (not run when the settle did not rest)
-  double settle_time = 0.0; // simulated s
+  bool rest = false;  // the remaining boxes came to rest within max_time and passed certify_rest
+  RestCertificate
+      certificate;  // the independent check of that rest (not run when the settle did not rest)
+  double settle_time = 0.0;  // simulated s
   Disturbance disturbance;
   Scene after;
 };

@@ -19,23 +19,23 @@ inline constexpr int kGroundId = 0;  // `other` id of a contact with the ground
 /// to world-frame ones; `size` holds the full edge lengths along the box frame's axes.
 struct Box {
   int id = 0;
-  Eigen::Vector3d size = Eigen::Vector3d::Ones();          // m
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();      // m, world
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();      // m
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m, world
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
-  double density = 2300.0;                                 // kg/m^3
+  double density = 2300.0;  // kg/m^3
 
-  double volume() const { return size.prod(); }           // m^3
-  double mass() const { return density * volume(); }      // kg
+  double volume() const { return size.prod(); }       // m^3
+  double mass() const { return density * volume(); }  // kg
   Eigen::Matrix3d rotation() const { return orientation.toRotationMatrix(); }
   Eigen::Vector3d half_size() const { return 0.5 * size; }
-  std::array<Eigen::Vector3d, 8> corners() const;         // world frame
+  std::array<Eigen::Vector3d, 8> corners() const;  // world frame
 };
 
 /// A fixed half-space {p : normal . p < offset} (a wall of a drop region, an incline).
 struct Plane {
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();      // unit, out of the solid
-  double offset = 0.0;                                    // m
-  std::optional<double> friction;                         // the scene's friction when empty
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, out of the solid
+  double offset = 0.0;                                // m
+  std::optional<double> friction;                     // the scene's friction when empty
 };
 
 struct Scene {

@@ -27,7 +27,8 @@ class StopCondition {
                          std::function<bool()> cancelled = {})
       : deadline_(deadline), cancelled_(std::move(cancelled)) {}
   bool should_stop() const {
-    return (cancelled_ && cancelled_()) || (deadline_ && std::chrono::steady_clock::now() >= *deadline_);
+    return (cancelled_ && cancelled_()) ||
+           (deadline_ && std::chrono::steady_clock::now() >= *deadline_);
   }
   bool past_deadline() const { return deadline_ && std::chrono::steady_clock::now() >= *deadline_; }
 
@@ -43,11 +44,11 @@ struct Rank {
 };
 
 struct Selection {
-  std::optional<int> selected;  // empty: no safe option (or stopped)
-  std::vector<Rank> ranks;      // one per observed box, in observation order
+  std::optional<int> selected;               // empty: no safe option (or stopped)
+  std::vector<Rank> ranks;                   // one per observed box, in observation order
   std::optional<Eigen::Vector3d> direction;  // suggested unit removal direction (KBA)
-  double seconds = 0.0;         // wall time of rank(), measured by the registry's wrapper
-  bool stopped = false;         // the StopCondition fired before the selection finished
+  double seconds = 0.0;  // wall time of rank(), measured by the registry's wrapper
+  bool stopped = false;  // the StopCondition fired before the selection finished
 };
 
 class Selector {
@@ -64,6 +65,7 @@ bool ranks_tied(double a, double b, double resolution = 0.0);
 
 /// Picks the best-ranked box: highest rank when `higher_is_better`, else lowest; among the ranks
 /// tied with the best, the lowest id. Ignores inexact ranks (they cannot win).
-std::optional<int> best_of(const std::vector<Rank>& ranks, bool higher_is_better, double resolution = 0.0);
+std::optional<int> best_of(const std::vector<Rank>& ranks, bool higher_is_better,
+                           double resolution = 0.0);
 
 }  // namespace adom

@@ -19,7 +19,7 @@ struct SelectorContext {
 };
 
 struct SelectorInfo {
-  std::string name;         // lower case, unique: "cha", "dba", "kba"
+  std::string name;  // lower case, unique: "cha", "dba", "kba"
   std::string description;
   std::vector<ParamSpec> params;
   /// Makes the selector from complete, range-checked parameter values.

@@ -28,6 +28,10 @@ class TopFirst final : public adom::Selector {
 }  // namespace
 
 ADOM_SELECTOR_PLUGIN(registry) {
-  (void)registry.add({"top", "example plug-in: the box reaching highest goes first (rank: its top, m)", {},
-                      [](const adom::ParamValues&, const adom::SelectorContext&) { return std::make_unique<TopFirst>(); }});
+  (void)registry.add({"top",
+                      "example plug-in: the box reaching highest goes first (rank: its top, m)",
+                      {},
+                      [](const adom::ParamValues&, const adom::SelectorContext&) {
+                        return std::make_unique<TopFirst>();
+                      }});
 }

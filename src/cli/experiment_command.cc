@@ -31,10 +31,13 @@ ExperimentSpec spec_from(const ExperimentCommand& c) {
   for (const std::string& k : c.knowledge) spec.knowledge.push_back(need(knowledge_from_string(k)));
   for (const std::string& p : c.params) {
     const size_t dot = p.find('.');
-    auto it = std::find_if(spec.selectors.begin(), spec.selectors.end(),
-                           [&](const SelectorChoice& s) { return dot != std::string::npos && s.name == p.substr(0, dot); });
+    auto it =
+        std::find_if(spec.selectors.begin(), spec.selectors.end(), [&](const SelectorChoice& s) {
+          return dot != std::string::npos && s.name == p.substr(0, dot);
+        });
     if (it == spec.selectors.end())
-      throw BadInput{"--param takes selector.key=value for a selector of --selectors, not '" + p + "'"};
+      throw BadInput{"--param takes selector.key=value for a selector of --selectors, not '" + p +
+                     "'"};
     need(parse_param(p.substr(dot + 1), it->params));
   }
   spec.min_objects = c.min_objects;
@@ -69,7 +72,8 @@ ProgressMonitor progress_printer() {
                    duration(left).c_str(), p.done == p.total ? "\n" : "");
     } else if (p.seconds - *last >= 30.0 || p.done == p.total) {
       *last = p.seconds;
-      spdlog::info("experiment: {}/{} piles, {:.2f} piles/min, {} left", p.done, p.total, rate, duration(left));
+      spdlog::info("experiment: {}/{} piles, {:.2f} piles/min, {} left", p.done, p.total, rate,
+                   duration(left));
     }
     return true;
   };
@@ -78,20 +82,33 @@ ProgressMonitor progress_printer() {
 }  // namespace
 
 void add_experiment_command(CLI::App& app, ExperimentCommand& c) {
-  c.run = app.add_subcommand("experiment", "the paper's Section IV: Table I, Fig. 6 and Fig. 7 over many piles");
+  c.run = app.add_subcommand("experiment",
+                             "the paper's Section IV: Table I, Fig. 6 and Fig. 7 over many piles");
   c.run->add_option("--piles", c.piles, "number of piles")->capture_default_str();
-  c.run->add_option("--seed", c.seed, "experiment seed (pile k: derive_seed(seed, k))")->capture_default_str();
-  c.run->add_option("--selectors", c.selectors, "comma-separated selector names")->delimiter(',')->capture_default_str();
-  c.run->add_option("--knowledge", c.knowledge, "comma-separated knowledge modes")->delimiter(',')->capture_default_str();
+  c.run->add_option("--seed", c.seed, "experiment seed (pile k: derive_seed(seed, k))")
+      ->capture_default_str();
+  c.run->add_option("--selectors", c.selectors, "comma-separated selector names")
+      ->delimiter(',')
+      ->capture_default_str();
+  c.run->add_option("--knowledge", c.knowledge, "comma-separated knowledge modes")
+      ->delimiter(',')
+      ->capture_default_str();
   c.run->add_option("--param", c.params, "selector parameter selector.key=value (repeatable)");
   c.run->add_option("--min-objects", c.min_objects, "fewest boxes per pile")->capture_default_str();
   c.run->add_option("--max-objects", c.max_objects, "most boxes per pile")->capture_default_str();
-  c.run->add_option("--shard", c.shard, "run only share K of N (0-based): piles k with (k-1) % N == K")->capture_default_str();
-  c.run->add_option("--threads", c.threads, "piles in parallel (0: one per core)")->capture_default_str();
-  c.run->add_option("--piles-from", c.piles_from, "reuse the piles saved in this experiment directory");
+  c.run
+      ->add_option("--shard", c.shard,
+                   "run only share K of N (0-based): piles k with (k-1) % N == K")
+      ->capture_default_str();
+  c.run->add_option("--threads", c.threads, "piles in parallel (0: one per core)")
+      ->capture_default_str();
+  c.run->add_option("--piles-from", c.piles_from,
+                    "reuse the piles saved in this experiment directory");
   c.run->add_flag("--hidden-contacts-known", c.hidden_contacts_known,
-                  "partial knowledge: observed boxes' contacts with hidden boxes are known (docs/selectors.md)");
-  c.run->add_flag("--no-timing", c.no_timing, "record runtimes as 0 so that outputs compare byte for byte");
+                  "partial knowledge: observed boxes' contacts with hidden boxes are known "
+                  "(docs/selectors.md)");
+  c.run->add_flag("--no-timing", c.no_timing,
+                  "record runtimes as 0 so that outputs compare byte for byte");
   c.run->add_option("--out", c.out, "output directory (rerun with the same flags to resume)");
   add_physics_options(c.run, c.physics);
   c.merge = c.run->add_subcommand("merge", "combine shard directories into one report");

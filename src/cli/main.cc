@@ -13,8 +13,8 @@
 #include "adom/generator.h"
 #include "adom/io/proto.h"
 #include "adom/removal.h"
-#include "adom/selector_registry.h"
 #include "adom/scene_io.h"
+#include "adom/selector_registry.h"
 #include "adom/version.h"
 #include "cli/bad_input.h"
 #include "cli/experiment_command.h"
@@ -58,7 +58,8 @@ std::string select_json(const adom::v1::SelectResult& msg) {
 }
 
 adom::Observation observe_or_throw(const adom::Scene& scene, const std::string& knowledge,
-                                   const std::vector<double>& viewpoint, bool hidden_contacts_known) {
+                                   const std::vector<double>& viewpoint,
+                                   bool hidden_contacts_known) {
   adom::ObserveOptions options;
   options.hidden_contacts_known = hidden_contacts_known;
   options.knowledge = need(adom::knowledge_from_string(knowledge));
@@ -77,7 +78,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", adom::version_line());
   std::string log_level = "info";
-  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")->capture_default_str()->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 
   PhysicsOptions physics_options;
   adom::PileSpec spec;
@@ -85,13 +88,16 @@ int main(int argc, char** argv) {
   double tolerance = adom::kDefaultContactTolerance;
   int object = 0;
 
-  auto* gen = app.add_subcommand("generate", "generate and settle a random pile (the paper's distribution)");
-  gen->add_option("--objects", spec.objects, "number of boxes (0: uniform in [5, 25])")->capture_default_str();
+  auto* gen = app.add_subcommand("generate",
+                                 "generate and settle a random pile (the paper's distribution)");
+  gen->add_option("--objects", spec.objects, "number of boxes (0: uniform in [5, 25])")
+      ->capture_default_str();
   gen->add_option("--seed", spec.seed, "random seed")->capture_default_str();
   gen->add_option("--out", out_path, "scene file to write (default: print the scene)");
   add_physics_options(gen, physics_options);
 
-  auto* run = app.add_subcommand("run", "the main job: generate the default pile and print its summary");
+  auto* run =
+      app.add_subcommand("run", "the main job: generate the default pile and print its summary");
   run->add_option("--seed", spec.seed, "random seed")->capture_default_str();
   add_physics_options(run, physics_options);
 
@@ -108,25 +114,31 @@ int main(int argc, char** argv) {
 
   auto* con = app.add_subcommand("contacts", "list every box's contacts in a scene as given");
   con->add_option("--scene", scene_path, "scene file")->required();
-  con->add_option("--tolerance", tolerance, "bodies closer than this (m) touch")->capture_default_str();
+  con->add_option("--tolerance", tolerance, "bodies closer than this (m) touch")
+      ->capture_default_str();
 
   std::string selector_name, knowledge = "full";
   std::vector<double> viewpoint;
   std::vector<std::string> param_texts;
-  auto* sel = app.add_subcommand("select", "rank the observed boxes with a selector and choose one");
+  auto* sel =
+      app.add_subcommand("select", "rank the observed boxes with a selector and choose one");
   sel->add_option("--scene", scene_path, "scene file (at rest)")->required();
   sel->add_option("--selector", selector_name, "a name from `adom selectors`")->required();
   sel->add_option("--knowledge", knowledge, "full|partial")->capture_default_str();
-  sel->add_option("--viewpoint", viewpoint, "camera position x,y,z (m) for partial knowledge")->delimiter(',');
+  sel->add_option("--viewpoint", viewpoint, "camera position x,y,z (m) for partial knowledge")
+      ->delimiter(',');
   sel->add_option("--param", param_texts, "selector parameter key=value (repeatable)");
   bool hidden_contacts_known = false;
   sel->add_flag("--hidden-contacts-known", hidden_contacts_known,
-                "partial knowledge: observed boxes' contacts with hidden boxes are known (docs/selectors.md)");
+                "partial knowledge: observed boxes' contacts with hidden boxes are known "
+                "(docs/selectors.md)");
 
   add_physics_options(sel, physics_options);  // DBA's rollouts
 
-  auto* list = app.add_subcommand("selectors", "list the registered selectors and their parameters");
-  auto* engines = app.add_subcommand("engines", "list the physics engines, their parameters and the rest criteria");
+  auto* list =
+      app.add_subcommand("selectors", "list the registered selectors and their parameters");
+  auto* engines = app.add_subcommand(
+      "engines", "list the physics engines, their parameters and the rest criteria");
   adom::cli::ExperimentCommand experiment;
   adom::cli::add_experiment_command(app, experiment);
 
@@ -142,16 +154,23 @@ int main(int argc, char** argv) {
     const adom::PhysicsParams physics = adom::cli::physics_from(physics_options);
     if (gen->parsed() || run->parsed()) {
       const auto pile = need(adom::generate_pile(spec, physics));
-      spdlog::info("generated {} boxes from seed {} with {} (certified at rest: {}, {} resettles, {} redraws, "
-                   "{:.2f} s simulated)", pile.pile.boxes.size(), spec.seed, physics.engine, pile.rest,
-                   pile.resettles, pile.redraws, pile.settle_time);
-      if (gen->parsed() && !out_path.empty()) write_or_print(out_path, adom::scene_to_json(pile.pile));
-      if (gen->parsed() && out_path.empty()) write_or_print("", adom::scene_to_json(pile.pile));
-      else write_or_print("", adom::io::to_json(summary_of(pile, physics.engine)));
+      spdlog::info(
+          "generated {} boxes from seed {} with {} (certified at rest: {}, {} resettles, {} "
+          "redraws, "
+          "{:.2f} s simulated)",
+          pile.pile.boxes.size(), spec.seed, physics.engine, pile.rest, pile.resettles,
+          pile.redraws, pile.settle_time);
+      if (gen->parsed() && !out_path.empty())
+        write_or_print(out_path, adom::scene_to_json(pile.pile));
+      if (gen->parsed() && out_path.empty())
+        write_or_print("", adom::scene_to_json(pile.pile));
+      else
+        write_or_print("", adom::io::to_json(summary_of(pile, physics.engine)));
     } else if (set->parsed()) {
       const auto scene = need(adom::load_scene(scene_path));
       const auto settled = adom::settle(scene, physics);
-      const auto certificate = settled.rest ? adom::certify_rest(settled.scene, physics) : adom::RestCertificate{};
+      const auto certificate =
+          settled.rest ? adom::certify_rest(settled.scene, physics) : adom::RestCertificate{};
       if (!out_path.empty()) write_or_print(out_path, adom::scene_to_json(settled.scene));
       write_or_print("", adom::io::to_json(adom::io::to_proto(settled, certificate)));
     } else if (rem->parsed()) {
@@ -164,7 +183,8 @@ int main(int argc, char** argv) {
       for (const std::string& t : param_texts) need(adom::parse_param(t, values));
       const auto selector = need(adom::default_registry().create(selector_name, values, {physics}));
       const auto scene = need(adom::load_scene(scene_path));
-      const adom::Observation obs = observe_or_throw(scene, knowledge, viewpoint, hidden_contacts_known);
+      const adom::Observation obs =
+          observe_or_throw(scene, knowledge, viewpoint, hidden_contacts_known);
       const adom::Selection selection = selector->rank(obs, adom::StopCondition{});
       write_or_print("", select_json(adom::io::to_proto(selector_name, obs, selection)));
     } else if (experiment.run->parsed()) {
@@ -174,11 +194,13 @@ int main(int argc, char** argv) {
     } else if (list->parsed()) {
       write_or_print("", adom::io::to_json(adom::io::to_proto(adom::default_registry().list())));
     } else if (con->parsed()) {
-      if (!(tolerance >= 0.0) || tolerance > 0.1) throw BadInput{"--tolerance must be in [0, 0.1] m"};
+      if (!(tolerance >= 0.0) || tolerance > 0.1)
+        throw BadInput{"--tolerance must be in [0, 0.1] m"};
       adom::SceneLimits limits;
       limits.overlap_tolerance = std::max(limits.overlap_tolerance, tolerance);
       const auto scene = need(adom::load_scene(scene_path, limits));
-      write_or_print("", adom::io::to_json(adom::io::to_proto(adom::find_contacts(scene, tolerance))));
+      write_or_print("",
+                     adom::io::to_json(adom::io::to_proto(adom::find_contacts(scene, tolerance))));
     }
   } catch (const BadInput& e) {
     std::cerr << "adom: " << e.message << "\n";

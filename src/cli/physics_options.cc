@@ -6,10 +6,12 @@
 namespace adom::cli {
 
 void add_physics_options(CLI::App* cmd, PhysicsOptions& o) {
-  cmd->add_option("--engine", o.engine, "physics engine (`adom engines` lists them)")->capture_default_str();
-  cmd->add_option("--physics", o.settings,
-                  "physics parameter key=value (repeatable): a rest criterion or one of the engine's own, "
-                  "e.g. max_time=5 or timestep=0.001 (`adom engines`)");
+  cmd->add_option("--engine", o.engine, "physics engine (`adom engines` lists them)")
+      ->capture_default_str();
+  cmd->add_option(
+      "--physics", o.settings,
+      "physics parameter key=value (repeatable): a rest criterion or one of the engine's own, "
+      "e.g. max_time=5 or timestep=0.001 (`adom engines`)");
 }
 
 PhysicsParams physics_from(const PhysicsOptions& o) {

@@ -4,6 +4,8 @@
 // when the pile is done: resuming skips those piles), and the report (results.csv, table1.md,
 // plots), written once every pile of the shard is done.
 
+#include "adom/experiment.h"
+
 #include <spdlog/spdlog.h>
 
 #include <atomic>
@@ -13,7 +15,6 @@
 #include <mutex>
 #include <thread>
 
-#include "adom/experiment.h"
 #include "adom/generator.h"
 #include "adom/io/proto.h"
 #include "adom/scene_io.h"
@@ -28,8 +29,12 @@ std::string pile_name(int k) {
   std::snprintf(buf, sizeof buf, "pile-%05d", k);
   return buf;
 }
-std::string pile_path(const std::string& dir, int k) { return dir + "/piles/" + pile_name(k) + ".json"; }
-std::string rows_path(const std::string& dir, int k) { return dir + "/rows/" + pile_name(k) + ".csv"; }
+std::string pile_path(const std::string& dir, int k) {
+  return dir + "/piles/" + pile_name(k) + ".json";
+}
+std::string rows_path(const std::string& dir, int k) {
+  return dir + "/rows/" + pile_name(k) + ".csv";
+}
 
 // Written under a temporary name and renamed, so an interrupted run never leaves half a file
 // that a resume would trust.
@@ -86,7 +91,8 @@ ExperimentSpec spec_of(const v1::ExperimentManifest& m) {
   spec.selectors.clear();
   for (const std::string& s : m.selectors()) spec.selectors.push_back({s, {}});
   spec.knowledge.clear();
-  for (const std::string& k : m.knowledge()) spec.knowledge.push_back(knowledge_from_string(k).value());
+  for (const std::string& k : m.knowledge())
+    spec.knowledge.push_back(knowledge_from_string(k).value());
   spec.min_objects = m.min_objects();
   spec.max_objects = m.max_objects();
   spec.timing = m.timing();
@@ -115,7 +121,8 @@ Result<Scene> load_or_make_pile(const ExperimentSpec& spec, const std::string& d
     p.max_objects = spec.max_objects;
     auto made = generate_pile(p, spec.physics);
     if (!made) return Error{made.error()};
-    if (!made->rest) spdlog::warn("pile {} (seed {}) did not come to rest when generated", k, p.seed);
+    if (!made->rest)
+      spdlog::warn("pile {} (seed {}) did not come to rest when generated", k, p.seed);
     pile = std::move(made->pile);
   }
   if (auto w = write_atomically(path, scene_to_json(pile)); !w) return Error{w.error()};
@@ -130,7 +137,8 @@ Result<std::vector<ResultRow>> read_rows(const std::string& path) {
   return rows;
 }
 
-Result<bool> write_report(const std::string& dir, const std::vector<ResultRow>& rows, const ExperimentSpec& spec) {
+Result<bool> write_report(const std::string& dir, const std::vector<ResultRow>& rows,
+                          const ExperimentSpec& spec) {
   if (auto w = write_atomically(dir + "/results.csv", rows_to_csv(rows)); !w) return w;
   if (auto w = write_atomically(dir + "/table1.md", table1_markdown(rows, spec)); !w) return w;
   // Shards may run where gnuplot is not installed (the slim container); `merge` draws them later.
@@ -139,7 +147,8 @@ Result<bool> write_report(const std::string& dir, const std::vector<ResultRow>& 
 }
 
 Result<bool> prepare(const std::string& dir, const v1::ExperimentManifest& manifest) {
-  if (dir.find('\'') != std::string::npos) return Error{"the output directory's name must not contain a quote"};
+  if (dir.find('\'') != std::string::npos)
+    return Error{"the output directory's name must not contain a quote"};
   std::error_code ec;
   fs::create_directories(dir + "/piles", ec);
   if (!ec) fs::create_directories(dir + "/rows", ec);
@@ -148,8 +157,8 @@ Result<bool> prepare(const std::string& dir, const v1::ExperimentManifest& manif
     auto existing = read_manifest(dir);
     if (!existing) return Error{existing.error()};
     if (!same_experiment(*existing, manifest) || existing->shard() != manifest.shard())
-      return Error{dir + " holds a different experiment (see its experiment.json: engine " + existing->engine() +
-                   "); use another --out"};
+      return Error{dir + " holds a different experiment (see its experiment.json: engine " +
+                   existing->engine() + "); use another --out"};
     return true;
   }
   return write_atomically(dir + "/experiment.json", io::to_json(manifest));
@@ -181,7 +190,8 @@ Result<ExperimentOutcome> run_experiment(const ExperimentSpec& spec, const std::
     for (size_t i; !stop && (i = next++) < todo.size();) {
       const int k = todo[i];
       auto pile = load_or_make_pile(spec, dir, k);
-      auto rows = pile ? run_trials(*pile, k, spec) : Result<std::vector<ResultRow>>(Error{pile.error()});
+      auto rows =
+          pile ? run_trials(*pile, k, spec) : Result<std::vector<ResultRow>>(Error{pile.error()});
       auto written = rows ? write_atomically(rows_path(dir, k), rows_to_csv(*rows, false))
                           : Result<bool>(Error{rows.error()});
       std::lock_guard lock(mutex);
@@ -191,11 +201,14 @@ Result<ExperimentOutcome> run_experiment(const ExperimentSpec& spec, const std::
         continue;
       }
       ++progress.done;
-      progress.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      progress.seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (monitor && !monitor(progress)) stop = true;
     }
   };
-  const int threads = spec.threads > 0 ? spec.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = spec.threads > 0
+                          ? spec.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   {
     std::vector<std::jthread> workers;
     for (int t = 0; t < threads; ++t) workers.emplace_back(work);
@@ -237,19 +250,26 @@ Result<bool> merge_experiments(const std::vector<std::string>& dirs, const std::
     std::optional<std::string> found;
     for (const std::string& d : dirs)
       if (fs::exists(rows_path(d, k))) {
-        if (found && d != *found) return Error{"pile " + std::to_string(k) + " is in both " + *found + " and " + d};
+        if (found && d != *found)
+          return Error{"pile " + std::to_string(k) + " is in both " + *found + " and " + d};
         found = d;
       }
-    if (!found) return Error{"pile " + std::to_string(k) + " is in none of the directories (a shard not finished?)"};
+    if (!found)
+      return Error{"pile " + std::to_string(k) +
+                   " is in none of the directories (a shard not finished?)"};
     auto part = read_rows(rows_path(*found, k));
     if (!part) return Error{part.error()};
     rows.insert(rows.end(), part->begin(), part->end());
     if (*found != out) {
       std::error_code ec;
-      fs::copy_file(rows_path(*found, k), rows_path(out, k), fs::copy_options::overwrite_existing, ec);
+      fs::copy_file(rows_path(*found, k), rows_path(out, k), fs::copy_options::overwrite_existing,
+                    ec);
       if (!ec && fs::exists(pile_path(*found, k)))
-        fs::copy_file(pile_path(*found, k), pile_path(out, k), fs::copy_options::overwrite_existing, ec);
-      if (ec) return Error{"cannot copy pile " + std::to_string(k) + " into " + out + ": " + ec.message()};
+        fs::copy_file(pile_path(*found, k), pile_path(out, k), fs::copy_options::overwrite_existing,
+                      ec);
+      if (ec)
+        return Error{"cannot copy pile " + std::to_string(k) + " into " + out + ": " +
+                     ec.message()};
     }
   }
   return write_report(out, rows, spec);

@@ -36,7 +36,8 @@ std::string fig6_data(const std::vector<ResultRow>& rows, const ExperimentSpec& 
   int n = 0;
   for (const auto& [pile, sums] : per_pile) {
     out += std::to_string(++n);
-    for (const auto& [key, acc] : sums) total[key].first += acc.first, total[key].second += acc.second;
+    for (const auto& [key, acc] : sums)
+      total[key].first += acc.first, total[key].second += acc.second;
     for (const SelectorChoice& s : spec.selectors)
       for (Knowledge k : spec.knowledge) {
         const auto& t = total[{s.name, k}];
@@ -54,9 +55,11 @@ std::string fig6_data(const std::vector<ResultRow>& rows, const ExperimentSpec& 
 constexpr double kLowest = 1e-6;
 constexpr int kBinsPerDecade = 4, kDecades = 10;
 
-std::string fig7_data(const std::vector<ResultRow>& rows, const ExperimentSpec& spec, Knowledge mode) {
+std::string fig7_data(const std::vector<ResultRow>& rows, const ExperimentSpec& spec,
+                      Knowledge mode) {
   std::map<std::string, std::vector<long>> counts;
-  for (const SelectorChoice& s : spec.selectors) counts[s.name].assign(kBinsPerDecade * kDecades + 1, 0);
+  for (const SelectorChoice& s : spec.selectors)
+    counts[s.name].assign(kBinsPerDecade * kDecades + 1, 0);
   for (const ResultRow& r : rows) {
     if (!r.object || r.knowledge != mode || !counts.count(r.selector)) continue;
     const double bins = std::floor(std::log10(std::max(r.dU, kLowest) / kLowest) * kBinsPerDecade);
@@ -67,7 +70,8 @@ std::string fig7_data(const std::vector<ResultRow>& rows, const ExperimentSpec& 
   out += "\n";
   for (int b = 0; b <= kBinsPerDecade * kDecades; ++b) {
     char buf[40];
-    std::snprintf(buf, sizeof buf, "%.6g", kLowest * std::pow(10.0, static_cast<double>(b) / kBinsPerDecade));
+    std::snprintf(buf, sizeof buf, "%.6g",
+                  kLowest * std::pow(10.0, static_cast<double>(b) / kBinsPerDecade));
     out += buf;
     for (const SelectorChoice& s : spec.selectors) out += "\t" + std::to_string(counts[s.name][b]);
     out += "\n";
@@ -76,15 +80,19 @@ std::string fig7_data(const std::vector<ResultRow>& rows, const ExperimentSpec& 
 }
 
 std::string script(int fig6_series, int fig7_series, const std::vector<Knowledge>& modes) {
-  std::string s = "set datafile separator '\\t'\nset key autotitle columnhead outside right\nset grid\n";
+  std::string s =
+      "set datafile separator '\\t'\nset key autotitle columnhead outside right\nset grid\n";
   for (const char* format : {"png", "svg"}) {
-    const std::string term = std::string(format) == "png" ? "pngcairo size 900,600" : "svg size 900,600";
+    const std::string term =
+        std::string(format) == "png" ? "pngcairo size 900,600" : "svg size 900,600";
     s += "set terminal " + term + "\nset output 'fig6." + format + "'\n";
     s += "set title 'Fig. 6: mean individual dU against the number of piles'\n";
-    s += "set xlabel 'piles'\nset ylabel 'mean dU (J)'\nunset logscale\nset format x '%g'\nset format y '10^{%L}'\nset logscale y\n";
+    s += "set xlabel 'piles'\nset ylabel 'mean dU (J)'\nunset logscale\nset format x '%g'\nset "
+         "format y '10^{%L}'\nset logscale y\n";
     // The first few piles' means can be ~1e-15 J (nothing moved); they would squash the curves.
     s += "set yrange [1e-3:*]\n";
-    s += "plot for [i=2:" + std::to_string(fig6_series + 1) + "] 'fig6.dat' using 1:(column(i) > 0 ? column(i) : 1/0) with lines lw 2\n";
+    s += "plot for [i=2:" + std::to_string(fig6_series + 1) +
+         "] 'fig6.dat' using 1:(column(i) > 0 ? column(i) : 1/0) with lines lw 2\n";
     for (Knowledge k : modes) {
       const std::string name = to_string(k);
       s += "set output 'fig7-" + name + "." + format + "'\n";
@@ -100,16 +108,23 @@ std::string script(int fig6_series, int fig7_series, const std::vector<Knowledge
 
 }  // namespace
 
-Result<bool> write_plots(const std::string& dir, const std::vector<ResultRow>& rows, const ExperimentSpec& spec) {
+Result<bool> write_plots(const std::string& dir, const std::vector<ResultRow>& rows,
+                         const ExperimentSpec& spec) {
   const int series = static_cast<int>(spec.selectors.size() * spec.knowledge.size());
   if (auto w = write_text_file(dir + "/fig6.dat", fig6_data(rows, spec)); !w) return w;
   for (Knowledge k : spec.knowledge)
-    if (auto w = write_text_file(dir + "/fig7-" + to_string(k) + ".dat", fig7_data(rows, spec, k)); !w) return w;
-  if (auto w = write_text_file(dir + "/plots.gp", script(series, static_cast<int>(spec.selectors.size()), spec.knowledge)); !w)
+    if (auto w = write_text_file(dir + "/fig7-" + to_string(k) + ".dat", fig7_data(rows, spec, k));
+        !w)
+      return w;
+  if (auto w =
+          write_text_file(dir + "/plots.gp",
+                          script(series, static_cast<int>(spec.selectors.size()), spec.knowledge));
+      !w)
     return w;
   const std::string command = "cd '" + dir + "' && gnuplot plots.gp 2> gnuplot.log";
   if (std::system(command.c_str()) != 0)
-    return Error{"gnuplot failed drawing the plots (see " + dir + "/gnuplot.log; Debian package gnuplot-nox)"};
+    return Error{"gnuplot failed drawing the plots (see " + dir +
+                 "/gnuplot.log; Debian package gnuplot-nox)"};
   std::remove((dir + "/gnuplot.log").c_str());
   return true;
 }

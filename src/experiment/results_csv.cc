@@ -10,7 +10,8 @@
 namespace adom {
 namespace {
 
-constexpr const char* kHeader = "pile,seed,objects,selector,knowledge,selected,refused,seconds,rest,object,dU,dS";
+constexpr const char* kHeader =
+    "pile,seed,objects,selector,knowledge,selected,refused,seconds,rest,object,dU,dS";
 
 template <class T>
 std::string text_of(T value) {
@@ -46,7 +47,8 @@ Result<ResultRow> row_from(const std::vector<std::string_view>& f) {
   if (refused != (f[5].empty() ? 1 : 0)) return Error{"'refused' disagrees with 'selected'"};
   if (!f[5].empty()) {
     int selected = 0, object = 0;
-    if (!parse(f[5], selected) || !parse(f[9], object) || !parse(f[10], r.dU) || !parse(f[11], r.dS))
+    if (!parse(f[5], selected) || !parse(f[9], object) || !parse(f[10], r.dU) ||
+        !parse(f[11], r.dS))
       return Error{"malformed selected/object/dU/dS"};
     r.selected = selected;
     r.object = object;
@@ -60,11 +62,13 @@ Result<ResultRow> row_from(const std::vector<std::string_view>& f) {
 std::string rows_to_csv(const std::vector<ResultRow>& rows, bool header) {
   std::string out = header ? std::string(kHeader) + "\n" : "";
   for (const ResultRow& r : rows) {
-    out += text_of(r.pile) + "," + text_of(r.seed) + "," + text_of(r.objects) + "," + r.selector + "," +
-           to_string(r.knowledge) + "," + (r.selected ? text_of(*r.selected) : "") + "," +
+    out += text_of(r.pile) + "," + text_of(r.seed) + "," + text_of(r.objects) + "," + r.selector +
+           "," + to_string(r.knowledge) + "," + (r.selected ? text_of(*r.selected) : "") + "," +
            (r.refused() ? "1" : "0") + "," + text_of(r.seconds) + "," + (r.rest ? "1" : "0") + ",";
-    if (r.object) out += text_of(*r.object) + "," + text_of(r.dU) + "," + text_of(r.dS);
-    else out += ",,";
+    if (r.object)
+      out += text_of(*r.object) + "," + text_of(r.dU) + "," + text_of(r.dS);
+    else
+      out += ",,";
     out += "\n";
   }
   return out;
@@ -79,7 +83,8 @@ Result<std::vector<ResultRow>> rows_from_csv(std::string_view csv) {
     ++number;
     if (number == 1 && line == kHeader) continue;
     const auto fields = split(line);
-    if (fields.size() != 12) return Error{"results line " + std::to_string(number) + ": expected 12 fields"};
+    if (fields.size() != 12)
+      return Error{"results line " + std::to_string(number) + ": expected 12 fields"};
     auto row = row_from(fields);
     if (!row) return Error{"results line " + std::to_string(number) + ": " + row.error()};
     rows.push_back(std::move(row).value());

@@ -17,7 +17,9 @@ struct Stats {
   double n = 0, sum = 0, sum_sq = 0;
   void add(double x) { n += 1, sum += x, sum_sq += x * x; }
   double mean() const { return n > 0 ? sum / n : NAN; }
-  double std_dev() const { return n > 1 ? std::sqrt(std::max(0.0, (sum_sq - sum * sum / n) / (n - 1))) : NAN; }
+  double std_dev() const {
+    return n > 1 ? std::sqrt(std::max(0.0, (sum_sq - sum * sum / n) / (n - 1))) : NAN;
+  }
 };
 
 struct Column {
@@ -44,8 +46,10 @@ std::string upper(std::string s) {
   return s;
 }
 
-// Table I of Ornan & Degani (IROS 2013), columns CHA full/partial, DBA full/partial, KBA full/partial.
-constexpr const char* kPaperTable = R"(| | CHA full | CHA partial | DBA full | DBA partial | KBA full | KBA partial |
+// Table I of Ornan & Degani (IROS 2013), columns CHA full/partial, DBA full/partial, KBA
+// full/partial.
+constexpr const char* kPaperTable =
+    R"(| | CHA full | CHA partial | DBA full | DBA partial | KBA full | KBA partial |
 |---|---|---|---|---|---|---|
 | Mean runtime (s) | 5.5e-5 | 3.3e-4 | 9.8e1 | 3.3e1 | 2.5e-2 | 1.6e-2 |
 | Std. dev. | 1.4e-4 | 2.3e-4 | 1.0e2 | 1.6e1 | 1.3e-2 | 9.4e-3 |
@@ -64,7 +68,8 @@ constexpr const char* kPaperTable = R"(| | CHA full | CHA partial | DBA full | D
 std::string table1_markdown(const std::vector<ResultRow>& rows, const ExperimentSpec& spec) {
   using Key = std::pair<std::string, Knowledge>;
   std::map<Key, Column> columns;
-  std::set<std::tuple<int, std::string, Knowledge>> seen;  // one selection per pile x selector x mode
+  std::set<std::tuple<int, std::string, Knowledge>>
+      seen;  // one selection per pile x selector x mode
   std::set<int> piles;
   for (const ResultRow& r : rows) {
     Column& c = columns[{r.selector, r.knowledge}];
@@ -95,7 +100,8 @@ std::string table1_markdown(const std::vector<ResultRow>& rows, const Experiment
     return [&, stat](const Key& k, const Column& c) {
       if (k.second == Knowledge::kFull) return std::string("N/A");
       const auto full = columns.find({k.first, Knowledge::kFull});
-      return full == columns.end() ? std::string("N/A") : percent(stat(full->second).mean(), stat(c).mean());
+      return full == columns.end() ? std::string("N/A")
+                                   : percent(stat(full->second).mean(), stat(c).mean());
     };
   };
   const auto seconds = [](const Column& c) { return c.seconds; };
@@ -106,12 +112,15 @@ std::string table1_markdown(const std::vector<ResultRow>& rows, const Experiment
   out += std::to_string(piles.size()) + " piles, seed " + std::to_string(spec.seed) + ", " +
          std::to_string(spec.min_objects) + "-" + std::to_string(spec.max_objects) +
          " boxes each. dU and dS statistics are over individual remaining boxes; runtimes over "
-         "selections" + (spec.timing ? "" : " (not recorded: --no-timing)") + ". Partial knowledge: " +
+         "selections" +
+         (spec.timing ? "" : " (not recorded: --no-timing)") + ". Partial knowledge: " +
          (spec.hidden_contacts_known ? "observed boxes' contacts with hidden boxes are known"
-                                     : "contacts with hidden boxes are unknown") + ". Physics: the " +
-         spec.physics.engine + " engine (experiment.json lists every parameter).\n\n";
+                                     : "contacts with hidden boxes are unknown") +
+         ". Physics: the " + spec.physics.engine +
+         " engine (experiment.json lists every parameter).\n\n";
   out += head + "\n" + rule + "\n";
-  out += line("Mean runtime (s)", [&](const Key&, const Column& c) { return num(seconds(c).mean()); });
+  out +=
+      line("Mean runtime (s)", [&](const Key&, const Column& c) { return num(seconds(c).mean()); });
   out += line("Std. dev.", [&](const Key&, const Column& c) { return num(seconds(c).std_dev()); });
   out += line("Mean dU (J)", [&](const Key&, const Column& c) { return num(du(c).mean()); });
   out += line("Std. dev.", [&](const Key&, const Column& c) { return num(du(c).std_dev()); });
@@ -122,8 +131,10 @@ std::string table1_markdown(const std::vector<ResultRow>& rows, const Experiment
   out += line("% increase", increase(ds));
   out += line("Sum dS (m)", [&](const Key&, const Column& c) { return num(ds(c).sum); });
   out += line("Piles", [&](const Key&, const Column& c) { return std::to_string(c.piles); });
-  out += line("Refused (no safe option)", [&](const Key&, const Column& c) { return std::to_string(c.refused); });
-  out += line("Not at rest after removal", [&](const Key&, const Column& c) { return std::to_string(c.unsettled); });
+  out += line("Refused (no safe option)",
+              [&](const Key&, const Column& c) { return std::to_string(c.refused); });
+  out += line("Not at rest after removal",
+              [&](const Key&, const Column& c) { return std::to_string(c.unsettled); });
   out += "\n## The paper's Table I (500 piles, Gazebo)\n\n";
   out += kPaperTable;
   return out;

@@ -11,7 +11,9 @@
 
 namespace adom {
 
-uint64_t pile_seed(uint64_t seed, int pile) { return derive_seed(seed, static_cast<uint64_t>(pile)); }
+uint64_t pile_seed(uint64_t seed, int pile) {
+  return derive_seed(seed, static_cast<uint64_t>(pile));
+}
 
 namespace {
 
@@ -33,7 +35,8 @@ std::string ExperimentSpec::invalid_reason() const {
   if (selectors.empty()) return "name at least one selector";
   if (knowledge.empty()) return "name at least one knowledge mode";
   for (const SelectorChoice& s : selectors)
-    if (auto made = default_registry().create(s.name, single_threaded(s), {physics}); !made) return made.error();
+    if (auto made = default_registry().create(s.name, single_threaded(s), {physics}); !made)
+      return made.error();
   if (min_objects < 2 || max_objects > 200 || min_objects > max_objects)
     return "object counts must satisfy 2 <= min <= max <= 200";
   if (shards < 1 || shard < 0 || shard >= shards) return "a shard is K/N with 0 <= K < N";
@@ -41,7 +44,8 @@ std::string ExperimentSpec::invalid_reason() const {
   return physics.invalid_reason();
 }
 
-Result<std::vector<ResultRow>> run_trials(const Scene& pile, int pile_index, const ExperimentSpec& spec) {
+Result<std::vector<ResultRow>> run_trials(const Scene& pile, int pile_index,
+                                          const ExperimentSpec& spec) {
   std::vector<ResultRow> rows;
   for (const SelectorChoice& choice : spec.selectors) {
     auto selector = default_registry().create(choice.name, single_threaded(choice), {spec.physics});
@@ -51,7 +55,8 @@ Result<std::vector<ResultRow>> run_trials(const Scene& pile, int pile_index, con
       options.knowledge = mode;
       options.hidden_contacts_known = spec.hidden_contacts_known;
       const auto observation = observe(pile, options);
-      if (!observation) return Error{"pile " + std::to_string(pile_index) + ": " + observation.error()};
+      if (!observation)
+        return Error{"pile " + std::to_string(pile_index) + ": " + observation.error()};
       const Selection selection = (*selector)->rank(*observation, StopCondition{});
       ResultRow base;
       base.pile = pile_index;

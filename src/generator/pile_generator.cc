@@ -58,8 +58,9 @@ std::string PileSpec::invalid_reason() const {
 
 Scene drop_boxes(const PileSpec& spec) {
   Rng rng(spec.seed);
-  const int n = spec.objects > 0 ? spec.objects
-                                 : static_cast<int>(rng.uniform_int(spec.min_objects, spec.max_objects));
+  const int n = spec.objects > 0
+                    ? spec.objects
+                    : static_cast<int>(rng.uniform_int(spec.min_objects, spec.max_objects));
   std::vector<Eigen::Vector3d> sizes;
   double footprint = 0.0, longest = 0.0;
   for (int i = 0; i < n; ++i) {
@@ -118,9 +119,9 @@ Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& p
     g.pile.seed = spec.seed;
     if (g.rest) return g;
   }
-  return Error{"no pile drawn from seed " + std::to_string(spec.seed) + " came to certified rest in " +
-               std::to_string(policy.max_redraws + 1) + " draws (last: box " +
-               std::to_string(g.certificate.drift.id) + " moved " +
+  return Error{"no pile drawn from seed " + std::to_string(spec.seed) +
+               " came to certified rest in " + std::to_string(policy.max_redraws + 1) +
+               " draws (last: box " + std::to_string(g.certificate.drift.id) + " moved " +
                std::to_string(g.certificate.drift.distance * 1e3) + " mm when re-settled)"};
 }
 

@@ -143,7 +143,8 @@ v1::ContactsResult to_proto(const std::vector<BoxContacts>& contacts) {
   return m;
 }
 
-v1::SelectResult to_proto(const std::string& selector, const Observation& obs, const Selection& sel) {
+v1::SelectResult to_proto(const std::string& selector, const Observation& obs,
+                          const Selection& sel) {
   v1::SelectResult m;
   m.set_selector(selector);
   if (sel.selected) m.set_selected(*sel.selected);
@@ -215,7 +216,8 @@ Result<bool> parse_json(std::string_view json, google::protobuf::Message& msg) {
   options.ignore_unknown_fields = false;
   const auto status = google::protobuf::util::JsonStringToMessage(
       google::protobuf::StringPiece(json.data(), json.size()), &msg, options);
-  if (!status.ok()) return Error{"not valid " + msg.GetTypeName() + " JSON: " + std::string(status.message())};
+  if (!status.ok())
+    return Error{"not valid " + msg.GetTypeName() + " JSON: " + std::string(status.message())};
   return true;
 }
 

@@ -49,12 +49,14 @@ std::string invalid_scene_reason(const Scene& scene, const SceneLimits& lim) {
   if (!std::isfinite(scene.friction) || scene.friction < 0.0 || scene.friction > 10.0)
     return "friction must be in [0, 10]";
   if (scene.walls.size() > lim.max_walls)
-    return "too many walls: " + std::to_string(scene.walls.size()) + " > " + std::to_string(lim.max_walls);
+    return "too many walls: " + std::to_string(scene.walls.size()) + " > " +
+           std::to_string(lim.max_walls);
   for (size_t k = 0; k < scene.walls.size(); ++k) {
     const Plane& p = scene.walls[k];
     if (!finite(p.normal) || !std::isfinite(p.offset) || std::abs(p.normal.norm() - 1.0) > 1e-3 ||
         std::abs(p.offset) > lim.max_coordinate)
-      return "walls[" + std::to_string(k) + "]: normal must be a finite unit vector and offset finite, within " +
+      return "walls[" + std::to_string(k) +
+             "]: normal must be a finite unit vector and offset finite, within " +
              std::to_string(lim.max_coordinate) + " m";
     if (p.friction && !(*p.friction >= 0.0 && *p.friction <= 10.0))
       return "walls[" + std::to_string(k) + "]: friction must be in [0, 10]";
@@ -67,9 +69,11 @@ std::string invalid_scene_reason(const Scene& scene, const SceneLimits& lim) {
     for (size_t k = 0; k < scene.walls.size(); ++k) {
       const Plane& p = scene.walls[k];  // solid where normal . x < offset
       double deepest = -INFINITY;
-      for (const Eigen::Vector3d& c : b.corners()) deepest = std::max(deepest, p.offset - p.normal.dot(c));
+      for (const Eigen::Vector3d& c : b.corners())
+        deepest = std::max(deepest, p.offset - p.normal.dot(c));
       if (deepest > lim.overlap_tolerance)
-        return where(b, i) + ": reaches " + std::to_string(deepest) + " m into walls[" + std::to_string(k) + "]";
+        return where(b, i) + ": reaches " + std::to_string(deepest) + " m into walls[" +
+               std::to_string(k) + "]";
     }
   }
   for (size_t i = 0; i < scene.boxes.size(); ++i) {
@@ -105,7 +109,8 @@ std::string scene_to_json(const Scene& scene) { return io::to_json(io::to_proto(
 
 Result<std::string> read_text_file(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return Error{"cannot read " + path + ": it is a directory"};
+  if (std::filesystem::is_directory(path, ec))
+    return Error{"cannot read " + path + ": it is a directory"};
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{"cannot read " + path + ": " + std::strerror(errno)};
   std::ostringstream ss;

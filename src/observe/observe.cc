@@ -15,7 +15,8 @@ Result<Knowledge> knowledge_from_string(const std::string& name) {
 }
 
 const ObservedBox* Observation::find(int id) const {
-  auto it = std::find_if(boxes.begin(), boxes.end(), [id](const ObservedBox& b) { return b.box.id == id; });
+  auto it = std::find_if(boxes.begin(), boxes.end(),
+                         [id](const ObservedBox& b) { return b.box.id == id; });
   return it == boxes.end() ? nullptr : &*it;
 }
 
@@ -59,7 +60,8 @@ Result<Observation> observe(const Scene& truth, const ObserveOptions& options) {
   if (options.hidden_contacts_known) return obs;
   // Camera only: a contact is known when both bodies are; the ground and walls always are.
   for (ObservedBox& b : obs.boxes)
-    std::erase_if(b.contacts, [&](const Contact& c) { return c.other > 0 && !seen.count(c.other); });
+    std::erase_if(b.contacts,
+                  [&](const Contact& c) { return c.other > 0 && !seen.count(c.other); });
   return obs;
 }
 

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "adom/params.h"
 
-#include "adom/quote.h"
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <sstream>
+
+#include "adom/quote.h"
 
 namespace adom {
 namespace {
@@ -26,7 +26,8 @@ Result<ParamValues> complete_params(const std::vector<ParamSpec>& specs, const P
   for (const auto& entry : values) {
     const std::string& key = entry.first;
     const double value = entry.second;
-    auto spec = std::find_if(specs.begin(), specs.end(), [&](const ParamSpec& p) { return p.name == key; });
+    auto spec =
+        std::find_if(specs.begin(), specs.end(), [&](const ParamSpec& p) { return p.name == key; });
     if (spec == specs.end()) {
       std::string known;
       for (const ParamSpec& p : specs) known += (known.empty() ? "" : ", ") + p.name;
@@ -34,8 +35,8 @@ Result<ParamValues> complete_params(const std::vector<ParamSpec>& specs, const P
                    (known.empty() ? std::string(" (it has none)") : " (known: " + known + ")")};
     }
     if (!std::isfinite(value) || value < spec->min || value > spec->max)
-      return Error{"parameter " + quoted(key) + " of " + owner + " must be in [" + number(spec->min) + ", " +
-                   number(spec->max) + "], not " + number(value)};
+      return Error{"parameter " + quoted(key) + " of " + owner + " must be in [" +
+                   number(spec->min) + ", " + number(spec->max) + "], not " + number(value)};
     complete[key] = value;
   }
   return complete;
@@ -43,7 +44,8 @@ Result<ParamValues> complete_params(const std::vector<ParamSpec>& specs, const P
 
 Result<bool> parse_param(const std::string& text, ParamValues& values) {
   const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0) return Error{"a parameter is key=value, not " + quoted(text)};
+  if (eq == std::string::npos || eq == 0)
+    return Error{"a parameter is key=value, not " + quoted(text)};
   const std::string key = text.substr(0, eq), value = text.substr(eq + 1);
   double v = 0.0;
   const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);

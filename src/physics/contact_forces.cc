@@ -77,7 +77,8 @@ long ContactForces::pair_key(int a, int b) const {
 }
 
 const ContactForces::Anchor* ContactForces::anchor_near(long key, const Vector3d& point,
-                                                        const std::vector<BodyState>& states, int a) const {
+                                                        const std::vector<BodyState>& states,
+                                                        int a) const {
   const auto it = anchors_.find(key);
   if (it == anchors_.end()) return nullptr;
   const Anchor* best = nullptr;
@@ -93,8 +94,10 @@ namespace {
 
 // The stretch of an anchor's spring in the tangent plane of n: b's end relative to a's, m.
 template <class Anchor>
-Vector3d stretch_of(const Anchor& an, const std::vector<BodyState>& states, int a, int b, const Vector3d& n) {
-  const Vector3d e = (b >= 0 ? to_world(states[b], an.on_b) : an.on_b) - to_world(states[a], an.on_a);
+Vector3d stretch_of(const Anchor& an, const std::vector<BodyState>& states, int a, int b,
+                    const Vector3d& n) {
+  const Vector3d e =
+      (b >= 0 ? to_world(states[b], an.on_b) : an.on_b) - to_world(states[a], an.on_a);
   return e - e.dot(n) * n;
 }
 
@@ -134,7 +137,8 @@ void ContactForces::commit(const std::vector<BodyState>& states) {
     const Anchor* old = anchor_near(key, p.position, states, a);
     if (old && std::find(used.begin(), used.end(), old) != used.end()) old = nullptr;
     if (!old) {
-      next[key].push_back({to_local(states[a], p.position), b >= 0 ? to_local(states[b], p.position) : p.position});
+      next[key].push_back(
+          {to_local(states[a], p.position), b >= 0 ? to_local(states[b], p.position) : p.position});
       return;
     }
     used.push_back(old);
@@ -143,7 +147,8 @@ void ContactForces::commit(const std::vector<BodyState>& states) {
     const double reach = friction_of(b) * law_.stiffness * p.depth / law_.tangential_stiffness;
     const Vector3d e = stretch_of(an, states, a, b, n);
     if (const double len = e.norm(); len > reach) {
-      const Vector3d end_b = (b >= 0 ? to_world(states[b], an.on_b) : an.on_b) - e + e * (reach / len);
+      const Vector3d end_b =
+          (b >= 0 ? to_world(states[b], an.on_b) : an.on_b) - e + e * (reach / len);
       an.on_b = b >= 0 ? to_local(states[b], end_b) : end_b;
     }
     next[key].push_back(an);

@@ -15,10 +15,10 @@
 namespace adom::physics {
 
 struct ContactLaw {
-  double stiffness;    // N/m per contact point
-  double dissipation;  // s/m, Hunt-Crossley c
-  double friction;     // Coulomb coefficient
-  double slip_speed;   // m/s, friction damping mu f_n / slip_speed (regularised Coulomb)
+  double stiffness;             // N/m per contact point
+  double dissipation;           // s/m, Hunt-Crossley c
+  double friction;              // Coulomb coefficient
+  double slip_speed;            // m/s, friction damping mu f_n / slip_speed (regularised Coulomb)
   double tangential_stiffness;  // N/m per point of the stiction spring; 0: no anchors (creeps)
 };
 
@@ -50,8 +50,8 @@ class ContactForces final : public ForceField {
   };
   long pair_key(int a, int b) const;
   /// The anchor of pair (a, b) nearest `point` within the match radius, or null.
-  const Anchor* anchor_near(long key, const Eigen::Vector3d& point, const std::vector<BodyState>& states,
-                            int a) const;
+  const Anchor* anchor_near(long key, const Eigen::Vector3d& point,
+                            const std::vector<BodyState>& states, int a) const;
 
   std::unordered_map<long, std::vector<Anchor>> anchors_;
   std::vector<Eigen::Vector3d> half_sizes_;

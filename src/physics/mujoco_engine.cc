@@ -27,7 +27,9 @@ void install_hooks() {
   static std::once_flag once;
   std::call_once(once, [] {
     mju_user_warning = [](const char* msg) { spdlog::debug("mujoco: {}", msg); };
-    mju_user_error = [](const char* msg) { throw std::runtime_error(std::string("mujoco: ") + msg); };
+    mju_user_error = [](const char* msg) {
+      throw std::runtime_error(std::string("mujoco: ") + msg);
+    };
   });
 }
 
@@ -37,32 +39,41 @@ std::string num(double v) {
   return buf;
 }
 
-std::string vec(const Eigen::Vector3d& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
+std::string vec(const Eigen::Vector3d& v) {
+  return num(v.x()) + " " + num(v.y()) + " " + num(v.z());
+}
 
 // Contacts are bounded by nconmax and constraint rows by njmax (MuJoCo 2.2 allocates both up
 // front, njmax quadratically); a simulation starts small and grows on overflow.
 struct Capacity {
   int contacts;
-  int rows() const { return 4 * contacts; }  // a pyramidal condim-3 contact takes 4 rows, elliptic 3
+  int rows() const {
+    return 4 * contacts;
+  }  // a pyramidal condim-3 contact takes 4 rows, elliptic 3
 };
 
 std::string mjcf(const Scene& scene, const ParamValues& c, Capacity cap) {
   std::string x = "<mujoco model=\"adom\"><compiler angle=\"radian\"/>";
-  x += "<size nconmax=\"" + std::to_string(cap.contacts) + "\" njmax=\"" + std::to_string(cap.rows()) + "\"/>";
-  x += "<option timestep=\"" + num(c.at("timestep")) + "\" iterations=\"" + num(c.at("iterations")) +
-       "\" tolerance=\"" + num(c.at("tolerance")) + "\" noslip_iterations=\"" + num(c.at("noslip_iterations")) +
-       "\" cone=\"" + (c.at("cone") == 1.0 ? "elliptic" : "pyramidal") + "\" impratio=\"" +
-       num(c.at("impratio")) + "\" gravity=\"0 0 " + num(-kGravity) + "\"><flag energy=\"enable\"/></option>";
-  x += "<default><geom condim=\"3\" solref=\"" + num(c.at("timeconst")) + " 1\"/></default><worldbody>";
+  x += "<size nconmax=\"" + std::to_string(cap.contacts) + "\" njmax=\"" +
+       std::to_string(cap.rows()) + "\"/>";
+  x += "<option timestep=\"" + num(c.at("timestep")) + "\" iterations=\"" +
+       num(c.at("iterations")) + "\" tolerance=\"" + num(c.at("tolerance")) +
+       "\" noslip_iterations=\"" + num(c.at("noslip_iterations")) + "\" cone=\"" +
+       (c.at("cone") == 1.0 ? "elliptic" : "pyramidal") + "\" impratio=\"" + num(c.at("impratio")) +
+       "\" gravity=\"0 0 " + num(-kGravity) + "\"><flag energy=\"enable\"/></option>";
+  x += "<default><geom condim=\"3\" solref=\"" + num(c.at("timeconst")) +
+       " 1\"/></default><worldbody>";
   // Fixed supports win friction mixing (priority), so a wall's own friction is the one used.
   for (const Plane& p : scene.supports())
     x += "<geom type=\"plane\" size=\"0 0 1\" priority=\"1\" pos=\"" + vec(p.offset * p.normal) +
-         "\" zaxis=\"" + vec(p.normal) + "\" friction=\"" + num(p.friction.value_or(scene.friction)) + " 0 0\"/>";
+         "\" zaxis=\"" + vec(p.normal) + "\" friction=\"" +
+         num(p.friction.value_or(scene.friction)) + " 0 0\"/>";
   for (const Box& b : scene.boxes) {
     const Eigen::Quaterniond q = b.orientation;
-    x += "<body pos=\"" + vec(b.position) + "\" quat=\"" + num(q.w()) + " " + num(q.x()) + " " + num(q.y()) +
-         " " + num(q.z()) + "\"><freejoint/><geom type=\"box\" size=\"" + vec(b.half_size()) +
-         "\" density=\"" + num(b.density) + "\" friction=\"" + num(scene.friction) + " 0 0\"/></body>";
+    x += "<body pos=\"" + vec(b.position) + "\" quat=\"" + num(q.w()) + " " + num(q.x()) + " " +
+         num(q.y()) + " " + num(q.z()) + "\"><freejoint/><geom type=\"box\" size=\"" +
+         vec(b.half_size()) + "\" density=\"" + num(b.density) + "\" friction=\"" +
+         num(scene.friction) + " 0 0\"/></body>";
   }
   return x + "</worldbody></mujoco>";
 }
@@ -86,7 +97,8 @@ Result<mjModel*> load(const std::string& xml) {
 
 class MujocoSimulation final : public Simulation {
  public:
-  MujocoSimulation(Scene scene, ParamValues config) : scene_(std::move(scene)), config_(std::move(config)) {}
+  MujocoSimulation(Scene scene, ParamValues config)
+      : scene_(std::move(scene)), config_(std::move(config)) {}
   ~MujocoSimulation() override { release(); }
 
   // Builds the model for `cap`; false with a reason in `error` if MuJoCo refuses the scene.
@@ -117,7 +129,8 @@ class MujocoSimulation final : public Simulation {
     const double h = model_->opt.timestep;
     // A step that overflowed the contact buffers dropped contacts: grow them and redo the
     // interval from where it started.
-    const std::vector<double> qpos(data_->qpos, data_->qpos + model_->nq), qvel(data_->qvel, data_->qvel + model_->nv);
+    const std::vector<double> qpos(data_->qpos, data_->qpos + model_->nq),
+        qvel(data_->qvel, data_->qvel + model_->nv);
     const double start = data_->time;
     for (;;) {
       while (data_->time < end - 0.5 * h) {
@@ -126,8 +139,10 @@ class MujocoSimulation final : public Simulation {
       }
       if (data_->warning[mjWARN_BADQACC].number || data_->warning[mjWARN_BADQPOS].number ||
           data_->warning[mjWARN_BADQVEL].number)
-        throw std::runtime_error("mujoco: the simulation diverged (bad accelerations); try a smaller timestep");
-      if (!data_->warning[mjWARN_CONTACTFULL].number && !data_->warning[mjWARN_CNSTRFULL].number) return;
+        throw std::runtime_error(
+            "mujoco: the simulation diverged (bad accelerations); try a smaller timestep");
+      if (!data_->warning[mjWARN_CONTACTFULL].number && !data_->warning[mjWARN_CNSTRFULL].number)
+        return;
       std::copy(qpos.begin(), qpos.end(), data_->qpos);
       std::copy(qvel.begin(), qvel.end(), data_->qvel);
       data_->time = start;
@@ -191,12 +206,16 @@ void register_mujoco(EngineRegistry& registry) {
        "MuJoCo 2.2.2: native box contact, soft constraints, elliptic friction cones with no-slip "
        "iterations (docs/physics.md)",
        {{"timestep", "s", 2e-3, 1e-5, 1e-2},
-        {"timeconst", "contact solref time constant, s (stiffer when smaller; MuJoCo uses at least 2 timesteps)", 0.005, 1e-4, 1.0},
+        {"timeconst",
+         "contact solref time constant, s (stiffer when smaller; MuJoCo uses at least 2 timesteps)",
+         0.005, 1e-4, 1.0},
         {"cone", "0: pyramidal friction cone (creeps on slopes), 1: elliptic", 1, 0, 1},
-        {"noslip_iterations", "no-slip solver iterations after the main solver (0: off)", 20, 0, 1000},
+        {"noslip_iterations", "no-slip solver iterations after the main solver (0: off)", 20, 0,
+         1000},
         {"iterations", "main constraint solver iterations", 100, 1, 10000},
         {"tolerance", "main solver tolerance", 1e-8, 0.0, 1e-2},
-        {"impratio", "frictional-to-normal constraint impedance ratio (elliptic cones)", 1.0, 1.0, 100.0}},
+        {"impratio", "frictional-to-normal constraint impedance ratio (elliptic cones)", 1.0, 1.0,
+         100.0}},
        [](const Scene& scene, const ParamValues& config) -> Result<std::unique_ptr<Simulation>> {
          if (config.at("cone") != 0.0 && config.at("cone") != 1.0)
            return Error{"mujoco's cone is 0 (pyramidal) or 1 (elliptic)"};

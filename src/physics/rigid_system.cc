@@ -37,8 +37,8 @@ class FieldForce : public SimTK::Force::Custom::Implementation {
     field_->compute(states_, wrenches_);
     for (size_t i = 0; i < mobs_.size(); ++i) {
       const BodyWrench& w = wrenches_[i];
-      body_forces[mobs_[i].getMobilizedBodyIndex()] +=
-          SimTK::SpatialVec(SimTK::Vec3(w.t[0], w.t[1], w.t[2]), SimTK::Vec3(w.f[0], w.f[1], w.f[2]));
+      body_forces[mobs_[i].getMobilizedBodyIndex()] += SimTK::SpatialVec(
+          SimTK::Vec3(w.t[0], w.t[1], w.t[2]), SimTK::Vec3(w.f[0], w.f[1], w.f[2]));
     }
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
@@ -69,8 +69,7 @@ struct RigidSystem::Impl {
 };
 
 RigidSystem::RigidSystem(const std::vector<RigidBodyInit>& bodies,
-                         std::shared_ptr<ForceField> field,
-                         const IntegratorSettings& settings)
+                         std::shared_ptr<ForceField> field, const IntegratorSettings& settings)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   SimTK::Force::UniformGravity(m.forces, m.matter, SimTK::Vec3(0, 0, -9.81));

@@ -12,9 +12,9 @@
 namespace adom::physics {
 
 struct IntegratorSettings {
-  bool rk3;            // Runge-Kutta 3 instead of Runge-Kutta-Merson
-  double accuracy;     // Simbody's relative accuracy
-  double fixed_step;   // s; > 0 turns error control off and steps by exactly this
+  bool rk3;           // Runge-Kutta 3 instead of Runge-Kutta-Merson
+  double accuracy;    // Simbody's relative accuracy
+  double fixed_step;  // s; > 0 turns error control off and steps by exactly this
 };
 
 class RigidSystem {

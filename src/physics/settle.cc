@@ -36,14 +36,18 @@ struct RestField {
 };
 constexpr double kTiny = 1e-12;
 constexpr RestField kRestFields[] = {
-    {"rest_speed", "m/s: at rest, every box is slower than this ...", &RestCriteria::rest_speed, kTiny, 10.0},
+    {"rest_speed", "m/s: at rest, every box is slower than this ...", &RestCriteria::rest_speed,
+     kTiny, 10.0},
     {"rest_spin", "rad/s: ... turns slower than this ...", &RestCriteria::rest_spin, kTiny, 100.0},
     {"rest_hold", "s: ... for this long ...", &RestCriteria::rest_hold, 0.0, 60.0},
-    {"rest_drift", "m: ... and moved no more than this in that time", &RestCriteria::rest_drift, kTiny, 1.0},
+    {"rest_drift", "m: ... and moved no more than this in that time", &RestCriteria::rest_drift,
+     kTiny, 1.0},
     {"max_time", "simulated s before a settle gives up", &RestCriteria::max_time, kTiny, 3600.0},
     {"check_interval", "s between rest checks", &RestCriteria::check_interval, 1e-4, 1.0},
-    {"certify_time", "s the independent re-settle of a rest runs", &RestCriteria::certify_time, 0.0, 3600.0},
-    {"certify_drift", "m a box may move in that re-settle", &RestCriteria::certify_drift, kTiny, 1.0},
+    {"certify_time", "s the independent re-settle of a rest runs", &RestCriteria::certify_time, 0.0,
+     3600.0},
+    {"certify_drift", "m a box may move in that re-settle", &RestCriteria::certify_drift, kTiny,
+     1.0},
 };
 
 }  // namespace
@@ -51,7 +55,8 @@ constexpr RestField kRestFields[] = {
 std::vector<ParamSpec> rest_criteria_params() {
   const RestCriteria defaults;
   std::vector<ParamSpec> out;
-  for (const RestField& f : kRestFields) out.push_back({f.name, f.description, defaults.*f.field, f.min, f.max});
+  for (const RestField& f : kRestFields)
+    out.push_back({f.name, f.description, defaults.*f.field, f.min, f.max});
   return out;
 }
 
@@ -59,7 +64,8 @@ std::string RestCriteria::invalid_reason() const {
   for (const RestField& f : kRestFields) {
     const double v = this->*f.field;
     if (!std::isfinite(v) || v < f.min || v > f.max)
-      return std::string(f.name) + " must be in [" + std::to_string(f.min) + ", " + std::to_string(f.max) + "]";
+      return std::string(f.name) + " must be in [" + std::to_string(f.min) + ", " +
+             std::to_string(f.max) + "]";
   }
   return {};
 }
@@ -67,7 +73,9 @@ std::string RestCriteria::invalid_reason() const {
 std::string PhysicsParams::invalid_reason() const {
   if (auto e = rest.invalid_reason(); !e.empty()) return e;
   const PhysicsEngine* e = engine_registry().find(engine);
-  if (!e) return "unknown physics engine " + quoted(engine) + " (known: " + engine_registry().names() + ")";
+  if (!e)
+    return "unknown physics engine " + quoted(engine) + " (known: " + engine_registry().names() +
+           ")";
   if (auto complete = complete_params(e->params, config, "engine " + quoted(engine)); !complete)
     return complete.error();
   return {};
@@ -96,7 +104,8 @@ std::vector<std::pair<std::string, double>> physics_param_list(const PhysicsPara
   return out;
 }
 
-Result<std::unique_ptr<Simulation>> start_simulation(const Scene& scene, const PhysicsParams& params) {
+Result<std::unique_ptr<Simulation>> start_simulation(const Scene& scene,
+                                                     const PhysicsParams& params) {
   const PhysicsEngine* e = engine_registry().find(params.engine);
   if (!e) return Error{"unknown physics engine " + quoted(params.engine)};
   auto config = complete_params(e->params, params.config, "engine " + quoted(params.engine));
@@ -123,7 +132,8 @@ Drift max_drift(const Scene& before, const Scene& after) {
   return d;
 }
 
-SettleOutcome settle(const Scene& scene, const PhysicsParams& params, const SettleMonitor& monitor) {
+SettleOutcome settle(const Scene& scene, const PhysicsParams& params,
+                     const SettleMonitor& monitor) {
   const RestCriteria& c = params.rest;
   const std::unique_ptr<Simulation> sim = start_or_throw(scene, params);
   SettleOutcome out;
@@ -163,7 +173,8 @@ SettleOutcome settle(const Scene& scene, const PhysicsParams& params, const Sett
   return out;
 }
 
-RestCertificate certify_rest(const Scene& scene, const PhysicsParams& params, const SettleMonitor& monitor) {
+RestCertificate certify_rest(const Scene& scene, const PhysicsParams& params,
+                             const SettleMonitor& monitor) {
   const RestCriteria& c = params.rest;
   const std::unique_ptr<Simulation> sim = start_or_throw(scene, params);
   RestCertificate cert;

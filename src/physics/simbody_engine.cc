@@ -19,8 +19,10 @@ using Mat3Map = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>;
 physics::RigidBodyInit body_of(const Box& b) {
   const double m = b.mass();
   const Eigen::Vector3d s2 = b.size.cwiseProduct(b.size);
-  physics::RigidBodyInit init{m, {m * (s2.y() + s2.z()) / 12.0, m * (s2.x() + s2.z()) / 12.0,
-                                  m * (s2.x() + s2.y()) / 12.0}, BodyState{}};
+  physics::RigidBodyInit init{
+      m,
+      {m * (s2.y() + s2.z()) / 12.0, m * (s2.x() + s2.z()) / 12.0, m * (s2.x() + s2.y()) / 12.0},
+      BodyState{}};
   const Eigen::Matrix3d r = b.rotation();
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) init.state.R[3 * i + j] = r(i, j);
@@ -38,11 +40,13 @@ class SimbodySimulation final : public Simulation {
       halves.push_back(b.half_size());
       bodies_.push_back(body_of(b));
     }
-    const physics::ContactLaw law{c.at("stiffness"), c.at("dissipation"), scene.friction, c.at("slip_speed"),
-                                  c.at("tangential_stiffness")};
+    const physics::ContactLaw law{c.at("stiffness"), c.at("dissipation"), scene.friction,
+                                  c.at("slip_speed"), c.at("tangential_stiffness")};
     forces_ = std::make_shared<physics::ContactForces>(std::move(halves), scene.supports(), law);
     system_ = std::make_unique<physics::RigidSystem>(
-        bodies_, forces_, physics::IntegratorSettings{c.at("integrator") == 1.0, c.at("accuracy"), c.at("fixed_step")});
+        bodies_, forces_,
+        physics::IntegratorSettings{c.at("integrator") == 1.0, c.at("accuracy"),
+                                    c.at("fixed_step")});
   }
 
   void advance(double dt) override {
@@ -60,7 +64,8 @@ class SimbodySimulation final : public Simulation {
     const std::vector<BodyState> states = system_->states();
     for (size_t i = 0; i < states.size(); ++i) {
       out.boxes[i].position = Vec3Map(states[i].p);
-      out.boxes[i].orientation = Eigen::Quaterniond(Eigen::Matrix3d(Mat3Map(states[i].R))).normalized();
+      out.boxes[i].orientation =
+          Eigen::Quaterniond(Eigen::Matrix3d(Mat3Map(states[i].R))).normalized();
     }
     return out;
   }
@@ -106,16 +111,20 @@ class SimbodySimulation final : public Simulation {
 void register_simbody(EngineRegistry& registry) {
   (void)registry.add(
       {"simbody",
-       "Simbody 3.7 free bodies, FCL box-box contact, Hunt-Crossley normal force and Coulomb friction "
+       "Simbody 3.7 free bodies, FCL box-box contact, Hunt-Crossley normal force and Coulomb "
+       "friction "
        "with anchored stiction springs (docs/physics.md)",
        {{"stiffness", "normal contact stiffness, N/m per point", 1e7, 1e3, 1e10},
         {"dissipation", "Hunt-Crossley dissipation c, s/m: f_n = k d (1 + c d')", 10.0, 0.0, 100.0},
-        {"tangential_stiffness", "stiction spring, N/m per point (0: regularised Coulomb only, which creeps)",
-         1e7, 0.0, 1e10},
-        {"slip_speed", "friction damping mu f_n / slip_speed, m/s (the regularised Coulomb law)", 1e-2, 1e-6, 1.0},
+        {"tangential_stiffness",
+         "stiction spring, N/m per point (0: regularised Coulomb only, which creeps)", 1e7, 0.0,
+         1e10},
+        {"slip_speed", "friction damping mu f_n / slip_speed, m/s (the regularised Coulomb law)",
+         1e-2, 1e-6, 1.0},
         {"accuracy", "integrator relative accuracy", 1e-3, 1e-8, 0.1},
         {"integrator", "0: Runge-Kutta-Merson, 1: Runge-Kutta 3", 0, 0, 1},
-        {"fixed_step", "s; > 0 replaces error control by steps of exactly this size", 0.0, 0.0, 0.01}},
+        {"fixed_step", "s; > 0 replaces error control by steps of exactly this size", 0.0, 0.0,
+         0.01}},
        [](const Scene& scene, const ParamValues& config) -> Result<std::unique_ptr<Simulation>> {
          if (config.at("integrator") != 0.0 && config.at("integrator") != 1.0)
            return Error{"simbody's integrator is 0 (Runge-Kutta-Merson) or 1 (Runge-Kutta 3)"};

@@ -20,8 +20,11 @@ class Cha final : public Selector {
 }  // namespace
 
 void register_cha(SelectorRegistry& registry) {
-  (void)registry.add({"cha", "Centroid-Height: the box with the highest centroid (rank: z, m)", {},
-                      [](const ParamValues&, const SelectorContext&) { return std::make_unique<Cha>(); }});
+  (void)registry.add(
+      {"cha",
+       "Centroid-Height: the box with the highest centroid (rank: z, m)",
+       {},
+       [](const ParamValues&, const SelectorContext&) { return std::make_unique<Cha>(); }});
 }
 
 }  // namespace adom

@@ -3,17 +3,17 @@
 // rank is the largest individual |dU| of the other observed boxes; choose the lowest.
 //
 // Rollouts use the engine and physics of the SelectorContext, so DBA predicts with the model the
-// pile itself runs on. They are independent and run in parallel, one Simulation per thread. Two optional shortcuts
-// leave the choice unchanged: candidates likely to be safe (carrying nothing, high up) run first,
-// and a rollout stops once its running peak |dU| exceeds the best finished rank, because the rank
-// is the peak and can only grow. Candidates run in waves of `threads`, and a wave is compared only
-// with the waves before it, so which rollouts stop (and the bounds they report) does not depend
-// on thread timing.
+// pile itself runs on. They are independent and run in parallel, one Simulation per thread. Two
+// optional shortcuts leave the choice unchanged: candidates likely to be safe (carrying nothing,
+// high up) run first, and a rollout stops once its running peak |dU| exceeds the best finished
+// rank, because the rank is the peak and can only grow. Candidates run in waves of `threads`, and a
+// wave is compared only with the waves before it, so which rollouts stop (and the bounds they
+// report) does not depend on thread timing.
+
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
-#include <spdlog/spdlog.h>
-
 #include <thread>
 
 #include "adom/metrics.h"
@@ -27,7 +27,7 @@ struct DbaParams {
   double horizon;  // s
   int threads;
   bool shortcuts;
-  bool peak;  // rank by the peak |dU| during the rollout (else the final one)
+  bool peak;          // rank by the peak |dU| during the rollout (else the final one)
   double resolution;  // J; ranks closer than this are tied
 };
 
@@ -56,8 +56,9 @@ class Dba final : public Selector {
 
     Selection s;
     s.ranks.resize(obs.boxes.size());
-    const int threads = p_.threads > 0 ? p_.threads
-                                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    const int threads = p_.threads > 0
+                            ? p_.threads
+                            : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     double best = INFINITY;
     std::atomic<bool> stopped{false};
     for (size_t wave = 0; wave < order.size() && !stopped; wave += threads) {
@@ -65,7 +66,10 @@ class Dba final : public Selector {
       const double bound = p_.shortcuts ? best : INFINITY;
       std::vector<std::jthread> workers;
       for (size_t k = wave; k < end; ++k)
-        workers.emplace_back([&, k] { s.ranks[order[k]] = safe_rollout(observed, obs.boxes[order[k]].box.id, bound, stop, stopped); });
+        workers.emplace_back([&, k] {
+          s.ranks[order[k]] =
+              safe_rollout(observed, obs.boxes[order[k]].box.id, bound, stop, stopped);
+        });
       workers.clear();  // joins
       for (size_t k = wave; k < end; ++k)
         if (s.ranks[order[k]].exact) best = std::min(best, s.ranks[order[k]].rank);
@@ -92,9 +96,8 @@ class Dba final : public Selector {
                std::atomic<bool>& stopped) const {
     double peak = 0.0;
     bool beaten = false;
-    const SettleOutcome out = settle(
-        without_box(observed, candidate), physics_,
-        [&](const Simulation& sim) {
+    const SettleOutcome out =
+        settle(without_box(observed, candidate), physics_, [&](const Simulation& sim) {
           if (stopped || stop.should_stop()) return !(stopped = true);
           if (!p_.peak) return true;
           peak = std::max(peak, measure_disturbance(observed, sim.scene()).max_dU);
@@ -119,9 +122,13 @@ void register_dba(SelectorRegistry& registry) {
        "individual |dU| of the other observed boxes (J); the lowest wins",
        {{"horizon", "simulated seconds per rollout (it stops earlier at rest)", 1.0, 0.05, 20.0},
         {"threads", "parallel rollouts (0: one per core)", 0, 0, 64},
-        {"shortcuts", "1: order candidates and stop hopeless rollouts (same choice), 0: off", 1, 0, 1},
-        {"peak", "1: rank by the peak |dU| during the rollout, 0: by the final |dU| (no early stop)", 1, 0, 1},
-        {"resolution", "J; ranks closer than this are tied (the lowest id wins): integration noise", 1e-3, 0, 1e3}},
+        {"shortcuts", "1: order candidates and stop hopeless rollouts (same choice), 0: off", 1, 0,
+         1},
+        {"peak",
+         "1: rank by the peak |dU| during the rollout, 0: by the final |dU| (no early stop)", 1, 0,
+         1},
+        {"resolution", "J; ranks closer than this are tied (the lowest id wins): integration noise",
+         1e-3, 0, 1e3}},
        [](const ParamValues& p, const SelectorContext& context) {
          return std::make_unique<Dba>(DbaParams{p.at("horizon"), static_cast<int>(p.at("threads")),
                                                 p.at("shortcuts") != 0.0 && p.at("peak") != 0.0,

@@ -29,7 +29,8 @@ class Kba final : public Selector {
       }
       // A box at rest rests on something: with every support hidden, assume one below it.
       if (assume_support_ && !supported) normals.push_back(-Eigen::Vector3d::UnitZ());
-      const kba::FreeDirections free = carries ? kba::FreeDirections{} : kba::free_directions(normals);
+      const kba::FreeDirections free =
+          carries ? kba::FreeDirections{} : kba::free_directions(normals);
       s.ranks.push_back({b.box.id, free.area, true});
       directions.push_back(free.centroid);
     }
@@ -54,9 +55,13 @@ void register_kba(SelectorRegistry& registry) {
       {"kba",
        "Kinematics-Based: the box with the largest spherical polygon of free translation "
        "directions (rank: sr in [0, 2 pi]); refuses when every rank is 0",
-       {{"up_tolerance", "a contact normal with z above this means the box carries something (rank 0)",
-         0.05, 0.0, 1.0},
-        {"assume_support", "1: a box with no known downward contact (its support hidden) is taken to rest on one below; 0: no", 1, 0, 1}},
+       {{"up_tolerance",
+         "a contact normal with z above this means the box carries something (rank 0)", 0.05, 0.0,
+         1.0},
+        {"assume_support",
+         "1: a box with no known downward contact (its support hidden) is taken to rest on one "
+         "below; 0: no",
+         1, 0, 1}},
        [](const ParamValues& p, const SelectorContext&) {
          return std::make_unique<Kba>(p.at("up_tolerance"), p.at("assume_support") != 0.0);
        }});

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "adom/selector_registry.h"
 
-#include "adom/quote.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+
+#include "adom/quote.h"
 
 namespace adom {
 
@@ -13,7 +13,8 @@ bool ranks_tied(double a, double b, double resolution) {
   return std::abs(a - b) <= std::max(resolution, 1e-9 * std::max({1.0, std::abs(a), std::abs(b)}));
 }
 
-std::optional<int> best_of(const std::vector<Rank>& ranks, bool higher_is_better, double resolution) {
+std::optional<int> best_of(const std::vector<Rank>& ranks, bool higher_is_better,
+                           double resolution) {
   // Best value first, then the lowest id among the ranks tied with it: a rule that does not
   // depend on the order of the ranks.
   const Rank* top = nullptr;

@@ -20,7 +20,8 @@ std::vector<Eigen::Vector3d> unit_distinct(const std::vector<Eigen::Vector3d>& i
     const double len = v.norm();
     if (!(len > 1e-12)) continue;
     const Eigen::Vector3d u = v / len;
-    if (std::none_of(out.begin(), out.end(), [&](const Eigen::Vector3d& w) { return u.dot(w) > 1.0 - 1e-12; }))
+    if (std::none_of(out.begin(), out.end(),
+                     [&](const Eigen::Vector3d& w) { return u.dot(w) > 1.0 - 1e-12; }))
       out.push_back(u);
   }
   return out;
@@ -44,7 +45,8 @@ std::optional<Eigen::Vector3d> interior_direction(const std::vector<Eigen::Vecto
     for (size_t j = i + 1; j < n.size(); ++j) {
       const Eigen::Vector3d c = n[i].cross(n[j]);
       if (c.norm() < 1e-12) continue;
-      for (const Eigen::Vector3d& v : {Eigen::Vector3d(c.normalized()), Eigen::Vector3d(-c.normalized())})
+      for (const Eigen::Vector3d& v :
+           {Eigen::Vector3d(c.normalized()), Eigen::Vector3d(-c.normalized())})
         if (worst(v, n) <= 1e-9) mean += v;
     }
   if (mean.norm() > 1e-9) candidates.push_back(mean.normalized());

@@ -10,7 +10,7 @@
 namespace adom::kba {
 
 struct FreeDirections {
-  double area = 0.0;  // sr, in [0, 4 pi]; 2 pi for one normal
+  double area = 0.0;                        // sr, in [0, 4 pi]; 2 pi for one normal
   std::optional<Eigen::Vector3d> centroid;  // unit; empty when the area is 0
 };
 

@@ -22,7 +22,8 @@ void exercise(const adom::Scene& scene) {
   adom::ObserveOptions options;
   options.knowledge = adom::Knowledge::kPartial;
   if (const auto obs = adom::observe(scene, options))
-    for (const char* name : {"cha", "kba"}) (void)(*adom::default_registry().create(name))->rank(*obs, {});
+    for (const char* name : {"cha", "kba"})
+      (void)(*adom::default_registry().create(name))->rank(*obs, {});
 }
 
 }  // namespace

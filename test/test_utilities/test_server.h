@@ -4,8 +4,8 @@
 
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
-#include <spdlog/spdlog.h>
 #include <gtest/gtest.h>
+#include <spdlog/spdlog.h>
 
 #include "adom/io/proto.h"
 #include "adom/v1/pile_service.grpc.pb.h"
@@ -24,7 +24,8 @@ struct TestServer {
     auto started = server::Server::start(options);
     if (!started) throw std::runtime_error(started.error());
     server = std::move(started).value();
-    channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server->port()), grpc::InsecureChannelCredentials());
+    channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server->port()),
+                                  grpc::InsecureChannelCredentials());
     stub = v1::PileService::NewStub(channel);
   }
 
@@ -41,7 +42,8 @@ struct TestServer {
 /// ("failed to connect to all addresses"); a real client retries, so the tests do too.
 template <class Stub, class Req, class Res, class Method>
 grpc::Status rpc(Stub& stub, Method method, const Req& req, Res& res,
-                 std::chrono::milliseconds timeout = std::chrono::seconds(60), bool wait_for_ready = true) {
+                 std::chrono::milliseconds timeout = std::chrono::seconds(60),
+                 bool wait_for_ready = true) {
   grpc::ClientContext ctx;
   ctx.set_deadline(std::chrono::system_clock::now() + timeout);
   ctx.set_wait_for_ready(wait_for_ready);
@@ -59,14 +61,16 @@ inline std::string create_session(v1::PileService::Stub& stub, const Scene& scen
 
 // Server reflection, spoken with a generic stub and hand-encoded bytes (the reflection stubs are
 // not shipped for C++): one ServerReflectionRequest, the raw bytes of the one response.
-inline std::string reflect(const std::shared_ptr<grpc::Channel>& channel, const std::string& request) {
+inline std::string reflect(const std::shared_ptr<grpc::Channel>& channel,
+                           const std::string& request) {
   grpc::GenericStub generic(channel);
   grpc::CompletionQueue cq;
   grpc::ClientContext ctx;
   ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
   void* tag = nullptr;
   bool ok = false;
-  auto call = generic.PrepareCall(&ctx, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
+  auto call = generic.PrepareCall(
+      &ctx, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
   call->StartCall(reinterpret_cast<void*>(1));
   std::string bytes;
   if (cq.Next(&tag, &ok) && ok) {
@@ -76,7 +80,8 @@ inline std::string reflect(const std::shared_ptr<grpc::Channel>& channel, const 
     if (cq.Next(&tag, &ok) && ok) call->Read(&reply, reinterpret_cast<void*>(3));
     std::vector<grpc::Slice> slices;
     if (cq.Next(&tag, &ok) && ok && reply.Dump(&slices).ok())
-      for (const auto& sl : slices) bytes.append(reinterpret_cast<const char*>(sl.begin()), sl.size());
+      for (const auto& sl : slices)
+        bytes.append(reinterpret_cast<const char*>(sl.begin()), sl.size());
     call->WritesDone(reinterpret_cast<void*>(4));
     cq.Next(&tag, &ok);
   }
@@ -84,7 +89,8 @@ inline std::string reflect(const std::shared_ptr<grpc::Channel>& channel, const 
   call->Finish(&status, reinterpret_cast<void*>(5));
   cq.Next(&tag, &ok);
   cq.Shutdown();
-  while (cq.Next(&tag, &ok)) {}
+  while (cq.Next(&tag, &ok)) {
+  }
   return bytes;
 }
 

@@ -8,13 +8,13 @@
 #include <string>
 
 #include "adom/contacts.h"
+#include "adom/observation.h"
 #include "adom/physics.h"
 #include "adom/removal.h"
-#include "adom/observation.h"
 #include "adom/result.h"
-#include "adom/selector_registry.h"
 #include "adom/scene.h"
 #include "adom/scene_io.h"
+#include "adom/selector_registry.h"
 #include "adom/v1/results.pb.h"
 #include "adom/v1/scene.pb.h"
 
@@ -33,7 +33,8 @@ v1::RemoveResult to_proto(const Removal& removal);
 v1::SettleResult to_proto(const SettleOutcome& outcome, const RestCertificate& certificate);
 v1::EngineList to_proto(const EngineRegistry& engines);
 v1::ContactsResult to_proto(const std::vector<BoxContacts>& contacts);
-v1::SelectResult to_proto(const std::string& selector, const Observation& obs, const Selection& sel);
+v1::SelectResult to_proto(const std::string& selector, const Observation& obs,
+                          const Selection& sel);
 v1::SelectorList to_proto(const std::vector<SelectorInfo>& selectors);
 
 /// Protobuf JSON, indented, with zero-valued fields printed so scripts always find their keys.
