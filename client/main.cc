@@ -225,7 +225,13 @@ int main(int argc, char** argv) {
     cmd->add_option("--session", o.session, "session id")->required();
   };
   auto add_pile = [&](CLI::App* cmd) {
-    cmd->add_option("--seed", o.seed, "generator seed")->capture_default_str();
+    cmd->add_option("--seed", o.seed, "generator seed")
+        ->capture_default_str()
+        ->check(CLI::Validator(
+            [](std::string& s) {
+              return !s.empty() && s[0] == '-' ? std::string("a seed is a whole number >= 0") : "";
+            },
+            "SEED"));
     cmd->add_option("--objects", o.objects, "boxes (0: uniform in [5, 25])")->capture_default_str();
     cmd->add_option("--scene", o.scene_path, "scene file instead of a generated pile");
     cmd->add_option("--engine", o.engine, "the session's physics engine (default: the server's)");

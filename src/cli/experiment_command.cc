@@ -86,7 +86,8 @@ void add_experiment_command(CLI::App& app, ExperimentCommand& c) {
                              "the paper's Section IV: Table I, Fig. 6 and Fig. 7 over many piles");
   c.run->add_option("--piles", c.piles, "number of piles")->capture_default_str();
   c.run->add_option("--seed", c.seed, "experiment seed (pile k: derive_seed(seed, k))")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kSeedCheck);
   c.run->add_option("--selectors", c.selectors, "comma-separated selector names")
       ->delimiter(',')
       ->capture_default_str();

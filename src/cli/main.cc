@@ -92,13 +92,17 @@ int main(int argc, char** argv) {
                                  "generate and settle a random pile (the paper's distribution)");
   gen->add_option("--objects", spec.objects, "number of boxes (0: uniform in [5, 25])")
       ->capture_default_str();
-  gen->add_option("--seed", spec.seed, "random seed")->capture_default_str();
+  gen->add_option("--seed", spec.seed, "random seed")
+      ->capture_default_str()
+      ->check(adom::cli::kSeedCheck);
   gen->add_option("--out", out_path, "scene file to write (default: print the scene)");
   add_physics_options(gen, physics_options);
 
   auto* run =
       app.add_subcommand("run", "the main job: generate the default pile and print its summary");
-  run->add_option("--seed", spec.seed, "random seed")->capture_default_str();
+  run->add_option("--seed", spec.seed, "random seed")
+      ->capture_default_str()
+      ->check(adom::cli::kSeedCheck);
   add_physics_options(run, physics_options);
 
   auto* set = app.add_subcommand("settle", "let a scene come to rest");

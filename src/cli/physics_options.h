@@ -15,6 +15,13 @@ struct PhysicsOptions {
   std::vector<std::string> settings;  // "key=value"
 };
 
+/// For --seed: CLI11 would read "-1" into a uint64 as 2^64 - 1.
+inline const CLI::Validator kSeedCheck(
+    [](std::string& s) {
+      return !s.empty() && s[0] == '-' ? std::string("a seed is a whole number >= 0") : "";
+    },
+    "SEED");
+
 /// Adds both options to `cmd`; `options` must outlive the parse.
 void add_physics_options(CLI::App* cmd, PhysicsOptions& options);
 
