@@ -50,6 +50,14 @@ grpc::Status rpc(Stub& stub, Method method, const Req& req, Res& res,
   return (stub.*method)(&ctx, req, &res);
 }
 
+inline v1::SelectObjectRequest select_request(const std::string& session,
+                                              const std::string& selector) {
+  v1::SelectObjectRequest req;
+  req.set_session_id(session);
+  req.set_selector(selector);
+  return req;
+}
+
 inline std::string create_session(v1::PileService::Stub& stub, const Scene& scene) {
   v1::CreateSessionRequest req;
   *req.mutable_scene() = io::to_proto(scene);
