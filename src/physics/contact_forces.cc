@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <unordered_set>
 
 #include "geometry/box_collision.h"
 
@@ -131,17 +132,17 @@ void ContactForces::compute(const std::vector<BodyState>& states,
 void ContactForces::commit(const std::vector<BodyState>& states) {
   if (law_.tangential_stiffness <= 0.0) return;
   std::unordered_map<long, std::vector<Anchor>> next;
-  std::vector<const Anchor*> used;
+  std::unordered_set<const Anchor*> used;  // each old anchor serves one point
   for_each_point(states, [&](int a, int b, const geometry::ContactPoint& p, const Vector3d& n) {
     const long key = pair_key(a, b);
     const Anchor* old = anchor_near(key, p.position, states, a);
-    if (old && std::find(used.begin(), used.end(), old) != used.end()) old = nullptr;
+    if (old && used.count(old)) old = nullptr;
     if (!old) {
       next[key].push_back(
           {to_local(states[a], p.position), b >= 0 ? to_local(states[b], p.position) : p.position});
       return;
     }
-    used.push_back(old);
+    used.insert(old);
     Anchor an = *old;
     // Slip: a spring stretched past mu k d / k_t is dragged back onto the limit.
     const double reach = friction_of(b) * law_.stiffness * p.depth / law_.tangential_stiffness;

@@ -64,6 +64,7 @@ struct RigidSystem::Impl {
   SimTK::GeneralForceSubsystem forces{system};
   std::vector<SimTK::MobilizedBody> mobs;
   std::shared_ptr<ForceField> field;
+  std::vector<BodyState> committed;  // reused every step: commit() is on the hot path
   std::unique_ptr<SimTK::Integrator> integrator;
   long evaluations = 0;
 };
@@ -113,10 +114,9 @@ void RigidSystem::advance_to(double time) {
       // The advanced state, not an interpolated report: the one the next step starts from.
       const SimTK::State& s = integ.getAdvancedState();
       m.system.realize(s, SimTK::Stage::Velocity);
-      std::vector<BodyState> states;
-      states.reserve(m.mobs.size());
-      for (const auto& mob : m.mobs) states.push_back(read_state(mob, s));
-      m.field->commit(states);
+      m.committed.clear();
+      for (const auto& mob : m.mobs) m.committed.push_back(read_state(mob, s));
+      m.field->commit(m.committed);
     }
   } catch (const std::exception& e) {
     // Simbody's exception types stay inside this translation unit.
