@@ -47,17 +47,20 @@ Result<bool> write_atomically(const std::string& path, std::string_view text) {
   return true;
 }
 
+// "key=value" with the shortest text that reads back as the same double.
+std::string key_value(const std::string& key, double value) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, value);
+  return key + "=" + std::string(buf, r.ptr);
+}
+
 v1::ExperimentManifest manifest_of(const ExperimentSpec& spec) {
   v1::ExperimentManifest m;
   m.set_seed(spec.seed);
   m.set_piles(spec.piles);
   for (const SelectorChoice& s : spec.selectors) {
     m.add_selectors(s.name);
-    for (const auto& [key, value] : s.params) {
-      char buf[64];
-      const auto r = std::to_chars(buf, buf + sizeof buf, value);
-      m.add_params(s.name + "." + key + "=" + std::string(buf, r.ptr));
-    }
+    for (const auto& [key, value] : s.params) m.add_params(s.name + "." + key_value(key, value));
   }
   for (Knowledge k : spec.knowledge) m.add_knowledge(to_string(k));
   m.set_min_objects(spec.min_objects);
@@ -67,11 +70,8 @@ v1::ExperimentManifest manifest_of(const ExperimentSpec& spec) {
   m.set_shard(spec.shard);
   m.set_shards(spec.shards);
   m.set_engine(spec.physics.engine);
-  for (const auto& [key, value] : physics_param_list(spec.physics)) {
-    char buf[64];
-    const auto r = std::to_chars(buf, buf + sizeof buf, value);
-    m.add_physics(key + "=" + std::string(buf, r.ptr));
-  }
+  for (const auto& [key, value] : physics_param_list(spec.physics))
+    m.add_physics(key_value(key, value));
   return m;
 }
 
