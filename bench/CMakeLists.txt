@@ -16,3 +16,6 @@ target_link_libraries(adom_bench_load PRIVATE adom_server_lib CLI11::CLI11)
 
 add_executable(adom_bench_engines engine_agreement.cc)
 target_link_libraries(adom_bench_engines PRIVATE adom CLI11::CLI11)
+
+add_executable(adom_bench_perception perception_bench.cc)
+target_link_libraries(adom_bench_perception PRIVATE adom CLI11::CLI11)

@@ -5,6 +5,7 @@ set(ADOM_PROTOS
   adom/v1/scene.proto
   adom/v1/results.proto
   adom/v1/experiment.proto
+  adom/v1/rig.proto
 )
 add_library(adom_proto STATIC ${ADOM_PROTOS})
 protobuf_generate(TARGET adom_proto LANGUAGE cpp)

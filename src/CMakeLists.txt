@@ -20,6 +20,22 @@ target_include_directories(adom_mujoco SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(adom_mujoco PRIVATE Eigen3::Eigen spdlog::spdlog adom_proto)
 target_compile_options(adom_mujoco PRIVATE -Wall -Wextra)
 
+# OpenCV (core and imgproc only) is private to perception the same way. Debian ships OpenCV's
+# CMake package only in libopencv-dev, which pulls in highgui and Qt, so the two modules are
+# found directly.
+find_path(OpenCV_INCLUDE_DIRS opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+find_library(OPENCV_CORE_LIBRARY opencv_core REQUIRED)
+find_library(OPENCV_IMGPROC_LIBRARY opencv_imgproc REQUIRED)
+set(OpenCV_LIBS ${OPENCV_IMGPROC_LIBRARY} ${OPENCV_CORE_LIBRARY})
+add_library(adom_vision OBJECT perception/perceive.cc perception/picture.cc)
+set_target_properties(adom_vision PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(adom_vision PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(adom_vision SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(adom_vision PRIVATE Eigen3::Eigen)
+target_compile_options(adom_vision PRIVATE -Wall -Wextra)
+
+find_package(PNG REQUIRED)
+
 add_library(adom
   scene/scene.cc
   geometry/box_collision.cc
@@ -34,6 +50,16 @@ add_library(adom
   generator/pile_generator.cc
   observe/observe.cc
   observe/visibility.cc
+  rig/camera.cc
+  rig/markers.cc
+  rig/render.cc
+  rig/recorded_camera.cc
+  rig/simulated_rig.cc
+  pile/simulated_pile.cc
+  pile/hardware_pile.cc
+  perception/pose_error.cc
+  io/png.cc
+  io/rig_files.cc
   selectors/selector_registry.cc
   selectors/spherical_polygon.cc
   selectors/builtin.cc
@@ -49,13 +75,14 @@ add_library(adom
   io/scene_io.cc
   $<TARGET_OBJECTS:adom_simbody>
   $<TARGET_OBJECTS:adom_mujoco>
+  $<TARGET_OBJECTS:adom_vision>
 )
 target_include_directories(adom
   PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/generated
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adom
   PUBLIC Eigen3::Eigen adom_proto spdlog::spdlog Threads::Threads
-  PRIVATE ${Simbody_LIBRARIES} fcl ${MUJOCO_LIBRARY})
+  PRIVATE ${Simbody_LIBRARIES} fcl ${MUJOCO_LIBRARY} ${OpenCV_LIBS} PNG::PNG)
 target_compile_options(adom PRIVATE -Wall -Wextra)
 set_target_properties(adom PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -64,7 +91,7 @@ add_library(adom_physics_options STATIC cli/physics_options.cc)
 target_include_directories(adom_physics_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adom_physics_options PUBLIC adom CLI11::CLI11)
 
-add_executable(adom_cli cli/main.cc cli/experiment_command.cc)
+add_executable(adom_cli cli/main.cc cli/experiment_command.cc cli/rig_commands.cc)
 set_target_properties(adom_cli PROPERTIES OUTPUT_NAME adom)
 target_link_libraries(adom_cli PRIVATE adom adom_physics_options CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(adom_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -11,8 +11,10 @@ add_executable(adom_tests
   observe_test.cc
   selectors_test.cc
   selector_conformance_test.cc
+  perception_test.cc
+  rig_cli_test.cc
 )
-target_link_libraries(adom_tests PRIVATE adom GTest::gtest_main)
+target_link_libraries(adom_tests PRIVATE adom GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(adom_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(adom_tests PRIVATE ADOM_CLI="$<TARGET_FILE:adom_cli>")
 add_dependencies(adom_tests adom_cli)

@@ -5,6 +5,7 @@
 
 #include <set>
 
+#include "adom/render.h"
 #include "adom/selector_registry.h"
 #include "test_utilities/scenes.h"
 
@@ -50,6 +51,21 @@ TEST_P(Conformance, UsesOnlyObservedIds) {
   ASSERT_EQ(s.ranks.size(), 1u);
   EXPECT_EQ(s.ranks[0].id, 1);
   if (s.selected) EXPECT_EQ(*s.selected, 1);
+}
+
+// What a camera recovers: poses off by millimetres, boxes touching within a tolerance, a
+// hidden support. Every selector must still rank every perceived box, and only those.
+TEST_P(Conformance, RanksPerceivedObservations) {
+  ObserveOptions opt;
+  opt.knowledge = Knowledge::kPerceived;
+  opt.viewpoint = testing::kFig10bCamera;
+  opt.depth_noise = kKinectDepthNoise;
+  const Observation obs = *observe(testing::fig10b_scene(), opt);
+  ASSERT_EQ(obs.boxes.size(), 3u);
+  const Selection s = make()->rank(obs, StopCondition{});
+  ASSERT_EQ(s.ranks.size(), 3u);
+  for (size_t i = 0; i < s.ranks.size(); ++i) EXPECT_EQ(s.ranks[i].id, obs.boxes[i].box.id);
+  if (s.selected) EXPECT_NE(*s.selected, 4);
 }
 
 TEST_P(Conformance, RanksOnePerObservedBoxInOrder) {

@@ -8,15 +8,18 @@
 #include <string>
 #include <vector>
 
+#include "adom/camera.h"
 #include "adom/contacts.h"
+#include "adom/perception.h"
 #include "adom/result.h"
 #include "adom/scene.h"
 
 namespace adom {
 
 enum class Knowledge {
-  kFull,     // every box, its true pose, size, density and contacts
-  kPartial,  // one viewpoint: only boxes with >= min_visible_vertices visible vertices
+  kFull,       // every box, its true pose, size, density and contacts
+  kPartial,    // one viewpoint: only boxes with >= min_visible_vertices visible vertices
+  kPerceived,  // one rendered RGB-D frame from the viewpoint, boxes found by their markers
 };
 
 const char* to_string(Knowledge k);
@@ -31,13 +34,19 @@ struct ObserveOptions {
   // sensor or the simulator supplying them, one reading of the paper) or unknown (camera only, the
   // default). docs/selectors.md.
   bool hidden_contacts_known = false;
+  // Perceived knowledge: the simulated camera at the viewpoint and what perception makes of its
+  // frame (docs/hardware.md). Contacts between perceived boxes use the perception's tolerance.
+  Intrinsics intrinsics;
+  double depth_noise = 0.0;  // 1/m, see render.h; 0 renders exact depth
+  uint64_t noise_seed = 1;
+  PerceptionOptions perception;
 };
 
 /// One box as the sensor knows it. `contacts` holds only contacts with the ground and with other
 /// observed boxes, unless ObserveOptions::hidden_contacts_known.
 struct ObservedBox {
   Box box;
-  int visible_vertices = 8;
+  int visible_vertices = 8;  // 0 in perceived knowledge: a marker is seen, not vertices
   std::vector<Contact> contacts;
 };
 
@@ -57,11 +66,24 @@ struct Observation {
 /// 2 m) from the centre of the scene's bounding box, looking at that centre.
 Eigen::Vector3d default_viewpoint(const Scene& scene);
 
+/// Why a camera cannot be at `eye` (not finite, at or below the ground, inside a box); empty
+/// when it can.
+std::string invalid_viewpoint_reason(const Scene& scene, const Eigen::Vector3d& eye);
+
 /// How many of the box's 8 vertices the camera at `eye` sees: the segment from the eye to the
 /// vertex crosses no box's interior (the box's own included).
 int visible_vertices(const Scene& scene, size_t box_index, const Eigen::Vector3d& eye);
 
 /// Fails on an invalid viewpoint (not finite, or at or below the ground, or inside a box).
 Result<Observation> observe(const Scene& truth, const ObserveOptions& options);
+
+/// The contact-inference step: every observed box's contacts with the ground, the walls and the
+/// other observed boxes, from the observed poses alone (what a camera-only robot can know).
+void infer_contacts(Observation& observation, double tolerance);
+
+/// An observation of perceived boxes (perception.h) in a known environment.
+Observation perceived_observation(const Perception& perception, const CameraModel& camera,
+                                  const std::vector<Plane>& walls, double friction,
+                                  double contact_tolerance);
 
 }  // namespace adom

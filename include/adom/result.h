@@ -9,8 +9,18 @@
 
 namespace adom {
 
+/// What kind of failure an Error is; the server maps each to one gRPC status (server/status.h).
+enum class ErrorCode {
+  kInvalidArgument,     // the caller's input is wrong: fix it and retry
+  kNotFound,            // no such box, session, selector or file
+  kFailedPrecondition,  // valid input, wrong state (a box already removed, an arm not homed)
+  kUnavailable,         // a device or service is gone for now: retry later
+  kInternal,            // our bug or a library's failure
+};
+
 struct Error {
   std::string message;
+  ErrorCode code = ErrorCode::kInvalidArgument;
 };
 
 template <class T>
@@ -29,6 +39,8 @@ class Result {
   const T* operator->() const { return &value(); }
   T* operator->() { return &value(); }
   const std::string& error() const { return std::get<Error>(v_).message; }
+  ErrorCode code() const { return std::get<Error>(v_).code; }
+  const Error& failure() const { return std::get<Error>(v_); }
 
  private:
   std::variant<T, Error> v_;

@@ -19,6 +19,7 @@
 #include "cli/bad_input.h"
 #include "cli/experiment_command.h"
 #include "cli/physics_options.h"
+#include "cli/rig_commands.h"
 
 namespace {
 
@@ -128,8 +129,9 @@ int main(int argc, char** argv) {
       app.add_subcommand("select", "rank the observed boxes with a selector and choose one");
   sel->add_option("--scene", scene_path, "scene file (at rest)")->required();
   sel->add_option("--selector", selector_name, "a name from `adom selectors`")->required();
-  sel->add_option("--knowledge", knowledge, "full|partial")->capture_default_str();
-  sel->add_option("--viewpoint", viewpoint, "camera position x,y,z (m) for partial knowledge")
+  sel->add_option("--knowledge", knowledge, "full|partial|perceived")->capture_default_str();
+  sel->add_option("--viewpoint", viewpoint,
+                  "camera position x,y,z (m) for partial and perceived knowledge")
       ->delimiter(',');
   sel->add_option("--param", param_texts, "selector parameter key=value (repeatable)");
   bool hidden_contacts_known = false;
@@ -145,6 +147,8 @@ int main(int argc, char** argv) {
       "engines", "list the physics engines, their parameters and the rest criteria");
   adom::cli::ExperimentCommand experiment;
   adom::cli::add_experiment_command(app, experiment);
+  adom::cli::RigCommands rig;
+  adom::cli::add_rig_commands(app, rig);
 
   try {
     app.parse(argc, argv);
@@ -191,6 +195,8 @@ int main(int argc, char** argv) {
           observe_or_throw(scene, knowledge, viewpoint, hidden_contacts_known);
       const adom::Selection selection = selector->rank(obs, adom::StopCondition{});
       write_or_print("", select_json(adom::io::to_proto(selector_name, obs, selection)));
+    } else if (rig.render->parsed() || rig.perceive->parsed()) {
+      return adom::cli::run_rig_command(rig);
     } else if (experiment.run->parsed()) {
       return adom::cli::run_experiment_command(experiment);
     } else if (engines->parsed()) {

@@ -3,17 +3,10 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include "io/read_fields.h"
+
 namespace adom::io {
 namespace {
-
-// Reads a Vec3 whose every coordinate must be present; `what` names it in the error.
-std::string read_vec3(const v1::Vec3& v, const std::string& what, Eigen::Vector3d& out) {
-  if (!v.has_x()) return what + ".x is missing";
-  if (!v.has_y()) return what + ".y is missing";
-  if (!v.has_z()) return what + ".z is missing";
-  out = {v.x(), v.y(), v.z()};
-  return {};
-}
 
 std::string read_box(const v1::Box& m, Box& b) {
   if (!m.has_id()) return "id is missing";

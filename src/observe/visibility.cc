@@ -43,6 +43,17 @@ int visible_vertices(const Scene& scene, size_t box_index, const Eigen::Vector3d
   return seen;
 }
 
+std::string invalid_viewpoint_reason(const Scene& scene, const Eigen::Vector3d& eye) {
+  if (!eye.allFinite() || eye.z() <= 0.0)
+    return "the viewpoint must be finite and above the ground (z > 0)";
+  for (const Box& b : scene.boxes) {
+    const Eigen::Vector3d local = b.rotation().transpose() * (eye - b.position);
+    if ((local.cwiseAbs() - b.half_size()).maxCoeff() < 0.0)
+      return "the viewpoint is inside box " + std::to_string(b.id);
+  }
+  return "";
+}
+
 Eigen::Vector3d default_viewpoint(const Scene& scene) {
   if (scene.boxes.empty()) return {2.0, 0.0, 1.0};
   const Eigen::AlignedBox3d bounds = scene.bounds();

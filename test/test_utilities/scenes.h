@@ -106,4 +106,29 @@ inline Scene hidden_behind() {
 }
 inline const Eigen::Vector3d kHiddenBehindCamera(5, 0, 1);
 
+/// The paper's Fig. 10b / 11 situation, built by hand. A tall box (1, 0.3 x 0.3 x 0.8 m) stands on
+/// a small block (4, 0.25 x 0.25 x 0.15 m) and carries a plank (2, 1.75 x 0.3 x 0.05 m along y)
+/// leaning at 35 deg from the ground onto its top edge at y = 0.15, z = 0.95; a long low box (3,
+/// 0.25 x 1.0 x 0.35 m) lies on the ground in front. From kFig10bCamera the camera sees 1, 2 and
+/// 3; box 3 hides the block 4. Box 1's centroid (z 0.55) is the highest, above the plank's
+/// (about 0.52).
+inline Scene fig10b_scene() {
+  const double tilt = deg(35), length = 1.75, thickness = 0.05, edge_y = 0.15, edge_z = 0.95;
+  const Eigen::Vector3d down_slope(0, std::cos(tilt), -std::sin(tilt));
+  const Eigen::Vector3d up(0, std::sin(tilt), std::cos(tilt));
+  const Eigen::Vector3d foot(0, edge_y + edge_z / std::tan(tilt), 0);
+  Scene s;
+  s.boxes.push_back(aligned_box(1, {0.3, 0.3, 0.8}, 0, 0, 0.15));
+  Box plank;
+  plank.id = 2;
+  plank.size = {0.3, length, thickness};
+  plank.orientation = Eigen::AngleAxisd(-tilt, Eigen::Vector3d::UnitX());
+  plank.position = foot - 0.5 * length * down_slope + 0.5 * thickness * up;
+  s.boxes.push_back(plank);
+  s.boxes.push_back(aligned_box(3, {0.25, 1.0, 0.35}, 0.445, 0, 0));
+  s.boxes.push_back(aligned_box(4, {0.25, 0.25, 0.15}, 0, 0, 0));
+  return s;
+}
+inline const Eigen::Vector3d kFig10bCamera(3, 1.5, 1.5);
+
 }  // namespace adom::testing

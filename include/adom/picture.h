@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// Pictures of piles for people (adom render): an illustration frame with each box's id written
+// at its centre and, optionally, an arrow along a removal direction from one box.
+
+#include <optional>
+#include <vector>
+
+#include "adom/camera.h"
+#include "adom/scene.h"
+
+namespace adom {
+
+struct PictureArrow {
+  int box = 0;                // drawn from this box's centre
+  Eigen::Vector3d direction;  // unit, world
+  double length = 0.5;        // m
+};
+
+/// The frame's colours (RGB) with the arrow and the ids drawn over them, each id at the centre of
+/// the pixels where `ids` (render_ids) shows its box; hidden boxes get no label.
+std::vector<uint8_t> annotated_picture(const Frame& frame, const std::vector<int>& ids,
+                                       const CameraModel& camera, const Scene& scene,
+                                       const std::optional<PictureArrow>& arrow);
+
+/// `camera` with its focal lengths scaled so that the scene's boxes fill about `fill` of the
+/// image (the principal point kept).
+CameraModel framing(const CameraModel& camera, const Scene& scene, double fill = 0.8);
+
+}  // namespace adom

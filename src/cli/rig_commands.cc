@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "cli/rig_commands.h"
+
+#include <filesystem>
+#include <iostream>
+
+#include "adom/io/png.h"
+#include "adom/io/proto.h"
+#include "adom/io/rig_files.h"
+#include "adom/perception.h"
+#include "adom/picture.h"
+#include "adom/render.h"
+#include "adom/scene_io.h"
+#include "adom/v1/rig.pb.h"
+#include "cli/bad_input.h"
+#include "cli/physics_options.h"
+
+namespace adom::cli {
+namespace {
+
+std::optional<Eigen::Vector3d> vector_option(const std::vector<double>& v, const char* flag) {
+  if (v.empty()) return std::nullopt;
+  if (v.size() != 3) throw BadInput{std::string(flag) + " takes x,y,z"};
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+void write_rgb(const std::string& path, const Frame& frame, std::vector<uint8_t> rgb) {
+  need(io::write_png(path, io::Image<uint8_t>{frame.width, frame.height, 3, std::move(rgb)}));
+}
+
+int render(const RigCommands& c, const Scene& scene) {
+  Intrinsics k;
+  if (c.width < 64 || c.width > 4096) throw BadInput{"--width must be 64-4096 pixels"};
+  const double zoom = c.width / 640.0;
+  k = {c.width,      c.width * 3 / 4,     525.0 * zoom,
+       525.0 * zoom, (c.width - 1) / 2.0, (c.width * 3 / 4 - 1) / 2.0};
+  const CameraModel camera =
+      framing(need(scene_camera(scene, vector_option(c.viewpoint, "--viewpoint"), k)), scene);
+  if (c.highlight && !scene.find(*c.highlight))
+    throw BadInput{"--highlight: the scene has no box " + std::to_string(*c.highlight)};
+  std::optional<PictureArrow> arrow;
+  if (auto d = vector_option(c.direction, "--direction")) {
+    if (!c.highlight) throw BadInput{"--direction needs --highlight (the box it starts from)"};
+    if (!d->allFinite() || d->norm() < 1e-9)
+      throw BadInput{"--direction must be a non-zero vector"};
+    arrow = PictureArrow{*c.highlight, d->normalized()};
+  }
+  RenderOptions options;
+  options.illustration = true;
+  options.highlight = c.highlight;
+  const Frame frame = render_frame(scene, camera, nullptr, options);
+  write_rgb(c.out, frame,
+            annotated_picture(frame, render_ids(scene, camera), camera, scene, arrow));
+  return 0;
+}
+
+int perceive(const RigCommands& c, const Scene& scene) {
+  if (c.noise != 0 && c.noise != 1) throw BadInput{"--noise is 0 (exact depth) or 1 (Kinect-like)"};
+  const auto eye = vector_option(c.viewpoint, "--viewpoint");
+  const CameraModel camera = need(scene_camera(scene, eye));
+  const DimensionTable table = need(marker_table_for(scene, camera.position()));
+  RenderOptions render;
+  render.depth_noise = c.noise ? kKinectDepthNoise : 0.0;
+  render.noise_seed = c.noise_seed;
+  const Frame frame = render_frame(scene, camera, &table, render);
+  PerceptionOptions options;
+  options.inflate = c.inflate;
+  const Perception perception = need(adom::perceive(frame, camera, table, options));
+
+  std::error_code ec;
+  std::filesystem::create_directories(c.out, ec);
+  if (ec) throw BadInput{"cannot create " + c.out + ": " + ec.message()};
+  const std::filesystem::path dir(c.out);
+  write_rgb((dir / "colour.png").string(), frame, frame.rgb);
+  need(io::write_png(
+      (dir / "depth.png").string(),
+      io::Image<uint16_t>{frame.width, frame.height, 1, io::depth_to_tum(frame.depth)}));
+  write_rgb((dir / "segmentation.png").string(), frame,
+            segmentation_overlay(frame, camera, table, perception));
+  need(write_text_file((dir / "camera.json").string(), io::to_json(io::to_proto(camera))));
+  need(write_text_file((dir / "markers.json").string(), io::to_json(io::to_proto(table))));
+
+  v1::PerceptionReport report;
+  for (const PerceivedBox& b : perception.boxes) {
+    v1::PerceivedObject* o = report.add_perceived();
+    o->set_id(b.box.id);
+    *o->mutable_box() = io::to_proto(b.box);
+    o->set_pixels(b.pixels);
+    const Box* truth = scene.find(b.box.id);
+    o->set_position_error((b.box.position - truth->position).norm());
+    o->set_orientation_error(box_orientation_error(*truth, b.box.orientation));
+  }
+  for (int id : perception.unseen) report.add_unseen(id);
+  std::cout << io::to_json(report) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_rig_commands(CLI::App& app, RigCommands& c) {
+  c.render = app.add_subcommand("render", "draw a pile as a PNG picture (ids, a highlighted box)");
+  c.render->add_option("--scene", c.scene, "scene file")->required();
+  c.render->add_option("--out", c.out, "PNG file to write")->required();
+  c.render->add_option("--highlight", c.highlight, "id of a box to draw in red");
+  c.render
+      ->add_option("--direction", c.direction,
+                   "x,y,z: an arrow from the highlighted box (KBA's removal direction)")
+      ->delimiter(',');
+  c.render->add_option("--width", c.width, "picture width in pixels (height 3/4 of it)")
+      ->capture_default_str();
+
+  c.perceive = app.add_subcommand(
+      "perceive", "the simulated RGB-D camera's frames of a pile and the boxes perceived in them");
+  c.perceive->add_option("--scene", c.scene, "scene file (the truth)")->required();
+  c.perceive
+      ->add_option("--out", c.out,
+                   "folder for colour.png, depth.png (16-bit, 5000/m), segmentation.png, "
+                   "camera.json and markers.json")
+      ->required();
+  c.perceive->add_option("--noise", c.noise, "depth noise: 0 exact, 1 Kinect-like (1.425e-3 z^2)")
+      ->capture_default_str();
+  c.perceive->add_option("--noise-seed", c.noise_seed, "seed of the depth noise")
+      ->capture_default_str()
+      ->check(kSeedCheck);
+  c.perceive->add_option("--inflate", c.inflate, "perceived sizes times this factor, in [1, 2]")
+      ->capture_default_str();
+  for (CLI::App* a : {c.render, c.perceive})
+    a->add_option("--viewpoint", c.viewpoint, "camera position x,y,z (m); default_viewpoint")
+        ->delimiter(',');
+}
+
+int run_rig_command(const RigCommands& c) {
+  const Scene scene = need(load_scene(c.scene));
+  return c.render->parsed() ? render(c, scene) : perceive(c, scene);
+}
+
+}  // namespace adom::cli

@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "adom/recorded_camera.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "adom/io/png.h"
+#include "adom/io/proto.h"
+#include "adom/io/rig_files.h"
+#include "adom/scene_io.h"
+
+namespace adom {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Pair {
+  double timestamp = 0;
+  std::string rgb, depth;  // paths inside the folder
+};
+
+class RecordedCamera final : public Camera {
+ public:
+  RecordedCamera(fs::path folder, io::CameraFile file, std::vector<Pair> pairs)
+      : folder_(std::move(folder)), file_(std::move(file)), pairs_(std::move(pairs)) {}
+
+  CameraModel model() const override { return file_.camera; }
+
+  Result<Frame> grab() override {
+    if (next_ >= pairs_.size())
+      return Error{"all " + std::to_string(pairs_.size()) + " recorded frames were replayed",
+                   ErrorCode::kUnavailable};
+    const Pair& pair = pairs_[next_++];
+    auto rgb = io::read_rgb_png((folder_ / pair.rgb).string());
+    if (!rgb) return rgb.failure();
+    auto depth = io::read_depth_png((folder_ / pair.depth).string());
+    if (!depth) return depth.failure();
+    if (rgb->width != depth->width || rgb->height != depth->height)
+      return Error{pair.rgb + " and " + pair.depth + " differ in size"};
+    Frame frame;
+    frame.width = rgb->width, frame.height = rgb->height;
+    frame.rgb = std::move(rgb->data);
+    frame.depth.resize(depth->data.size());
+    for (size_t i = 0; i < depth->data.size(); ++i)
+      frame.depth[i] = static_cast<float>(depth->data[i] / file_.depth_scale);
+    frame.timestamp = pair.timestamp;
+    if (auto e = frame.invalid_reason(file_.camera.intrinsics); !e.empty())
+      return Error{pair.rgb + ": " + e};
+    return frame;
+  }
+
+ private:
+  fs::path folder_;
+  io::CameraFile file_;
+  std::vector<Pair> pairs_;
+  size_t next_ = 0;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<Camera>> open_recorded_camera(const std::string& folder) {
+  const fs::path dir(folder);
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    return Error{"no recording folder " + folder, ErrorCode::kNotFound};
+  auto file = io::load_camera_file((dir / "camera.json").string());
+  if (!file) return file.failure();
+  std::ifstream list(dir / "associations.txt");
+  if (!list)
+    return Error{folder + " has no associations.txt (the TUM RGB-D pairing of colour and depth)",
+                 ErrorCode::kNotFound};
+  std::vector<Pair> pairs;
+  std::string line;
+  for (int n = 1; std::getline(list, line); ++n) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    Pair p;
+    double t_depth;
+    if (!(fields >> p.timestamp >> p.rgb >> t_depth >> p.depth))
+      return Error{"associations.txt line " + std::to_string(n) +
+                   ": expected 't_rgb rgb/F.png t_depth depth/F.png'"};
+    for (const std::string* f : {&p.rgb, &p.depth})
+      if (!fs::is_regular_file(dir / *f, ec))
+        return Error{"associations.txt line " + std::to_string(n) + " names " + *f +
+                         ", which is not in " + folder,
+                     ErrorCode::kNotFound};
+    pairs.push_back(p);
+  }
+  if (pairs.empty()) return Error{folder + "/associations.txt lists no frames"};
+  return std::unique_ptr<Camera>(
+      new RecordedCamera(dir, std::move(file).value(), std::move(pairs)));
+}
+
+Result<bool> record_frame(const std::string& folder, const CameraModel& camera,
+                          const Frame& frame) {
+  if (auto e = frame.invalid_reason(camera.intrinsics); !e.empty()) return Error{e};
+  const fs::path dir(folder);
+  std::error_code ec;
+  fs::create_directories(dir / "rgb", ec);
+  fs::create_directories(dir / "depth", ec);
+  if (ec) return Error{"cannot create " + folder + ": " + ec.message(), ErrorCode::kNotFound};
+  char stamp[40];
+  std::snprintf(stamp, sizeof stamp, "%.6f", frame.timestamp);
+  const std::string rgb = std::string("rgb/") + stamp + ".png";
+  const std::string depth = std::string("depth/") + stamp + ".png";
+  if (auto w = io::write_png((dir / rgb).string(),
+                             io::Image<uint8_t>{frame.width, frame.height, 3, frame.rgb});
+      !w)
+    return w;
+  if (auto w = io::write_png(
+          (dir / depth).string(),
+          io::Image<uint16_t>{frame.width, frame.height, 1, io::depth_to_tum(frame.depth)});
+      !w)
+    return w;
+  if (auto w = write_text_file((dir / "camera.json").string(),
+                               io::to_json(io::to_proto(camera, io::kTumDepthScale)));
+      !w)
+    return w;
+  std::ofstream list(dir / "associations.txt", std::ios::app);
+  list << stamp << ' ' << rgb << ' ' << stamp << ' ' << depth << '\n';
+  if (!list) return Error{"cannot append to " + folder + "/associations.txt"};
+  return true;
+}
+
+}  // namespace adom
