@@ -8,9 +8,12 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "adom/io/proto.h"
+#include "adom/io/rig_files.h"
 #include "adom/scene_io.h"
 #include "adom/v1/pile_service.grpc.pb.h"
 #include "adom/version.h"
@@ -23,7 +26,12 @@ using adom::v1::PileService;
 struct Options {
   std::string server = "127.0.0.1:50051", token_file, tls_ca;
   double timeout = 600.0;  // s per call
-  std::string session, selector = "kba", knowledge = "full", scene_path;
+  std::string session, selector = "kba", scene_path;
+  std::string knowledge;  // empty: the session's default (full; perceived for hardware)
+  std::vector<double> viewpoint;
+  bool hidden_contacts_known = false;
+  std::string backend = "simulated", recording, table_path, frames_dir;
+  double depth_noise = 0.0;
   uint64_t seed = 1;
   int objects = 0, object = 0, max_steps = 1000;
   double max_du = 1.0;
@@ -86,20 +94,50 @@ class Client {
   std::unique_ptr<PileService::Stub> stub_;
 };
 
-adom::v1::Knowledge knowledge_of(const std::string& name) {
+adom::v1::Vec3 vec3_of(const std::vector<double>& v, const char* flag) {
+  if (v.size() != 3) throw CLI::ValidationError(flag, "takes x,y,z");
+  return adom::io::to_proto(Eigen::Vector3d(v[0], v[1], v[2]));
+}
+
+adom::v1::Knowledge knowledge_of(const Options& o) {
   adom::v1::Knowledge k;
-  if (name == "full")
+  if (o.knowledge == "full")
     k.set_mode(adom::v1::KNOWLEDGE_MODE_FULL);
-  else if (name == "partial")
+  else if (o.knowledge == "partial")
     k.set_mode(adom::v1::KNOWLEDGE_MODE_PARTIAL);
-  else
-    throw CLI::ValidationError("--knowledge", "takes full or partial, not '" + name + "'");
+  else if (o.knowledge == "perceived")
+    k.set_mode(adom::v1::KNOWLEDGE_MODE_PERCEIVED);
+  else if (!o.knowledge.empty())
+    throw CLI::ValidationError("--knowledge",
+                               "takes full, partial or perceived, not '" + o.knowledge + "'");
+  if (!o.viewpoint.empty()) *k.mutable_viewpoint() = vec3_of(o.viewpoint, "--viewpoint");
+  k.set_hidden_contacts_known(o.hidden_contacts_known);
   return k;
+}
+
+// The session's rig, for --backend hardware: recorded frames, or a simulated camera and arm.
+void set_rig(adom::v1::CreateSessionRequest& req, const Options& o) {
+  req.set_backend(adom::v1::BACKEND_HARDWARE);
+  if (!o.recording.empty()) {
+    if (o.table_path.empty())
+      throw CLI::ValidationError("--table", "recorded frames need their dimension table");
+    auto table = adom::io::load_dimension_table(o.table_path);
+    if (!table) throw std::runtime_error(table.error());
+    req.mutable_rig()->mutable_recorded()->set_recording(o.recording);
+    *req.mutable_rig()->mutable_recorded()->mutable_table() = adom::io::to_proto(*table);
+    return;
+  }
+  adom::v1::SimulatedRig* rig = req.mutable_rig()->mutable_simulated();
+  if (!o.viewpoint.empty()) *rig->mutable_viewpoint() = vec3_of(o.viewpoint, "--viewpoint");
+  rig->set_depth_noise(o.depth_noise);
 }
 
 std::string create(Client& c, const Options& o) {
   adom::v1::CreateSessionRequest req;
-  if (!o.scene_path.empty()) {
+  if (o.backend == "hardware") set_rig(req, o);
+  if (!o.recording.empty()) {
+    // the recording is the pile
+  } else if (!o.scene_path.empty()) {
     auto scene = adom::load_scene(o.scene_path);
     if (!scene) throw std::runtime_error(scene.error());
     *req.mutable_scene() = adom::io::to_proto(*scene);
@@ -124,7 +162,7 @@ adom::v1::SelectObjectRequest select_request(const Options& o, const std::string
   adom::v1::SelectObjectRequest req;
   req.set_session_id(session);
   req.set_selector(o.selector);
-  *req.mutable_knowledge() = knowledge_of(o.knowledge);
+  *req.mutable_knowledge() = knowledge_of(o);
   for (const std::string& p : o.params) {
     adom::ParamValues values;
     if (auto r = adom::parse_param(p, values); !r) throw CLI::ValidationError("--param", r.error());
@@ -134,10 +172,11 @@ adom::v1::SelectObjectRequest select_request(const Options& o, const std::string
 }
 
 adom::v1::RemoveObjectResponse remove(Client& c, const Options& o, const std::string& session,
-                                      int id) {
+                                      int id, const adom::v1::Vec3* approach = nullptr) {
   adom::v1::RemoveObjectRequest req;
   req.set_session_id(session);
   req.set_object_id(id);
+  if (approach) *req.mutable_approach() = *approach;
   req.set_max_du(o.max_du);
   return c.call<adom::v1::RemoveObjectRequest, adom::v1::RemoveObjectResponse>(
       "RemoveObject", req, &PileService::Stub::RemoveObject);
@@ -147,7 +186,7 @@ adom::v1::RemoveObjectResponse remove(Client& c, const Options& o, const std::st
 int clear(Client& c, const Options& o) {
   const std::string session = o.session.empty() ? create(c, o) : o.session;
   std::printf("session %s: clearing with %s (%s knowledge)\n", session.c_str(), o.selector.c_str(),
-              o.knowledge.c_str());
+              o.knowledge.empty() ? "the session's default" : o.knowledge.c_str());
   double total = 0.0;
   for (int step = 1; step <= o.max_steps; ++step) {
     const auto sel = c.call<adom::v1::SelectObjectRequest, adom::v1::SelectObjectResponse>(
@@ -162,11 +201,25 @@ int clear(Client& c, const Options& o) {
       return 0;
     }
     const int id = sel.result().selected();
-    const auto rem = remove(c, o, session, id);
-    total += rem.result().sum_du();
+    // The arm leaves along the selector's direction where it suggests one (KBA).
+    adom::v1::RemoveObjectResponse rem;
+    try {
+      rem = remove(c, o, session, id,
+                   sel.result().has_direction() ? &sel.result().direction() : nullptr);
+    } catch (const CallFailed& f) {
+      if (f.status.error_code() != grpc::StatusCode::FAILED_PRECONDITION) throw;
+      // A grasp failure (the paper's Fig. 11 DBA case): an outcome, not a broken call.
+      std::printf("step %d: the arm could not remove box %d: %s; stopping\n", step, id,
+                  f.status.error_message().c_str());
+      return 0;
+    }
+    // Recorded frames have no truth: what the camera measured is all there is.
+    const auto& r = rem.has_result() ? rem.result() : rem.observed();
+    total += r.sum_du();
     std::printf(
-        "step %d: removed box %d (selection %.3g s): max dU %.4g J, sum dU %.4g J, %s, %d left\n",
-        step, id, sel.result().seconds(), rem.result().max_du(), rem.result().sum_du(),
+        "step %d: removed box %d (selection %.3g s): max dU %.4g J, sum dU %.4g J%s, %s, %d left\n",
+        step, id, sel.result().seconds(), r.max_du(), r.sum_du(),
+        rem.has_result() ? "" : " (observed)",
         rem.within_threshold() ? "within threshold" : "OVER threshold", rem.scene().objects_size());
     std::fflush(stdout);
   }
@@ -224,7 +277,24 @@ int main(int argc, char** argv) {
   auto add_session = [&](CLI::App* cmd) {
     cmd->add_option("--session", o.session, "session id")->required();
   };
+  // One --viewpoint per command: the rig's camera (create) and the knowledge's (select) are the
+  // same place.
+  auto add_viewpoint = [&](CLI::App* cmd) {
+    if (!cmd->get_option_no_throw("--viewpoint"))
+      cmd->add_option("--viewpoint", o.viewpoint,
+                      "camera position x,y,z (m): partial or perceived knowledge, or the "
+                      "simulated rig's camera")
+          ->delimiter(',');
+  };
+  auto add_knowledge = [&](CLI::App* cmd) {
+    cmd->add_option("--knowledge", o.knowledge,
+                    "full|partial|perceived (default: full; perceived on hardware)");
+    cmd->add_flag("--hidden-contacts-known", o.hidden_contacts_known,
+                  "partial knowledge: observed boxes' contacts with hidden boxes are known");
+    add_viewpoint(cmd);
+  };
   auto add_pile = [&](CLI::App* cmd) {
+    add_viewpoint(cmd);
     cmd->add_option("--seed", o.seed, "generator seed")
         ->capture_default_str()
         ->check(CLI::Validator(
@@ -235,12 +305,21 @@ int main(int argc, char** argv) {
     cmd->add_option("--objects", o.objects, "boxes (0: uniform in [5, 25])")->capture_default_str();
     cmd->add_option("--scene", o.scene_path, "scene file instead of a generated pile");
     cmd->add_option("--engine", o.engine, "the session's physics engine (default: the server's)");
+    cmd->add_option("--backend", o.backend, "simulated|hardware (a camera and an arm)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"simulated", "hardware"}));
+    cmd->add_option("--depth-noise", o.depth_noise,
+                    "hardware, simulated rig: depth noise k, 1/m (1.425e-3: Kinect)")
+        ->capture_default_str();
+    cmd->add_option("--recording", o.recording,
+                    "hardware: replay this folder of the server's --recordings-dir");
+    cmd->add_option("--table", o.table_path, "hardware, recorded: the dimension table (JSON)");
     cmd->add_option("--physics", o.physics,
                     "the session's physics parameter key=value (repeatable)");
   };
   auto add_selection = [&](CLI::App* cmd) {
     cmd->add_option("--selector", o.selector, "selector name")->capture_default_str();
-    cmd->add_option("--knowledge", o.knowledge, "full|partial")->capture_default_str();
+    add_knowledge(cmd);
     cmd->add_option("--param", o.params, "selector parameter key=value (repeatable)");
   };
   auto* health_cmd =
@@ -249,7 +328,9 @@ int main(int argc, char** argv) {
   add_pile(create_cmd);
   auto* observe_cmd = app.add_subcommand("observe", "what a sensor sees of the session's pile");
   add_session(observe_cmd);
-  observe_cmd->add_option("--knowledge", o.knowledge, "full|partial")->capture_default_str();
+  add_knowledge(observe_cmd);
+  observe_cmd->add_option("--frames", o.frames_dir,
+                          "hardware: save the camera's colour.png and depth.png here");
   auto* select_cmd = app.add_subcommand("select", "ask a selector which box to remove");
   add_session(select_cmd);
   add_selection(select_cmd);
@@ -284,8 +365,21 @@ int main(int argc, char** argv) {
     if (observe_cmd->parsed()) {
       ObserveRequest req;
       req.set_session_id(o.session);
-      *req.mutable_knowledge() = knowledge_of(o.knowledge);
-      print(c.call<ObserveRequest, ObserveResponse>("Observe", req, &PileService::Stub::Observe));
+      *req.mutable_knowledge() = knowledge_of(o);
+      req.set_frames(!o.frames_dir.empty());
+      auto res =
+          c.call<ObserveRequest, ObserveResponse>("Observe", req, &PileService::Stub::Observe);
+      if (!o.frames_dir.empty()) {
+        std::filesystem::create_directories(o.frames_dir);
+        for (const auto& [name, bytes] : {std::pair{"colour.png", &res.colour_png()},
+                                          std::pair{"depth.png", &res.depth_png()}}) {
+          std::ofstream f(std::filesystem::path(o.frames_dir) / name, std::ios::binary);
+          f << *bytes;
+          if (!f) throw std::runtime_error("cannot write " + o.frames_dir + "/" + name);
+        }
+        res.clear_colour_png(), res.clear_depth_png();  // saved; not printed as base64
+      }
+      print(res);
     }
     if (select_cmd->parsed())
       print(c.call<SelectObjectRequest, SelectObjectResponse>(

@@ -35,6 +35,9 @@ int main(int argc, char** argv) {
   app.add_option("--token-file", o.token_file,
                  "file holding the bearer token every call must carry");
   app.add_option("--plugin-dir", o.plugin_dir, "load selector plug-ins (*.so) from this directory");
+  app.add_option("--recordings-dir", o.limits.recordings_dir,
+                 "hardware sessions may replay recorded frames from folders in here")
+      ->check(CLI::ExistingDirectory);
   app.add_option("--max-sessions", o.limits.max_sessions, "sessions held at once")
       ->capture_default_str();
   app.add_option("--max-boxes", o.limits.max_boxes, "boxes per pile")->capture_default_str();

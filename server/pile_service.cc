@@ -6,11 +6,15 @@
 #include <cmath>
 
 #include "adom/generator.h"
+#include "adom/io/png.h"
 #include "adom/io/proto.h"
+#include "adom/io/rig_files.h"
 #include "adom/observation.h"
 #include "adom/quote.h"
 #include "adom/removal.h"
 #include "deadline.h"
+#include "rig_request.h"
+#include "status.h"
 
 namespace adom::server {
 namespace {
@@ -40,6 +44,9 @@ Status read_knowledge(const v1::Knowledge& k, ObserveOptions& options) {
     case v1::KNOWLEDGE_MODE_PARTIAL:
       options.knowledge = Knowledge::kPartial;
       break;
+    case v1::KNOWLEDGE_MODE_PERCEIVED:
+      options.knowledge = Knowledge::kPerceived;
+      break;
     default:
       return invalid("unknown knowledge mode " + std::to_string(k.mode()));
   }
@@ -49,11 +56,31 @@ Status read_knowledge(const v1::Knowledge& k, ObserveOptions& options) {
     options.viewpoint = Eigen::Vector3d(v.x(), v.y(), v.z());
   }
   options.hidden_contacts_known = k.hidden_contacts_known();
+  if (k.has_depth_noise()) options.depth_noise = k.depth_noise();
   return Status::OK;
 }
 
 v1::KnowledgeMode mode_of(Knowledge k) {
-  return k == Knowledge::kPartial ? v1::KNOWLEDGE_MODE_PARTIAL : v1::KNOWLEDGE_MODE_FULL;
+  switch (k) {
+    case Knowledge::kFull:
+      return v1::KNOWLEDGE_MODE_FULL;
+    case Knowledge::kPartial:
+      return v1::KNOWLEDGE_MODE_PARTIAL;
+    case Knowledge::kPerceived:
+      return v1::KNOWLEDGE_MODE_PERCEIVED;
+  }
+  return v1::KNOWLEDGE_MODE_UNSPECIFIED;
+}
+
+v1::RemoveResult observed_result(int removed, const Disturbance& d) {
+  v1::RemoveResult m;
+  m.set_removed(removed);
+  m.set_max_du(d.max_dU), m.set_sum_du(d.sum_dU), m.set_max_ds(d.max_dS), m.set_sum_ds(d.sum_dS);
+  for (const BoxDisturbance& b : d.boxes) {
+    v1::BoxDisturbance* o = m.add_objects();
+    o->set_id(b.id), o->set_du(b.dU), o->set_ds(b.dS);
+  }
+  return m;
 }
 
 // The time taken does not depend on where the strings differ (the length is not a secret).
@@ -131,8 +158,11 @@ Status PileService::observe_session(grpc::ServerContext* ctx, const std::string&
   ObserveOptions options;
   if (Status s = read_knowledge(knowledge, options); !s.ok()) return s;
   if (Status s = with_session(ctx, id, session, lock); !s.ok()) return s;
-  auto obs = observe(session->scene, options);
-  if (!obs) return invalid(obs.error());
+  if (session->backend == v1::BACKEND_HARDWARE &&
+      knowledge.mode() == v1::KNOWLEDGE_MODE_UNSPECIFIED)
+    options.knowledge = Knowledge::kPerceived;
+  auto obs = session->pile->observe(options);
+  if (!obs) return status_of(obs.failure());
   out = std::move(obs).value();
   return Status::OK;
 }
@@ -144,10 +174,11 @@ StopCondition PileService::stop_condition(grpc::ServerContext* ctx) const {
 Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSessionRequest* req,
                                   v1::CreateSessionResponse* res) {
   return call("CreateSession", ctx, "", [&]() -> Status {
-    if (req->backend() == v1::BACKEND_HARDWARE)
-      return {StatusCode::UNIMPLEMENTED, "the HARDWARE backend is not available in this server"};
-    if (req->backend() != v1::BACKEND_UNSPECIFIED && req->backend() != v1::BACKEND_SIMULATED)
+    const bool hardware = req->backend() == v1::BACKEND_HARDWARE;
+    if (!hardware && req->backend() != v1::BACKEND_UNSPECIFIED &&
+        req->backend() != v1::BACKEND_SIMULATED)
       return invalid("unknown backend " + std::to_string(req->backend()));
+    if (!hardware && req->has_rig()) return invalid("a rig is for BACKEND_HARDWARE sessions only");
     PhysicsParams physics = physics_;
     if (req->has_physics()) {
       if (!req->physics().engine().empty()) physics.engine = req->physics().engine();
@@ -156,7 +187,7 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
           return invalid("physics: " + set.error());
       if (auto e = physics.invalid_reason(); !e.empty()) return invalid("physics: " + e);
     }
-    Scene scene;
+    std::optional<Scene> scene;
     if (req->has_scene()) {
       if (req->scene().objects_size() > limits_.max_boxes)
         return {StatusCode::RESOURCE_EXHAUSTED,
@@ -176,13 +207,28 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
       auto made = generate_pile(spec, physics);
       if (!made) return invalid("generator: " + made.error());
       scene = std::move(made->pile);
-    } else {
+    } else if (!hardware || !req->rig().has_recorded()) {
       return invalid("give either a generator spec or a scene");
     }
+    std::unique_ptr<Pile> pile;
+    Scene shown;
+    if (hardware) {
+      auto made = rig_pile(req->rig(), scene, physics, limits_.recordings_dir);
+      if (!made) return status_of(made.failure());
+      pile = std::move(made).value();
+      auto seen = pile->observe({.knowledge = Knowledge::kPerceived});
+      shown = scene ? *scene : seen->as_scene();
+    } else {
+      shown = *scene;
+      pile = simulated_pile(*scene, physics);
+    }
     std::shared_ptr<Session> session;
-    if (Status s = sessions_.add(scene, v1::BACKEND_SIMULATED, physics, session); !s.ok()) return s;
+    if (Status s = sessions_.add(std::move(pile), shown,
+                                 hardware ? v1::BACKEND_HARDWARE : v1::BACKEND_SIMULATED, session);
+        !s.ok())
+      return s;
     res->set_session_id(session->id);
-    *res->mutable_scene() = io::to_proto(scene);
+    *res->mutable_scene() = io::to_proto(shown);
     return Status::OK;
   });
 }
@@ -205,8 +251,20 @@ Status PileService::Observe(grpc::ServerContext* ctx, const v1::ObserveRequest* 
       o->set_visible_vertices(b.visible_vertices);
       for (const Contact& c : b.contacts) *o->add_contacts() = io::to_proto(c);
     }
-    for (const Box& b : session->scene.boxes)
-      if (!observation.find(b.id)) res->add_hidden(b.id);
+    if (const auto truth = session->pile->truth())
+      for (const Box& b : truth->boxes)
+        if (!observation.find(b.id)) res->add_hidden(b.id);
+    if (req->frames()) {
+      const Frame* frame = session->pile->frame();
+      if (!frame)
+        return {StatusCode::FAILED_PRECONDITION, "a simulated session has no camera frames"};
+      auto colour = io::encode_png(io::Image<uint8_t>{frame->width, frame->height, 3, frame->rgb});
+      auto depth = io::encode_png(
+          io::Image<uint16_t>{frame->width, frame->height, 1, io::depth_to_tum(frame->depth)});
+      if (!colour || !depth) return {StatusCode::INTERNAL, "the frame could not be encoded"};
+      res->set_colour_png(std::move(colour).value());
+      res->set_depth_png(std::move(depth).value());
+    }
     return Status::OK;
   });
 }
@@ -226,7 +284,7 @@ Status PileService::SelectObject(grpc::ServerContext* ctx, const v1::SelectObjec
             observe_session(ctx, req->session_id(), req->knowledge(), session, lock, observation);
         !s.ok())
       return s;
-    auto selector = registry_.create(req->selector(), values, {session->physics});
+    auto selector = registry_.create(req->selector(), values, {session->pile->physics()});
     if (!selector) return invalid(selector.error());
     const StopCondition stop = stop_condition(ctx);
     const Selection selection = (*selector)->rank(observation, stop);
@@ -249,42 +307,58 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
     if (std::find(session->removed.begin(), session->removed.end(), id) != session->removed.end())
       return {StatusCode::FAILED_PRECONDITION,
               "box " + std::to_string(id) + " was already removed"};
-    if (!session->scene.find(id))
-      return {StatusCode::NOT_FOUND, "the pile has no box " + std::to_string(id)};
+    Eigen::Vector3d approach = Eigen::Vector3d::UnitZ();
+    if (req->has_approach()) {
+      const v1::Vec3& a = req->approach();
+      approach = {a.x(), a.y(), a.z()};
+      if (!approach.allFinite() || approach.norm() < 1e-9)
+        return invalid("approach must be a finite, non-zero direction");
+    }
 
     v1::WatchSessionResponse event;
     event.set_kind(v1::SESSION_EVENT_KIND_REMOVING);
     event.set_object_id(id);
     session->publish(event);
     const StopCondition stop = stop_condition(ctx);
-    bool stopped = false;
-    int checks = 0;
     const auto removal =
-        remove_box(session->scene, id, session->physics, [&](const Simulation& sim) {
-          if (++checks % 5 == 0 && session->watched()) {  // every 50 ms of simulated time
-            v1::WatchSessionResponse poses;
-            poses.set_kind(v1::SESSION_EVENT_KIND_POSES);
-            poses.set_object_id(id);
-            poses.set_sim_time(sim.time());
-            *poses.mutable_scene() = io::to_proto(sim.scene());
-            session->publish(poses);
-          }
-          return !(stopped = stop.should_stop());
+        session->pile->remove(id, approach.normalized(), stop, [&](const PilePoses& p) {
+          if (!session->watched()) return;
+          v1::WatchSessionResponse poses;
+          poses.set_kind(v1::SESSION_EVENT_KIND_POSES);
+          poses.set_object_id(p.removing);
+          poses.set_sim_time(p.sim_time);
+          *poses.mutable_scene() = io::to_proto(p.scene);
+          session->publish(poses);
         });
-    if (!removal) return {StatusCode::INTERNAL, removal.error()};
-    if (stopped) return stopped_status(stop, "the removal");
+    if (!removal)
+      return stop.should_stop() ? stopped_status(stop, "the removal")
+                                : status_of(removal.failure());
+    const auto truth = session->pile->truth();
+    Scene shown;
+    if (truth) {
+      shown = *truth;
+    } else {
+      auto seen = session->pile->observe({.knowledge = Knowledge::kPerceived});
+      if (seen) shown = seen->as_scene();
+    }
     {
       std::lock_guard scene_lock(session->scene_mutex);
-      session->scene = removal->after;
+      session->scene = shown;
       session->removed.push_back(id);
     }
-    *res->mutable_result() = io::to_proto(*removal);
-    res->set_within_threshold(removal->disturbance.max_dU <= threshold);
-    *res->mutable_scene() = io::to_proto(removal->after);
+    if (removal->truth) {
+      *res->mutable_result() = io::to_proto(*removal->truth);
+      res->set_within_threshold(removal->truth->disturbance.max_dU <= threshold);
+      event.set_sim_time(removal->truth->settle_time);
+    }
+    if (removal->observed) {
+      *res->mutable_observed() = observed_result(id, *removal->observed);
+      if (!removal->truth) res->set_within_threshold(removal->observed->max_dU <= threshold);
+    }
+    *res->mutable_scene() = io::to_proto(shown);
     event.set_kind(v1::SESSION_EVENT_KIND_SETTLED);
-    event.set_sim_time(removal->settle_time);
     *event.mutable_scene() = res->scene();
-    *event.mutable_result() = res->result();
+    *event.mutable_result() = removal->truth ? res->result() : res->observed();
     session->publish(event);
     session->touch();
     return Status::OK;
@@ -353,7 +427,7 @@ Status PileService::ListSessions(grpc::ServerContext* ctx, const v1::ListSession
       v1::SessionInfo* info = res->add_sessions();
       info->set_session_id(s->id);
       info->set_backend(s->backend);
-      info->set_engine(s->physics.engine);
+      info->set_engine(s->pile->physics().engine);
       info->set_idle_seconds(s->idle_seconds());
       std::lock_guard lock(s->scene_mutex);
       info->set_objects(static_cast<int>(s->scene.boxes.size()));

@@ -17,6 +17,7 @@ struct ServiceLimits {
   int max_sessions = 64;
   int max_boxes = 100;  // per pile
   std::chrono::seconds idle_expiry{600};
+  std::string recordings_dir;  // hardware sessions replay recorded frames from folders in here
 };
 
 class PileService final : public v1::PileService::Service {

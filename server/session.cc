@@ -58,7 +58,7 @@ bool Session::watched() {
   return !watchers_.empty();
 }
 
-grpc::Status SessionStore::add(Scene scene, v1::Backend backend, PhysicsParams physics,
+grpc::Status SessionStore::add(std::unique_ptr<Pile> pile, Scene scene, v1::Backend backend,
                                std::shared_ptr<Session>& out) {
   std::lock_guard lock(mutex_);
   if (static_cast<int>(sessions_.size()) >= max_sessions_)
@@ -73,7 +73,7 @@ grpc::Status SessionStore::add(Scene scene, v1::Backend backend, PhysicsParams p
   out = std::make_shared<Session>();
   out->id = id;
   out->backend = backend;
-  out->physics = std::move(physics);
+  out->pile = std::move(pile);
   out->scene = std::move(scene);
   out->touch();
   sessions_[out->id] = out;

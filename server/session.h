@@ -14,7 +14,7 @@
 #include <mutex>
 #include <vector>
 
-#include "adom/physics.h"
+#include "adom/pile.h"
 #include "adom/scene.h"
 #include "adom/v1/pile_service.pb.h"
 
@@ -40,10 +40,11 @@ class EventQueue {
 struct Session {
   std::string id;
   v1::Backend backend = v1::BACKEND_SIMULATED;
-  PhysicsParams physics;  // of its removals and DBA rollouts; fixed at creation
-  std::timed_mutex busy;  // held by the call working on this session
-  // The truth. Written only by a call holding busy, and then under scene_mutex too, so that
-  // cheap readers (GetScene, WatchSession, ListSessions) need not wait for a long call.
+  std::timed_mutex busy;       // held by the call working on this session
+  std::unique_ptr<Pile> pile;  // used only by the call holding busy (its physics() is fixed)
+  // The pile as clients see it (the truth, or the perceived boxes where there is none). Written
+  // only by a call holding busy, and then under scene_mutex too, so that cheap readers
+  // (GetScene, WatchSession, ListSessions) need not wait for a long call.
   std::mutex scene_mutex;
   Scene scene;
   std::vector<int> removed;
@@ -67,7 +68,7 @@ class SessionStore {
       : max_sessions_(max_sessions), idle_expiry_(idle_expiry) {}
 
   /// RESOURCE_EXHAUSTED when the store is full.
-  grpc::Status add(Scene scene, v1::Backend backend, PhysicsParams physics,
+  grpc::Status add(std::unique_ptr<Pile> pile, Scene scene, v1::Backend backend,
                    std::shared_ptr<Session>& out);
   /// NOT_FOUND for an unknown (or expired, or closed) id.
   grpc::Status find(const std::string& id, std::shared_ptr<Session>& out);

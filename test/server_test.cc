@@ -234,8 +234,8 @@ TEST(Server, RejectsEveryBadSceneClassWithInvalidArgument) {
             StatusCode::INVALID_ARGUMENT);
   v1::CreateSessionRequest hw;
   *hw.mutable_scene() = good;
-  hw.set_backend(v1::BACKEND_HARDWARE);
-  EXPECT_EQ(rpc(*t.stub, &Stub::CreateSession, hw, res).error_code(), StatusCode::UNIMPLEMENTED);
+  hw.set_backend(v1::BACKEND_HARDWARE);  // with no rig
+  EXPECT_EQ(rpc(*t.stub, &Stub::CreateSession, hw, res).error_code(), StatusCode::INVALID_ARGUMENT);
   v1::CreateSessionRequest gen;
   gen.mutable_generator()->set_objects(-3);
   EXPECT_EQ(rpc(*t.stub, &Stub::CreateSession, gen, res).error_code(),

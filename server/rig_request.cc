@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "rig_request.h"
+
+#include <filesystem>
+
+#include "adom/io/rig_files.h"
+#include "adom/recorded_camera.h"
+#include "adom/render.h"
+
+namespace adom::server {
+namespace {
+
+// A folder name relative to the recordings root that cannot climb out of it.
+Result<std::string> recording_folder(const std::string& root, const std::string& name) {
+  if (root.empty())
+    return Error{"this server replays no recordings (start it with --recordings-dir)",
+                 ErrorCode::kFailedPrecondition};
+  const std::filesystem::path relative(name);
+  if (name.empty() || relative.is_absolute())
+    return Error{"recording must name a folder inside the server's recordings directory"};
+  for (const auto& part : relative)
+    if (part == "..") return Error{"recording must not leave the recordings directory ('..')"};
+  return (std::filesystem::path(root) / relative).string();
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Pile>> rig_pile(const v1::Rig& rig, std::optional<Scene> truth,
+                                       const PhysicsParams& physics,
+                                       const std::string& recordings_dir) {
+  RigParts parts;
+  parts.physics = physics;
+  if (rig.has_inflate()) parts.perception.inflate = rig.inflate();
+  if (rig.has_contact_tolerance()) parts.perception.contact_tolerance = rig.contact_tolerance();
+  if (auto e = parts.perception.invalid_reason(); !e.empty()) return Error{"rig: " + e};
+  if (rig.has_simulated()) {
+    if (!truth) return Error{"a simulated rig needs a pile: give a generator spec or a scene"};
+    const v1::SimulatedRig& m = rig.simulated();
+    SimulatedCameraOptions camera;
+    if (m.has_viewpoint()) {
+      const v1::Vec3& v = m.viewpoint();
+      if (!v.has_x() || !v.has_y() || !v.has_z())
+        return Error{"rig.simulated.viewpoint needs x, y and z"};
+      camera.viewpoint = Eigen::Vector3d(v.x(), v.y(), v.z());
+    }
+    if (m.has_depth_noise()) camera.depth_noise = m.depth_noise();
+    if (m.has_noise_seed()) camera.noise_seed = m.noise_seed();
+    auto world = std::make_shared<SimulatedWorld>(SimulatedWorld{*truth, physics, std::nullopt});
+    auto model = scene_camera(world->scene, camera.viewpoint, camera.intrinsics);
+    if (!model) return Error{"rig: " + model.error()};
+    auto table = marker_table_for(world->scene, model->position());
+    if (!table) return Error{"rig: " + table.error()};
+    parts.table = *table;
+    auto cam = simulated_camera(world, parts.table, camera);
+    if (!cam) return Error{"rig: " + cam.error()};
+    parts.camera = std::move(cam).value();
+    parts.arm = simulated_arm(world);
+    parts.world = world;
+  } else if (rig.has_recorded()) {
+    if (truth) return Error{"recorded frames carry their own pile: give no generator or scene"};
+    auto folder = recording_folder(recordings_dir, rig.recorded().recording());
+    if (!folder) return folder.failure();
+    auto table = io::from_proto(rig.recorded().table());
+    if (!table) return Error{"rig.recorded.table: " + table.error()};
+    if (table->codes.empty()) return Error{"rig.recorded.table lists no markers"};
+    parts.table = *table;
+    auto cam = open_recorded_camera(*folder);
+    if (!cam) return Error{"rig.recorded: " + cam.error(), cam.code()};
+    parts.camera = std::move(cam).value();
+    parts.arm = replay_arm();
+  } else {
+    return Error{"a hardware session needs rig.simulated or rig.recorded"};
+  }
+  auto pile = hardware_pile(std::move(parts));
+  if (!pile) return Error{"rig: " + pile.error(), pile.code()};
+  return pile;
+}
+
+}  // namespace adom::server
