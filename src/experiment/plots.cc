@@ -20,8 +20,11 @@ std::string series_name(const std::string& selector, Knowledge k) {
   return s + " " + to_string(k);
 }
 
-// Running mean of individual dU over piles 1..n, one column per selector-mode.
-std::string fig6_data(const std::vector<ResultRow>& rows, const ExperimentSpec& spec) {
+// Running mean of individual dU over piles 1..n, one column per selector-mode. `floor` becomes
+// the decade below the smallest positive mean once a tenth of the piles are in (the first piles'
+// means can be ~1e-15 J, nothing moved, and would squash the curves); 0 when no mean is positive.
+std::string fig6_data(const std::vector<ResultRow>& rows, const ExperimentSpec& spec,
+                      double& floor) {
   std::map<int, std::map<std::pair<std::string, Knowledge>, std::pair<double, double>>> per_pile;
   for (const ResultRow& r : rows)
     if (r.object) {
@@ -34,6 +37,8 @@ std::string fig6_data(const std::vector<ResultRow>& rows, const ExperimentSpec& 
   out += "\n";
   std::map<std::pair<std::string, Knowledge>, std::pair<double, double>> total;
   int n = 0;
+  double smallest = INFINITY;
+  const int settled_from = std::max<int>(1, static_cast<int>(per_pile.size()) / 10);
   for (const auto& [pile, sums] : per_pile) {
     out += std::to_string(++n);
     for (const auto& [key, acc] : sums)
@@ -41,12 +46,15 @@ std::string fig6_data(const std::vector<ResultRow>& rows, const ExperimentSpec& 
     for (const SelectorChoice& s : spec.selectors)
       for (Knowledge k : spec.knowledge) {
         const auto& t = total[{s.name, k}];
+        const double mean = t.second > 0 ? t.first / t.second : 0.0;
+        if (n >= settled_from && mean > 0) smallest = std::min(smallest, mean);
         char buf[40];
-        std::snprintf(buf, sizeof buf, "\t%.6g", t.second > 0 ? t.first / t.second : 0.0);
+        std::snprintf(buf, sizeof buf, "\t%.6g", mean);
         out += buf;
       }
     out += "\n";
   }
+  floor = std::isfinite(smallest) ? std::pow(10.0, std::floor(std::log10(smallest))) : 0.0;
   return out;
 }
 
@@ -79,7 +87,8 @@ std::string fig7_data(const std::vector<ResultRow>& rows, const ExperimentSpec& 
   return out;
 }
 
-std::string script(int fig6_series, int fig7_series, const std::vector<Knowledge>& modes) {
+std::string script(int fig6_series, int fig7_series, const std::vector<Knowledge>& modes,
+                   double fig6_floor) {
   std::string s =
       "set datafile separator '\\t'\nset key autotitle columnhead outside right\nset grid\n";
   for (const char* format : {"png", "svg"}) {
@@ -87,12 +96,19 @@ std::string script(int fig6_series, int fig7_series, const std::vector<Knowledge
         std::string(format) == "png" ? "pngcairo size 900,600" : "svg size 900,600";
     s += "set terminal " + term + "\nset output 'fig6." + format + "'\n";
     s += "set title 'Fig. 6: mean individual dU against the number of piles'\n";
-    s += "set xlabel 'piles'\nset ylabel 'mean dU (J)'\nunset logscale\nset format x '%g'\nset "
-         "format y '10^{%L}'\nset logscale y\n";
-    // The first few piles' means can be ~1e-15 J (nothing moved); they would squash the curves.
-    s += "set yrange [1e-3:*]\n";
-    s += "plot for [i=2:" + std::to_string(fig6_series + 1) +
-         "] 'fig6.dat' using 1:(column(i) > 0 ? column(i) : 1/0) with lines lw 2\n";
+    s += "set xlabel 'piles'\nset ylabel 'mean dU (J)'\nunset logscale\nset format x '%g'\n";
+    if (fig6_floor > 0) {
+      char range[64];
+      std::snprintf(range, sizeof range, "set yrange [%g:*]\n", fig6_floor);
+      s += "set format y '10^{%L}'\nset logscale y\n" + std::string(range);
+      s += "plot for [i=2:" + std::to_string(fig6_series + 1) +
+           "] 'fig6.dat' using 1:(column(i) > 0 ? column(i) : 1/0) with lines lw 2\n";
+    } else {  // nothing moved on any pile: a flat line at 0, not a log axis with no points
+      s += "set format y '%g'\nset yrange [*:*]\n";
+      s += "plot for [i=2:" + std::to_string(fig6_series + 1) +
+           "] 'fig6.dat' using 1:i with lines lw 2\n";
+    }
+    s += "set autoscale y\n";
     for (Knowledge k : modes) {
       const std::string name = to_string(k);
       s += "set output 'fig7-" + name + "." + format + "'\n";
@@ -111,14 +127,15 @@ std::string script(int fig6_series, int fig7_series, const std::vector<Knowledge
 Result<bool> write_plots(const std::string& dir, const std::vector<ResultRow>& rows,
                          const ExperimentSpec& spec) {
   const int series = static_cast<int>(spec.selectors.size() * spec.knowledge.size());
-  if (auto w = write_text_file(dir + "/fig6.dat", fig6_data(rows, spec)); !w) return w;
+  double fig6_floor = 0;
+  if (auto w = write_text_file(dir + "/fig6.dat", fig6_data(rows, spec, fig6_floor)); !w) return w;
   for (Knowledge k : spec.knowledge)
     if (auto w = write_text_file(dir + "/fig7-" + to_string(k) + ".dat", fig7_data(rows, spec, k));
         !w)
       return w;
-  if (auto w =
-          write_text_file(dir + "/plots.gp",
-                          script(series, static_cast<int>(spec.selectors.size()), spec.knowledge));
+  if (auto w = write_text_file(
+          dir + "/plots.gp",
+          script(series, static_cast<int>(spec.selectors.size()), spec.knowledge, fig6_floor));
       !w)
     return w;
   const std::string command = "cd '" + dir + "' && gnuplot plots.gp 2> gnuplot.log";
