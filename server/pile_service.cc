@@ -93,9 +93,10 @@ bool equal_in_constant_time(const std::string& a, const std::string& b) {
 
 }  // namespace
 
-PileService::PileService(const SelectorRegistry& registry, ServiceLimits limits,
-                         PhysicsParams physics, std::string token)
+PileService::PileService(const SelectorRegistry& registry, const RigDrivers& drivers,
+                         ServiceLimits limits, PhysicsParams physics, std::string token)
     : registry_(registry),
+      drivers_(drivers),
       limits_(limits),
       physics_(physics),
       token_(std::move(token)),
@@ -207,13 +208,13 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
       auto made = generate_pile(spec, physics);
       if (!made) return invalid("generator: " + made.error());
       scene = std::move(made->pile);
-    } else if (!hardware || !req->rig().has_recorded()) {
+    } else if (!hardware || req->rig().has_simulated()) {
       return invalid("give either a generator spec or a scene");
     }
     std::unique_ptr<Pile> pile;
     Scene shown;
     if (hardware) {
-      auto made = rig_pile(req->rig(), scene, physics, limits_.recordings_dir);
+      auto made = rig_pile(req->rig(), scene, physics, limits_.recordings_dir, drivers_);
       if (!made) return status_of(made.failure());
       pile = std::move(made).value();
       auto seen = pile->observe({.knowledge = Knowledge::kPerceived});

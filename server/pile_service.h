@@ -7,6 +7,7 @@
 #include <string>
 
 #include "adom/physics.h"
+#include "adom/rig_drivers.h"
 #include "adom/selector_registry.h"
 #include "adom/v1/pile_service.grpc.pb.h"
 #include "session.h"
@@ -22,8 +23,8 @@ struct ServiceLimits {
 
 class PileService final : public v1::PileService::Service {
  public:
-  PileService(const SelectorRegistry& registry, ServiceLimits limits, PhysicsParams physics,
-              std::string token);
+  PileService(const SelectorRegistry& registry, const RigDrivers& drivers, ServiceLimits limits,
+              PhysicsParams physics, std::string token);
 
   /// Ends every watch stream (first step of a shutdown: they never finish on their own).
   void stop_watches() { watches_ending_ = true; }
@@ -65,6 +66,7 @@ class PileService final : public v1::PileService::Service {
   StopCondition stop_condition(grpc::ServerContext* ctx) const;
 
   const SelectorRegistry& registry_;
+  const RigDrivers& drivers_;
   const ServiceLimits limits_;
   const PhysicsParams physics_;
   const std::string token_;

@@ -6,12 +6,46 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <set>
 
 #include "adom/plugin.h"
 
 namespace adom::server {
 
-Result<int> load_plugins(const std::string& dir, SelectorRegistry& registry) {
+namespace {
+
+std::string register_selectors(void* handle, const std::string& name, SelectorRegistry& registry) {
+  auto entry = reinterpret_cast<AdomRegisterSelectors>(dlsym(handle, kPluginEntryPoint));
+  if (!entry) return "";
+  const size_t before = registry.list().size();
+  const int abi = entry(&registry);
+  if (abi != kPluginAbiVersion)
+    return "plug-in " + name + " was built for plug-in ABI " + std::to_string(abi) +
+           ", this server has " + std::to_string(kPluginAbiVersion);
+  if (registry.list().size() == before) return "plug-in " + name + " registered no selector";
+  for (size_t i = before; i < registry.list().size(); ++i)
+    spdlog::info("plug-in {}: selector '{}'", name, registry.list()[i].name);
+  return "";
+}
+
+std::string register_drivers(void* handle, const std::string& name, RigDrivers& drivers) {
+  auto entry = reinterpret_cast<AdomRegisterRigDrivers>(dlsym(handle, kRigPluginEntryPoint));
+  if (!entry) return "";
+  const size_t before = drivers.cameras.list().size() + drivers.arms.list().size();
+  const int abi = entry(&drivers);
+  if (abi != kRigPluginAbiVersion)
+    return "plug-in " + name + " was built for rig driver ABI " + std::to_string(abi) +
+           ", this server has " + std::to_string(kRigPluginAbiVersion);
+  if (drivers.cameras.list().size() + drivers.arms.list().size() == before)
+    return "plug-in " + name + " registered no driver";
+  spdlog::info("plug-in {}: cameras [{}], arms [{}]", name, drivers.cameras.names(),
+               drivers.arms.names());
+  return "";
+}
+
+}  // namespace
+
+Result<int> load_plugins(const std::string& dir, SelectorRegistry& registry, RigDrivers& drivers) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec))
     return Error{"--plugin-dir: " + dir + " is not a directory"};
@@ -20,21 +54,19 @@ Result<int> load_plugins(const std::string& dir, SelectorRegistry& registry) {
     if (entry.path().extension() == ".so") libraries.push_back(entry.path());
   std::sort(libraries.begin(), libraries.end());
   for (const auto& path : libraries) {
-    // Kept loaded for the life of the process: the registry holds its factories.
+    // Kept loaded for the life of the process: the registries hold its factories.
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) return Error{"cannot load plug-in " + path.string() + ": " + dlerror()};
-    auto entry = reinterpret_cast<AdomRegisterSelectors>(dlsym(handle, kPluginEntryPoint));
-    if (!entry)
-      return Error{"plug-in " + path.string() + " has no " + kPluginEntryPoint + " entry point"};
-    const size_t before = registry.list().size();
-    const int abi = entry(&registry);
-    if (abi != kPluginAbiVersion)
-      return Error{"plug-in " + path.string() + " was built for plug-in ABI " +
-                   std::to_string(abi) + ", this server has " + std::to_string(kPluginAbiVersion)};
-    if (registry.list().size() == before)
-      return Error{"plug-in " + path.string() + " registered no selector"};
-    for (size_t i = before; i < registry.list().size(); ++i)
-      spdlog::info("plug-in {}: selector '{}'", path.filename().string(), registry.list()[i].name);
+    if (!dlsym(handle, kPluginEntryPoint) && !dlsym(handle, kRigPluginEntryPoint))
+      return Error{"plug-in " + path.string() + " has neither " + kPluginEntryPoint + " nor " +
+                   kRigPluginEntryPoint};
+    const std::string name = path.filename().string();
+    // Selectors go to the process-wide registry once per library, however many servers start.
+    static std::set<void*> registered;
+    if (!registered.count(handle))
+      if (auto e = register_selectors(handle, path.string(), registry); !e.empty()) return Error{e};
+    registered.insert(handle);
+    if (auto e = register_drivers(handle, name, drivers); !e.empty()) return Error{e};
   }
   return static_cast<int>(libraries.size());
 }

@@ -27,7 +27,8 @@ Result<std::string> recording_folder(const std::string& root, const std::string&
 
 Result<std::unique_ptr<Pile>> rig_pile(const v1::Rig& rig, std::optional<Scene> truth,
                                        const PhysicsParams& physics,
-                                       const std::string& recordings_dir) {
+                                       const std::string& recordings_dir,
+                                       const RigDrivers& drivers) {
   RigParts parts;
   parts.physics = physics;
   if (rig.has_inflate()) parts.perception.inflate = rig.inflate();
@@ -68,8 +69,32 @@ Result<std::unique_ptr<Pile>> rig_pile(const v1::Rig& rig, std::optional<Scene> 
     if (!cam) return Error{"rig.recorded: " + cam.error(), cam.code()};
     parts.camera = std::move(cam).value();
     parts.arm = replay_arm();
+  } else if (rig.has_driver()) {
+    const v1::DriverRig& m = rig.driver();
+    if (truth) return Error{"a driver rig looks at a real pile: give no generator or scene"};
+    const CameraDriver* camera = drivers.cameras.find(m.camera());
+    if (!camera)
+      return Error{"no camera driver '" + m.camera() + "' (this server has: " +
+                       (drivers.cameras.list().empty() ? "none" : drivers.cameras.names()) + ")",
+                   ErrorCode::kNotFound};
+    const ArmDriver* arm = drivers.arms.find(m.arm());
+    if (!arm)
+      return Error{
+          "no arm driver '" + m.arm() + "' (this server has: " + drivers.arms.names() + ")",
+          ErrorCode::kNotFound};
+    auto table = io::from_proto(m.table());
+    if (!table) return Error{"rig.driver.table: " + table.error()};
+    if (table->codes.empty()) return Error{"rig.driver.table lists no markers"};
+    parts.table = *table;
+    const DriverSettings settings(m.settings().begin(), m.settings().end());
+    auto cam = camera->open(settings);
+    if (!cam) return Error{"camera " + m.camera() + ": " + cam.error(), cam.code()};
+    auto a = arm->open(settings);
+    if (!a) return Error{"arm " + m.arm() + ": " + a.error(), a.code()};
+    parts.camera = std::move(cam).value();
+    parts.arm = std::move(a).value();
   } else {
-    return Error{"a hardware session needs rig.simulated or rig.recorded"};
+    return Error{"a hardware session needs rig.simulated, rig.recorded or rig.driver"};
   }
   auto pile = hardware_pile(std::move(parts));
   if (!pile) return Error{"rig: " + pile.error(), pile.code()};

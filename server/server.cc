@@ -51,15 +51,19 @@ Result<std::unique_ptr<Server>> Server::start(const ServerOptions& o) {
   if (auto e = o.physics.invalid_reason(); !e.empty()) return Error{e};
   if (o.limits.max_sessions < 1 || o.limits.max_boxes < 1 || o.max_message_bytes < 1024)
     return Error{"limits must be positive (and messages at least 1 KiB)"};
+  RigDrivers drivers = builtin_rig_drivers();
   if (!o.plugin_dir.empty())
-    if (auto n = load_plugins(o.plugin_dir, default_registry()); !n) return Error{n.error()};
+    if (auto n = load_plugins(o.plugin_dir, default_registry(), drivers); !n)
+      return Error{n.error()};
   auto creds = credentials(o);
   if (!creds) return Error{creds.error()};
   auto tok = token(o.token_file);
   if (!tok) return Error{tok.error()};
 
   std::unique_ptr<Server> s(new Server());
-  s->service_ = std::make_unique<PileService>(default_registry(), o.limits, o.physics, *tok);
+  s->drivers_ = std::move(drivers);
+  s->service_ =
+      std::make_unique<PileService>(default_registry(), s->drivers_, o.limits, o.physics, *tok);
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   // Reflection lists the health service; its descriptors must be linked in for it to describe it.

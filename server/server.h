@@ -37,6 +37,7 @@ class Server {
 
  private:
   Server() = default;
+  RigDrivers drivers_;  // the service's camera and arm drivers: built-in and plug-ins
   std::unique_ptr<PileService> service_;
   std::unique_ptr<grpc::Server> grpc_;
   int port_ = 0;

@@ -55,6 +55,7 @@ add_library(adom
   rig/render.cc
   rig/recorded_camera.cc
   rig/simulated_rig.cc
+  rig/builtin_drivers.cc
   pile/simulated_pile.cc
   pile/hardware_pile.cc
   perception/pose_error.cc

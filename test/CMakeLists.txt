@@ -13,6 +13,7 @@ add_executable(adom_tests
   selector_conformance_test.cc
   perception_test.cc
   rig_cli_test.cc
+  rig_conformance_test.cc
 )
 target_link_libraries(adom_tests PRIVATE adom GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(adom_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
@@ -46,7 +47,7 @@ set_target_properties(adom_server_tests PROPERTIES ENABLE_EXPORTS ON)
 target_link_options(adom_server_tests PRIVATE -Wl,--whole-archive $<TARGET_FILE:adom> -Wl,--no-whole-archive)
 target_compile_definitions(adom_server_tests PRIVATE ADOM_SERVER="$<TARGET_FILE:adom_server>"
                            ADOM_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
-add_dependencies(adom_server_tests adom_server adom_plugin_top_first)
+add_dependencies(adom_server_tests adom_server adom_plugin_top_first adom_plugin_one_box_camera)
 # Under ADOM_SANITIZE, third-party leaks are suppressed (the server child inherits the setting).
 set(adom_server_test_env "")
 if(ADOM_SANITIZE)

@@ -183,6 +183,40 @@ TEST(ServerHardware, RecordedFramesAreReplayedFromTheRecordingsFolderOnly) {
             StatusCode::FAILED_PRECONDITION);
 }
 
+TEST(ServerHardware, ADriverPluginsCameraServesASession) {
+  server::ServerOptions o = mujoco_server();
+  o.plugin_dir = ADOM_PLUGIN_DIR;
+  TestServer t(o);
+  v1::CreateSessionRequest req;
+  req.set_backend(v1::BACKEND_HARDWARE);
+  v1::DriverRig* rig = req.mutable_rig()->mutable_driver();
+  rig->set_camera("one_box");
+  rig->set_arm("replay");
+  DimensionTable table;
+  table.codes.push_back({1, palette_colour(0), {0.4, 0.3, 0.2}, 2300.0, 0});
+  *rig->mutable_table() = io::to_proto(table);
+  v1::CreateSessionResponse created;
+  grpc::Status st = rpc(*t.stub, &Stub::CreateSession, req, created);
+  ASSERT_TRUE(st.ok()) << st.error_message();
+  v1::ObserveRequest look;
+  look.set_session_id(created.session_id());
+  v1::ObserveResponse seen;
+  ASSERT_TRUE(rpc(*t.stub, &Stub::Observe, look, seen).ok());
+  ASSERT_EQ(seen.objects_size(), 1);
+  const auto& p = seen.objects(0).box().pose().position();  // the plug-in's box is at (0, 0, 0.1)
+  EXPECT_LT(Eigen::Vector3d(p.x(), p.y(), p.z() - 0.1).norm(), 1e-3);
+
+  rig->set_camera("webcam");
+  st = rpc(*t.stub, &Stub::CreateSession, req, created);
+  EXPECT_EQ(st.error_code(), StatusCode::NOT_FOUND);
+  EXPECT_NE(st.error_message().find("one_box"), std::string::npos) << st.error_message();
+  rig->set_camera("one_box");
+  (*rig->mutable_settings())["device"] = "/dev/video0";
+  st = rpc(*t.stub, &Stub::CreateSession, req, created);
+  EXPECT_EQ(st.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("no settings"), std::string::npos) << st.error_message();
+}
+
 TEST(Rig, SweepFindsTheFirstBodyInTheWay) {
   const Scene s = testing::support_and_lone_box();
   EXPECT_EQ(sweep_blocker(s, 1, Eigen::Vector3d::UnitZ()), 2);
