@@ -91,7 +91,9 @@ void add_experiment_command(CLI::App& app, ExperimentCommand& c) {
   c.run->add_option("--selectors", c.selectors, "comma-separated selector names")
       ->delimiter(',')
       ->capture_default_str();
-  c.run->add_option("--knowledge", c.knowledge, "comma-separated knowledge modes: full, partial, perceived")
+  c.run
+      ->add_option("--knowledge", c.knowledge,
+                   "comma-separated knowledge modes: full, partial, perceived")
       ->delimiter(',')
       ->capture_default_str();
   c.run->add_option("--param", c.params, "selector parameter selector.key=value (repeatable)");
