@@ -45,6 +45,28 @@ struct CallFailed {
   grpc::Status status;
 };
 
+const char* status_name(grpc::StatusCode code) {
+  static const char* const names[] = {"OK",
+                                      "CANCELLED",
+                                      "UNKNOWN",
+                                      "INVALID_ARGUMENT",
+                                      "DEADLINE_EXCEEDED",
+                                      "NOT_FOUND",
+                                      "ALREADY_EXISTS",
+                                      "PERMISSION_DENIED",
+                                      "RESOURCE_EXHAUSTED",
+                                      "FAILED_PRECONDITION",
+                                      "ABORTED",
+                                      "OUT_OF_RANGE",
+                                      "UNIMPLEMENTED",
+                                      "INTERNAL",
+                                      "UNAVAILABLE",
+                                      "DATA_LOSS",
+                                      "UNAUTHENTICATED"};
+  const int i = static_cast<int>(code);
+  return i >= 0 && i < static_cast<int>(std::size(names)) ? names[i] : "UNKNOWN";
+}
+
 class Client {
  public:
   explicit Client(const Options& o) : o_(o) {
@@ -182,9 +204,34 @@ adom::v1::RemoveObjectResponse remove(Client& c, const Options& o, const std::st
       "RemoveObject", req, &PileService::Stub::RemoveObject);
 }
 
-// Select and remove until the pile is gone or the selector refuses.
+void close_session(Client& c, const std::string& session) {
+  adom::v1::CloseSessionRequest req;
+  req.set_session_id(session);
+  c.call<adom::v1::CloseSessionRequest, adom::v1::CloseSessionResponse>(
+      "CloseSession", req, &PileService::Stub::CloseSession);
+}
+
+int clear_session(Client& c, const Options& o, const std::string& session);
+
+// Select and remove until the pile is gone or the selector refuses. A session `clear` created
+// is closed when it ends, also on an error; a session it was given is left open.
 int clear(Client& c, const Options& o) {
-  const std::string session = o.session.empty() ? create(c, o) : o.session;
+  if (!o.session.empty()) return clear_session(c, o, o.session);
+  const std::string session = create(c, o);
+  try {
+    const int code = clear_session(c, o, session);
+    close_session(c, session);
+    return code;
+  } catch (...) {
+    try {
+      close_session(c, session);
+    } catch (const CallFailed&) {  // the first failure is the one to report
+    }
+    throw;
+  }
+}
+
+int clear_session(Client& c, const Options& o, const std::string& session) {
   std::printf("session %s: clearing with %s (%s knowledge)\n", session.c_str(), o.selector.c_str(),
               o.knowledge.empty() ? "the session's default" : o.knowledge.c_str());
   double total = 0.0;
@@ -352,6 +399,8 @@ int main(int argc, char** argv) {
   add_session(close_cmd);
   auto* sessions_cmd = app.add_subcommand("sessions", "list the server's sessions");
   auto* selectors_cmd = app.add_subcommand("selectors", "list the server's selectors");
+  auto* info_cmd =
+      app.add_subcommand("info", "the server's version, engines, selectors and rig drivers");
 
   try {
     app.parse(argc, argv);
@@ -400,14 +449,17 @@ int main(int argc, char** argv) {
     if (sessions_cmd->parsed())
       print(c.call<ListSessionsRequest, ListSessionsResponse>("ListSessions", {},
                                                               &PileService::Stub::ListSessions));
+    if (info_cmd->parsed())
+      print(c.call<GetServerInfoRequest, GetServerInfoResponse>("GetServerInfo", {},
+                                                                &PileService::Stub::GetServerInfo));
     if (selectors_cmd->parsed())
       print(c.call<ListSelectorsRequest, ListSelectorsResponse>("ListSelectors", {},
                                                                 &PileService::Stub::ListSelectors));
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   } catch (const CallFailed& f) {
-    std::cerr << "adom-client: " << f.what << " failed: " << f.status.error_message() << " (status "
-              << f.status.error_code() << ")\n";
+    std::cerr << "adom-client: " << f.what << " failed: " << f.status.error_message() << " ("
+              << status_name(f.status.error_code()) << ")\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "adom-client: " << e.what() << "\n";

@@ -12,6 +12,7 @@
 #include "adom/observation.h"
 #include "adom/quote.h"
 #include "adom/removal.h"
+#include "adom/version.h"
 #include "deadline.h"
 #include "rig_request.h"
 #include "status.h"
@@ -29,9 +30,18 @@ std::optional<Clock::time_point> deadline_of(const grpc::ServerContext* ctx) {
   return deadline_from(ctx->raw_deadline());
 }
 
-Status stopped_status(const StopCondition& stop, const char* what) {
+// Why a stopped call stopped: its deadline, the server shutting down (retryable elsewhere), its
+// session closed under it, or the client going away.
+Status stopped_status(const StopCondition& stop, const char* what, bool shutting_down,
+                      const Session* session) {
   if (stop.past_deadline())
     return {StatusCode::DEADLINE_EXCEEDED, std::string(what) + " passed the call's deadline"};
+  if (shutting_down)
+    return {StatusCode::UNAVAILABLE,
+            std::string(what) + " was stopped: the server is shutting down"};
+  if (session && session->closed)
+    return {StatusCode::NOT_FOUND,
+            std::string(what) + " was stopped: session " + quoted(session->id) + " was closed"};
   return {StatusCode::CANCELLED, std::string(what) + " was cancelled"};
 }
 
@@ -104,6 +114,7 @@ PileService::PileService(const SelectorRegistry& registry, const RigDrivers& dri
 
 void PileService::stop() {
   watches_ending_ = true;
+  draining_ = true;
   stopping_ = true;
   sessions_.close_all();
 }
@@ -121,9 +132,12 @@ Status PileService::authorize(const grpc::ServerContext* ctx) const {
 
 template <class Work>
 Status PileService::call(const char* name, grpc::ServerContext* ctx, const std::string& session,
-                         Work&& work) {
+                         Work&& work, bool needs_token) {
   const auto t0 = Clock::now();
-  Status status = authorize(ctx);
+  Status status = stopping_     ? Status(StatusCode::UNAVAILABLE,
+                                         "the server is shutting down; retry on another instance")
+                  : needs_token ? authorize(ctx)
+                                : Status::OK;
   if (status.ok()) {
     try {
       status = work();
@@ -168,8 +182,10 @@ Status PileService::observe_session(grpc::ServerContext* ctx, const std::string&
   return Status::OK;
 }
 
-StopCondition PileService::stop_condition(grpc::ServerContext* ctx) const {
-  return StopCondition(deadline_of(ctx), [ctx, this] { return stopping_ || ctx->IsCancelled(); });
+StopCondition PileService::stop_condition(grpc::ServerContext* ctx, const Session* session) const {
+  return StopCondition(deadline_of(ctx), [ctx, this, session] {
+    return stopping_ || ctx->IsCancelled() || (session && session->closed);
+  });
 }
 
 Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSessionRequest* req,
@@ -205,7 +221,11 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
         return {StatusCode::RESOURCE_EXHAUSTED,
                 "this server generates at most " + std::to_string(limits_.max_boxes) + " boxes"};
       if (auto e = spec.invalid_reason(); !e.empty()) return invalid("generator: " + e);
-      auto made = generate_pile(spec, physics);
+      const StopCondition stop = stop_condition(ctx);
+      auto made =
+          generate_pile(spec, physics, {}, [&](const Simulation&) { return !stop.should_stop(); });
+      if (!made && stop.should_stop())
+        return stopped_status(stop, "generating the pile", stopping_, nullptr);
       if (!made) return invalid("generator: " + made.error());
       scene = std::move(made->pile);
     } else if (!hardware || req->rig().has_simulated()) {
@@ -273,8 +293,11 @@ Status PileService::Observe(grpc::ServerContext* ctx, const v1::ObserveRequest* 
 Status PileService::SelectObject(grpc::ServerContext* ctx, const v1::SelectObjectRequest* req,
                                  v1::SelectObjectResponse* res) {
   return call("SelectObject", ctx, req->session_id(), [&]() -> Status {
+    if (req->selector().empty())
+      return invalid("selector is required (this server has: " + registry_.names() + ")");
     if (!registry_.find(req->selector()))
-      return {StatusCode::NOT_FOUND, "no selector named " + quoted(req->selector())};
+      return {StatusCode::NOT_FOUND, "no selector named " + quoted(req->selector()) +
+                                         " (this server has: " + registry_.names() + ")"};
     ParamValues values(req->params().begin(), req->params().end());
     if (auto checked = registry_.create(req->selector(), values); !checked)
       return invalid(checked.error());
@@ -287,9 +310,10 @@ Status PileService::SelectObject(grpc::ServerContext* ctx, const v1::SelectObjec
       return s;
     auto selector = registry_.create(req->selector(), values, {session->pile->physics()});
     if (!selector) return invalid(selector.error());
-    const StopCondition stop = stop_condition(ctx);
+    const StopCondition stop = stop_condition(ctx, session.get());
     const Selection selection = (*selector)->rank(observation, stop);
-    if (selection.stopped) return stopped_status(stop, "the selection");
+    if (selection.stopped) return stopped_status(stop, "the selection", stopping_, session.get());
+    session->touch();  // a long selection is use, not idleness
     *res->mutable_result() = io::to_proto(req->selector(), observation, selection);
     return Status::OK;
   });
@@ -305,6 +329,7 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
     std::unique_lock<std::timed_mutex> lock;
     if (Status s = with_session(ctx, req->session_id(), session, lock); !s.ok()) return s;
     const int id = req->object_id();
+    if (id == 0) return invalid("object_id is required (a box id > 0)");
     if (std::find(session->removed.begin(), session->removed.end(), id) != session->removed.end())
       return {StatusCode::FAILED_PRECONDITION,
               "box " + std::to_string(id) + " was already removed"};
@@ -320,7 +345,7 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
     event.set_kind(v1::SESSION_EVENT_KIND_REMOVING);
     event.set_object_id(id);
     session->publish(event);
-    const StopCondition stop = stop_condition(ctx);
+    const StopCondition stop = stop_condition(ctx, session.get());
     const auto removal =
         session->pile->remove(id, approach.normalized(), stop, [&](const PilePoses& p) {
           if (!session->watched()) return;
@@ -331,8 +356,9 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
           *poses.mutable_scene() = io::to_proto(p.scene);
           session->publish(poses);
         });
+    session->touch();
     if (!removal)
-      return stop.should_stop() ? stopped_status(stop, "the removal")
+      return stop.should_stop() ? stopped_status(stop, "the removal", stopping_, session.get())
                                 : status_of(removal.failure());
     const auto truth = session->pile->truth();
     Scene shown;
@@ -436,6 +462,23 @@ Status PileService::ListSessions(grpc::ServerContext* ctx, const v1::ListSession
     }
     return Status::OK;
   });
+}
+
+Status PileService::GetServerInfo(grpc::ServerContext* ctx, const v1::GetServerInfoRequest*,
+                                  v1::GetServerInfoResponse* res) {
+  return call(
+      "GetServerInfo", ctx, "",
+      [&]() -> Status {
+        res->set_version(version_line());
+        for (const auto& e : engine_registry().list()) res->add_engines(e.name);
+        res->set_default_engine(physics_.engine);
+        for (const auto& s : registry_.list()) res->add_selectors(s.name);
+        for (const auto& c : drivers_.cameras.list()) res->add_camera_drivers(c.name);
+        for (const auto& a : drivers_.arms.list()) res->add_arm_drivers(a.name);
+        res->set_recordings(!limits_.recordings_dir.empty());
+        return Status::OK;
+      },
+      /*needs_token=*/false);
 }
 
 }  // namespace adom::server

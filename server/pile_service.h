@@ -28,7 +28,9 @@ class PileService final : public v1::PileService::Service {
 
   /// Ends every watch stream (first step of a shutdown: they never finish on their own).
   void stop_watches() { watches_ending_ = true; }
-  /// Makes running selections and removals stop and closes every session.
+  /// New calls are answered UNAVAILABLE (the first step of a shutdown).
+  void drain() { draining_ = true; }
+  /// Makes running selections and removals stop (answering UNAVAILABLE) and closes every session.
   void stop();
   SessionStore& sessions() { return sessions_; }
 
@@ -50,11 +52,13 @@ class PileService final : public v1::PileService::Service {
                             v1::CloseSessionResponse*) override;
   grpc::Status ListSessions(grpc::ServerContext*, const v1::ListSessionsRequest*,
                             v1::ListSessionsResponse*) override;
+  grpc::Status GetServerInfo(grpc::ServerContext*, const v1::GetServerInfoRequest*,
+                             v1::GetServerInfoResponse*) override;
 
  private:
   template <class Work>
   grpc::Status call(const char* name, grpc::ServerContext* ctx, const std::string& session,
-                    Work&& work);
+                    Work&& work, bool needs_token = true);
   grpc::Status authorize(const grpc::ServerContext* ctx) const;
   grpc::Status with_session(grpc::ServerContext* ctx, const std::string& id,
                             std::shared_ptr<Session>& session,
@@ -63,7 +67,8 @@ class PileService final : public v1::PileService::Service {
   grpc::Status observe_session(grpc::ServerContext* ctx, const std::string& id,
                                const v1::Knowledge& knowledge, std::shared_ptr<Session>& session,
                                std::unique_lock<std::timed_mutex>& lock, Observation& out);
-  StopCondition stop_condition(grpc::ServerContext* ctx) const;
+  /// Stops on the deadline, the client leaving, shutdown, or `session` being closed.
+  StopCondition stop_condition(grpc::ServerContext* ctx, const Session* session = nullptr) const;
 
   const SelectorRegistry& registry_;
   const RigDrivers& drivers_;
@@ -71,6 +76,7 @@ class PileService final : public v1::PileService::Service {
   const PhysicsParams physics_;
   const std::string token_;
   SessionStore sessions_;
+  std::atomic<bool> draining_{false};
   std::atomic<bool> stopping_{false};
   std::atomic<bool> watches_ending_{false};
 };

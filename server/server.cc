@@ -5,6 +5,9 @@
 #include <grpcpp/health_check_service_interface.h>
 #include <spdlog/spdlog.h>
 
+#include <condition_variable>
+#include <mutex>
+
 #include "adom/scene_io.h"
 #include "grpc/health/v1/health.pb.h"
 #include "plugins.h"
@@ -96,8 +99,20 @@ void Server::shutdown(std::chrono::milliseconds grace) {
   grpc_->GetHealthCheckService()->SetServingStatus(false);
   // Watch streams never finish on their own, so they end first; other calls get the grace.
   service_->stop_watches();
+  service_->drain();  // calls arriving from now on: UNAVAILABLE, which clients may retry
   const auto t0 = std::chrono::steady_clock::now();
-  grpc_->Shutdown(std::chrono::system_clock::now() + grace);
+  // At the end of the grace the running calls are told to stop, and answer UNAVAILABLE within a
+  // few checks; gRPC cancels whatever is left a margin later.
+  std::jthread stopper([this, grace](std::stop_token done) {
+    std::mutex m;
+    std::condition_variable_any wake;
+    std::unique_lock lock(m);
+    if (!wake.wait_for(lock, done, grace, [] { return false; }) && !done.stop_requested())
+      service_->stop();
+  });
+  grpc_->Shutdown(std::chrono::system_clock::now() + grace + std::chrono::milliseconds(500));
+  stopper.request_stop();
+  stopper.join();
   service_->stop();
   grpc_->Wait();
   reaper_.request_stop();

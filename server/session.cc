@@ -118,8 +118,12 @@ int SessionStore::expire_idle() {
   int n = 0;
   for (auto it = sessions_.begin(); it != sessions_.end();) {
     auto next = std::next(it);
-    if (it->second->idle_seconds() > static_cast<double>(idle_expiry_.count()))
+    // A session with a call running is in use, however long the call takes.
+    Session& s = *it->second;
+    if (s.idle_seconds() > static_cast<double>(idle_expiry_.count()) && s.busy.try_lock()) {
+      s.busy.unlock();
       close_locked(it), ++n;
+    }
     it = next;
   }
   return n;

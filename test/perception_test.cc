@@ -233,6 +233,21 @@ TEST(RecordedFrames, RoundTripGivesTheSamePerception) {
   EXPECT_EQ((*replay)->grab().code(), ErrorCode::kUnavailable);  // one frame recorded
 }
 
+TEST(RecordedFrames, FilesOfTheWrongTypeAreRefused) {
+  const auto dir = testing::scratch();
+  const std::string grey = (dir / "grey16.png").string(), rgb = (dir / "rgb8.png").string();
+  ASSERT_TRUE(io::write_png(grey, io::Image<uint16_t>{4, 3, 1, std::vector<uint16_t>(12, 5000)}));
+  ASSERT_TRUE(io::write_png(rgb, io::Image<uint8_t>{4, 3, 3, std::vector<uint8_t>(36, 7)}));
+  EXPECT_NE(io::read_rgb_png(grey).error().find("not an 8-bit RGB image"), std::string::npos);
+  EXPECT_NE(io::read_depth_png(rgb).error().find("not a 16-bit grey image"), std::string::npos);
+  const std::string text = (dir / "not.png").string();
+  ASSERT_TRUE(write_text_file(text, "hello"));
+  EXPECT_NE(io::read_rgb_png(text).error().find("not a PNG"), std::string::npos);
+  const auto back = io::read_depth_png(grey);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->data, std::vector<uint16_t>(12, 5000));  // 16-bit values survive byte order
+}
+
 TEST(RecordedFrames, AFolderWithMissingFilesIsRefusedWhole) {
   const Scene s = testing::support_and_lone_box();
   const CameraModel cam = *scene_camera(s, std::nullopt);

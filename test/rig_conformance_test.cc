@@ -57,6 +57,8 @@ std::vector<CameraCase> cameras() {
   };
 }
 
+void PrintTo(const CameraCase& c, std::ostream* os) { *os << c.name; }
+
 class CameraConformance : public ::testing::TestWithParam<CameraCase> {};
 
 TEST_P(CameraConformance, FramesFitTheModelAndShowThePile) {
@@ -128,6 +130,8 @@ std::vector<PileCase> piles() {
       {"recorded_frames", [] { return rig_pile(true); }, Knowledge::kPerceived},
   };
 }
+
+void PrintTo(const PileCase& c, std::ostream* os) { *os << c.name; }
 
 class PileConformance : public ::testing::TestWithParam<PileCase> {
  protected:

@@ -96,23 +96,31 @@ Scene drop_boxes(const PileSpec& spec) {
 }
 
 Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& params,
-                                    const CertifyPolicy& policy) {
+                                    const CertifyPolicy& policy, const SettleMonitor& monitor) {
   if (auto e = spec.invalid_reason(); !e.empty()) return Error{e};
   if (auto e = params.invalid_reason(); !e.empty()) return Error{e};
+  bool stopped = false;
+  const SettleMonitor watch = [&](const Simulation& sim) {
+    return !(stopped = stopped || (monitor && !monitor(sim)));
+  };
+  const Error stop{"the generation was stopped", ErrorCode::kUnavailable};
   GeneratedPile g;
   for (g.redraws = 0; g.redraws <= policy.max_redraws; ++g.redraws) {
     PileSpec draw = spec;
     if (g.redraws > 0) draw.seed = derive_seed(spec.seed, static_cast<uint64_t>(g.redraws));
-    const SettleOutcome boxed = settle(drop_boxes(draw), params);
+    const SettleOutcome boxed = settle(drop_boxes(draw), params, watch);
+    if (stopped) return stop;
     Scene freed = boxed.scene;
     freed.walls.clear();
-    SettleOutcome standing = settle(freed, params);
+    SettleOutcome standing = settle(freed, params, watch);
     g.settle_time = boxed.time + standing.time;
     for (g.resettles = 0;; ++g.resettles) {
-      g.certificate = certify_rest(standing.scene, params);
+      if (stopped) return stop;
+      g.certificate = certify_rest(standing.scene, params, watch);
+      if (stopped) return stop;
       g.rest = standing.rest && g.certificate.at_rest;
       if (g.rest || g.resettles == policy.max_resettles) break;
-      standing = settle(standing.scene, params);
+      standing = settle(standing.scene, params, watch);
       g.settle_time += standing.time;
     }
     g.pile = standing.scene;
