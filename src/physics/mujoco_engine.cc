@@ -215,14 +215,19 @@ void register_mujoco(EngineRegistry& registry) {
         {"iterations", "main constraint solver iterations", 100, 1, 10000},
         {"tolerance", "main solver tolerance", 1e-8, 0.0, 1e-2},
         {"impratio", "frictional-to-normal constraint impedance ratio (elliptic cones)", 1.0, 1.0,
-         100.0}},
+         100.0},
+        {"contacts_per_box",
+         "initial contact buffer per box (plus 32); grown on overflow and the interval redone, "
+         "so it trades memory for speed and changes no outcome",
+         12, 0, 1000}},
        [](const Scene& scene, const ParamValues& config) -> Result<std::unique_ptr<Simulation>> {
          if (config.at("cone") != 0.0 && config.at("cone") != 1.0)
            return Error{"mujoco's cone is 0 (pyramidal) or 1 (elliptic)"};
          install_hooks();
          auto sim = std::make_unique<MujocoSimulation>(scene, config);
          const int boxes = static_cast<int>(scene.boxes.size());
-         if (auto built = sim->build({12 * boxes + 32}); !built) return Error{built.error()};
+         const int per_box = static_cast<int>(config.at("contacts_per_box"));
+         if (auto built = sim->build({per_box * boxes + 32}); !built) return Error{built.error()};
          return std::unique_ptr<Simulation>(std::move(sim));
        }});
 }
