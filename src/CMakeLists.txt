@@ -45,6 +45,7 @@ add_library(adom
   physics/simbody_engine.cc
   physics/removal.cc
   contacts/contacts.cc
+  statics/equilibrium.cc
   metrics/disturbance.cc
   generator/random.cc
   generator/pile_generator.cc

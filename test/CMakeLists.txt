@@ -14,6 +14,7 @@ add_executable(adom_tests
   perception_test.cc
   rig_cli_test.cc
   rig_conformance_test.cc
+  statics_test.cc
 )
 target_link_libraries(adom_tests PRIVATE adom GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(adom_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})

@@ -90,25 +90,8 @@ TEST_P(Engine, ThreeBoxStackStands) {
     EXPECT_LT((after.boxes[i].position - s.boxes[i].position).norm(), 1e-3) << "box " << i + 1;
 }
 
-// A box on a fixed incline through the origin, 2 m up the slope, its bottom face on the plane.
-struct Incline {
-  Scene scene;
-  Eigen::Vector3d downhill;
-};
-
-Incline incline(double angle) {
-  const Eigen::Vector3d up(-std::sin(angle), 0, std::cos(angle));
-  const Eigen::Vector3d along(std::cos(angle), 0, std::sin(angle));
-  Incline inc{{}, -along};
-  inc.scene.walls.push_back(Plane{up, 0.0});
-  Box b;
-  b.id = 1;
-  b.size = {0.3, 0.3, 0.2};
-  b.orientation = testing::about_y(-angle);
-  b.position = 2.0 * along + 0.1 * up;
-  inc.scene.boxes.push_back(b);
-  return inc;
-}
+using testing::Incline;
+using testing::incline;
 
 double slid(const Incline& inc, const Scene& after) {
   return (after.boxes[0].position - inc.scene.boxes[0].position).dot(inc.downhill);

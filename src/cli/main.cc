@@ -15,6 +15,7 @@
 #include "adom/removal.h"
 #include "adom/scene_io.h"
 #include "adom/selector_registry.h"
+#include "adom/statics.h"
 #include "adom/version.h"
 #include "cli/bad_input.h"
 #include "cli/experiment_command.h"
@@ -48,6 +49,8 @@ adom::v1::GenerateResult summary_of(const adom::GeneratedPile& g, const std::str
   m.set_resettles(g.resettles);
   m.set_redraws(g.redraws);
   m.set_certified_drift(g.certificate.drift.distance);
+  const adom::StaticEquilibrium statics = adom::static_equilibrium(g.pile);
+  m.set_static_residual(std::max(statics.force_residual, statics.torque_residual));
   return m;
 }
 
