@@ -50,6 +50,9 @@ add_library(adom
   generator/random.cc
   generator/pile_generator.cc
   observe/observe.cc
+  observe/full_observer.cc
+  observe/partial_observer.cc
+  observe/perceived_observer.cc
   observe/visibility.cc
   rig/camera.cc
   rig/markers.cc

@@ -15,6 +15,7 @@ add_executable(adom_tests
   rig_cli_test.cc
   rig_conformance_test.cc
   statics_test.cc
+  observer_conformance_test.cc
 )
 target_link_libraries(adom_tests PRIVATE adom GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(adom_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})

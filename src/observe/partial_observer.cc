@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: Apache-2.0
+// Partial knowledge (the paper's): one viewpoint; a box is observed when at least
+// min_visible_vertices of its vertices are visible. Its contacts with hidden boxes are unknown
+// (camera only), unless hidden_contacts_known (a contact sensor, or the paper's other reading).
+#include "adom/observe.h"
+
+namespace adom {
+namespace {
+
+class PartialObserver final : public Observer {
+ public:
+  explicit PartialObserver(ObserveOptions options) : options_(std::move(options)) {}
+  Result<Observation> observe(const Scene& truth) const override {
+    auto eye = checked_viewpoint(truth, options_);
+    if (!eye) return eye.failure();
+    Observation obs;
+    obs.knowledge = Knowledge::kPartial;
+    obs.friction = truth.friction;
+    obs.walls = truth.walls;
+    obs.viewpoint = *eye;
+    for (size_t i = 0; i < truth.boxes.size(); ++i) {
+      const int visible = visible_vertices(truth, i, *eye);
+      if (visible >= options_.min_visible_vertices)
+        obs.boxes.push_back({truth.boxes[i], visible, {}});
+    }
+    if (!options_.hidden_contacts_known) {
+      infer_contacts(obs, options_.contact_tolerance);
+      return obs;
+    }
+    const std::vector<BoxContacts> contacts = find_contacts(truth, options_.contact_tolerance);
+    for (ObservedBox& b : obs.boxes)
+      for (size_t i = 0; i < truth.boxes.size(); ++i)
+        if (truth.boxes[i].id == b.box.id) b.contacts = contacts[i].contacts;
+    return obs;
+  }
+
+ private:
+  ObserveOptions options_;
+};
+
+}  // namespace
+
+void register_partial_observer(ObserverRegistry& registry) {
+  (void)registry.add(
+      {"partial", "one viewpoint: boxes with >= min_visible_vertices visible vertices",
+       Knowledge::kPartial,
+       [](const ObserveOptions& o) { return std::make_unique<PartialObserver>(o); }});
+}
+
+}  // namespace adom

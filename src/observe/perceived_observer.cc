@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: Apache-2.0
+// Perceived knowledge: the simulated camera at the viewpoint renders the truth with its colour
+// markers, perception recovers the boxes it can see (docs/hardware.md), and their contacts are
+// inferred from those boxes alone.
+#include "adom/observe.h"
+#include "adom/render.h"
+
+namespace adom {
+namespace {
+
+class PerceivedObserver final : public Observer {
+ public:
+  explicit PerceivedObserver(ObserveOptions options) : options_(std::move(options)) {}
+  Result<Observation> observe(const Scene& truth) const override {
+    auto eye = checked_viewpoint(truth, options_);
+    if (!eye) return eye.failure();
+    auto camera = scene_camera(truth, *eye, options_.intrinsics);
+    if (!camera) return camera.failure();
+    auto table = marker_table_for(truth, *eye);
+    if (!table) return table.failure();
+    RenderOptions render;
+    render.depth_noise = options_.depth_noise;
+    render.noise_seed = options_.noise_seed;
+    const Frame frame = render_frame(truth, *camera, &*table, render);
+    auto perception = perceive(frame, *camera, *table, options_.perception);
+    if (!perception) return perception.failure();
+    return perceived_observation(*perception, *camera, truth.walls, truth.friction,
+                                 options_.perception.contact_tolerance);
+  }
+
+ private:
+  ObserveOptions options_;
+};
+
+}  // namespace
+
+Observation perceived_observation(const Perception& perception, const CameraModel& camera,
+                                  const std::vector<Plane>& walls, double friction,
+                                  double contact_tolerance) {
+  Observation obs;
+  obs.knowledge = Knowledge::kPerceived;
+  obs.viewpoint = camera.position();
+  obs.walls = walls;
+  obs.friction = friction;
+  for (const PerceivedBox& b : perception.boxes) obs.boxes.push_back({b.box, 0, {}});
+  infer_contacts(obs, contact_tolerance);
+  return obs;
+}
+
+void register_perceived_observer(ObserverRegistry& registry) {
+  (void)registry.add(
+      {"perceived", "one RGB-D frame from the viewpoint: boxes found by their colour markers",
+       Knowledge::kPerceived,
+       [](const ObserveOptions& o) { return std::make_unique<PerceivedObserver>(o); }});
+}
+
+}  // namespace adom
