@@ -8,9 +8,9 @@
 #include <condition_variable>
 #include <mutex>
 
+#include "adom/plugin_loader.h"
 #include "adom/scene_io.h"
 #include "grpc/health/v1/health.pb.h"
-#include "plugins.h"
 
 namespace adom::server {
 namespace {

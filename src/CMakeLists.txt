@@ -65,6 +65,7 @@ add_library(adom
   perception/pose_error.cc
   io/png.cc
   io/rig_files.cc
+  plugins/plugin_loader.cc
   selectors/selector_registry.cc
   selectors/spherical_polygon.cc
   selectors/builtin.cc
@@ -87,7 +88,7 @@ target_include_directories(adom
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adom
   PUBLIC Eigen3::Eigen adom_proto spdlog::spdlog Threads::Threads
-  PRIVATE ${Simbody_LIBRARIES} fcl ${MUJOCO_LIBRARY} ${OpenCV_LIBS} PNG::PNG)
+  PRIVATE ${Simbody_LIBRARIES} fcl ${MUJOCO_LIBRARY} ${OpenCV_LIBS} PNG::PNG ${CMAKE_DL_LIBS})
 target_compile_options(adom PRIVATE -Wall -Wextra)
 set_target_properties(adom PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -99,5 +100,8 @@ target_link_libraries(adom_physics_options PUBLIC adom CLI11::CLI11)
 add_executable(adom_cli cli/main.cc cli/experiment_command.cc cli/rig_commands.cc)
 set_target_properties(adom_cli PROPERTIES OUTPUT_NAME adom)
 target_link_libraries(adom_cli PRIVATE adom adom_physics_options CLI11::CLI11 nlohmann_json::nlohmann_json)
+# Selector plug-ins (--plugin-dir) resolve the selector API from the adom binary, as from the server.
+set_target_properties(adom_cli PROPERTIES ENABLE_EXPORTS ON)
+target_link_options(adom_cli PRIVATE -Wl,--whole-archive $<TARGET_FILE:adom> -Wl,--no-whole-archive)
 target_include_directories(adom_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(adom_cli PRIVATE -Wall -Wextra)

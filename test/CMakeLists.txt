@@ -19,8 +19,9 @@ add_executable(adom_tests
 )
 target_link_libraries(adom_tests PRIVATE adom GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(adom_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(adom_tests PRIVATE ADOM_CLI="$<TARGET_FILE:adom_cli>")
-add_dependencies(adom_tests adom_cli)
+target_compile_definitions(adom_tests PRIVATE ADOM_CLI="$<TARGET_FILE:adom_cli>"
+                           ADOM_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
+add_dependencies(adom_tests adom_cli adom_plugin_top_first adom_plugin_one_box_camera)
 gtest_discover_tests(adom_tests DISCOVERY_TIMEOUT 60)
 
 # The experiment's tests share one small run, made once by the CTest fixture `experiment`.

@@ -55,6 +55,20 @@ TEST(Cli, ContactsReportsTheDocumentedKeys) {
   EXPECT_NE(r.out.find("\"depth\""), std::string::npos);
 }
 
+TEST(Cli, PluginSelectorsWorkOnTheCommandLine) {
+  const std::string plugins = std::string("--plugin-dir ") + ADOM_PLUGIN_DIR + " ";
+  const CliRun list = adom(plugins + "selectors");
+  ASSERT_EQ(list.code, 0) << list.err;
+  EXPECT_NE(list.out.find("\"top\""), std::string::npos);
+  // support_and_lone_box: the carried box's top is highest (0.6 m).
+  const CliRun sel = adom(plugins + "select --scene " + support_scene() + " --selector top");
+  ASSERT_EQ(sel.code, 0) << sel.err;
+  EXPECT_NE(sel.out.find("\"selected\": 2"), std::string::npos) << sel.out;
+  const CliRun none = adom("select --scene " + support_scene() + " --selector top");
+  EXPECT_EQ(none.code, 2);  // without the plug-in there is no such selector
+  EXPECT_EQ(adom("--plugin-dir /nonexistent selectors").code, 2);
+}
+
 TEST(Cli, VersionNamesTheProjectVersion) {
   const CliRun r = adom("--version");
   EXPECT_EQ(r.code, 0) << r.err;

@@ -12,6 +12,7 @@
 #include "adom/contacts.h"
 #include "adom/generator.h"
 #include "adom/io/proto.h"
+#include "adom/plugin_loader.h"
 #include "adom/removal.h"
 #include "adom/scene_io.h"
 #include "adom/selector_registry.h"
@@ -82,6 +83,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", adom::version_line());
   std::string log_level = "info";
+  std::string plugin_dir;
+  app.add_option("--plugin-dir", plugin_dir,
+                 "load selector plug-ins (*.so, adom/plugin.h) from this directory first")
+      ->check(CLI::ExistingDirectory);
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
@@ -162,6 +167,10 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(log_level));
 
   try {
+    if (!plugin_dir.empty()) {
+      adom::RigDrivers unused;  // the command line has no rig sessions
+      need(adom::load_plugins(plugin_dir, adom::default_registry(), unused));
+    }
     const adom::PhysicsParams physics = adom::cli::physics_from(physics_options);
     if (gen->parsed() || run->parsed()) {
       const auto pile = need(adom::generate_pile(spec, physics));

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "plugins.h"
+#include "adom/plugin_loader.h"
 
 #include <dlfcn.h>
 #include <spdlog/spdlog.h>
@@ -10,7 +10,7 @@
 
 #include "adom/plugin.h"
 
-namespace adom::server {
+namespace adom {
 
 namespace {
 
@@ -71,4 +71,4 @@ Result<int> load_plugins(const std::string& dir, SelectorRegistry& registry, Rig
   return static_cast<int>(libraries.size());
 }
 
-}  // namespace adom::server
+}  // namespace adom

@@ -9,11 +9,11 @@
 #include "adom/rig_drivers.h"
 #include "adom/selector_registry.h"
 
-namespace adom::server {
+namespace adom {
 
 /// dlopens every *.so in `dir` (in name order) and lets each register its selectors and drivers.
 /// Returns the number loaded; fails on the first library that cannot be loaded, has neither entry
 /// point, or registers nothing valid, naming it.
 Result<int> load_plugins(const std::string& dir, SelectorRegistry& registry, RigDrivers& drivers);
 
-}  // namespace adom::server
+}  // namespace adom
