@@ -68,6 +68,26 @@ TEST_P(Conformance, RanksPerceivedObservations) {
   if (s.selected) EXPECT_NE(*s.selected, 4);
 }
 
+// The registry says whether higher or lower ranks win; the choice must be the best rank so read.
+TEST_P(Conformance, ChoosesTheBestRankAsItDeclares) {
+  const SelectorInfo* info = default_registry().find(GetParam());
+  ASSERT_TRUE(info);
+  EXPECT_FALSE(info->rank_unit.empty());
+  const Observation obs = full(three_boxes());
+  const Selection s = make()->rank(obs, StopCondition{});
+  if (!s.selected) return;
+  double chosen = 0;
+  for (const Rank& r : s.ranks)
+    if (r.id == *s.selected) chosen = r.rank;
+  for (const Rank& r : s.ranks)
+    if (r.exact) {
+      if (info->higher_wins)
+        EXPECT_GE(chosen + 1e-3, r.rank) << r.id;
+      else
+        EXPECT_LE(chosen - 1e-3, r.rank) << r.id;
+    }
+}
+
 TEST_P(Conformance, RanksOnePerObservedBoxInOrder) {
   const Observation obs = full(three_boxes());
   const Selection s = make()->rank(obs, StopCondition{});

@@ -162,5 +162,20 @@ TEST(Registry, RejectsUnknownSelectorsAndParameters) {
   EXPECT_FALSE(parse_param("horizon=soon", v));
 }
 
+TEST(Registry, IntegerAndBooleanParametersTakeOnlyTheirValues) {
+  const auto half_thread = default_registry().create("dba", {{"threads", 1.5}});
+  ASSERT_FALSE(half_thread);
+  EXPECT_NE(half_thread.error().find("is integer"), std::string::npos) << half_thread.error();
+  const auto half_true = default_registry().create("dba", {{"shortcuts", 0.5}});
+  ASSERT_FALSE(half_true);
+  EXPECT_NE(half_true.error().find("boolean (0 or 1)"), std::string::npos) << half_true.error();
+  EXPECT_TRUE(default_registry().create("dba", {{"threads", 2}, {"shortcuts", 0}}));
+  const SelectorInfo* dba = default_registry().find("dba");
+  EXPECT_FALSE(dba->higher_wins);
+  EXPECT_EQ(dba->rank_unit, "J");
+  EXPECT_TRUE(default_registry().find("kba")->higher_wins);
+  EXPECT_EQ(default_registry().find("kba")->rank_unit, "sr");
+}
+
 }  // namespace
 }  // namespace adom

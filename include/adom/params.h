@@ -11,12 +11,17 @@
 
 namespace adom {
 
-/// A tunable number with its default and admissible range.
+/// What values a parameter takes: any real in range, whole numbers, or 0/1.
+enum class ParamType { kReal, kInteger, kBoolean };
+const char* to_string(ParamType type);
+
+/// A tunable number with its default, admissible range and type.
 struct ParamSpec {
   std::string name;
   std::string description;
   double default_value;
   double min, max;
+  ParamType type = ParamType::kReal;
 };
 
 using ParamValues = std::map<std::string, double>;

@@ -15,7 +15,9 @@
 
 namespace adom {
 
-inline constexpr int kPluginAbiVersion = 2;  // 2: factories take a SelectorContext
+// 2: factories take a SelectorContext; 3: SelectorInfo says whether higher ranks win, and their
+// unit.
+inline constexpr int kPluginAbiVersion = 3;
 inline constexpr const char* kPluginEntryPoint = "adom_register_selectors";
 /// Registers the plug-in's selectors; returns the kPluginAbiVersion it was built with.
 using AdomRegisterSelectors = int (*)(SelectorRegistry*);

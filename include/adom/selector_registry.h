@@ -24,6 +24,8 @@ struct SelectorInfo {
   std::vector<ParamSpec> params;
   /// Makes the selector from complete, range-checked parameter values.
   std::function<std::unique_ptr<Selector>(const ParamValues&, const SelectorContext&)> make;
+  bool higher_wins = true;  // whether the best rank is the highest (CHA, KBA) or lowest (DBA)
+  std::string rank_unit;    // "m", "sr", "J"
 };
 
 class SelectorRegistry : public Registry<SelectorInfo> {

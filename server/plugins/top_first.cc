@@ -33,5 +33,7 @@ ADOM_SELECTOR_PLUGIN(registry) {
                       {},
                       [](const adom::ParamValues&, const adom::SelectorContext&) {
                         return std::make_unique<TopFirst>();
-                      }});
+                      },
+                      /*higher_wins=*/true,
+                      "m"});
 }

@@ -167,6 +167,7 @@ void add_params(const std::vector<ParamSpec>& specs,
     o->set_default_value(p.default_value);
     o->set_min(p.min);
     o->set_max(p.max);
+    o->set_type(to_string(p.type));
   }
 }
 
@@ -179,6 +180,8 @@ v1::SelectorList to_proto(const std::vector<SelectorInfo>& selectors) {
     d->set_name(info.name);
     d->set_description(info.description);
     add_params(info.params, d->mutable_params());
+    d->set_higher_wins(info.higher_wins);
+    d->set_rank_unit(info.rank_unit);
   }
   return m;
 }

@@ -19,6 +19,18 @@ std::string number(double v) {
 
 }  // namespace
 
+const char* to_string(ParamType type) {
+  switch (type) {
+    case ParamType::kReal:
+      return "real";
+    case ParamType::kInteger:
+      return "integer";
+    case ParamType::kBoolean:
+      return "boolean";
+  }
+  return "?";
+}
+
 Result<ParamValues> complete_params(const std::vector<ParamSpec>& specs, const ParamValues& values,
                                     const std::string& owner) {
   ParamValues complete;
@@ -37,6 +49,10 @@ Result<ParamValues> complete_params(const std::vector<ParamSpec>& specs, const P
     if (!std::isfinite(value) || value < spec->min || value > spec->max)
       return Error{"parameter " + quoted(key) + " of " + owner + " must be in [" +
                    number(spec->min) + ", " + number(spec->max) + "], not " + number(value)};
+    if (spec->type != ParamType::kReal && value != std::floor(value))
+      return Error{"parameter " + quoted(key) + " of " + owner + " is " + to_string(spec->type) +
+                   (spec->type == ParamType::kBoolean ? " (0 or 1)" : "") + ", not " +
+                   number(value)};
     complete[key] = value;
   }
   return complete;

@@ -209,17 +209,18 @@ void register_mujoco(EngineRegistry& registry) {
         {"timeconst",
          "contact solref time constant, s (stiffer when smaller; MuJoCo uses at least 2 timesteps)",
          0.005, 1e-4, 1.0},
-        {"cone", "0: pyramidal friction cone (creeps on slopes), 1: elliptic", 1, 0, 1},
+        {"cone", "0: pyramidal friction cone (creeps on slopes), 1: elliptic", 1, 0, 1,
+         ParamType::kBoolean},
         {"noslip_iterations", "no-slip solver iterations after the main solver (0: off)", 20, 0,
-         1000},
-        {"iterations", "main constraint solver iterations", 100, 1, 10000},
+         1000, ParamType::kInteger},
+        {"iterations", "main constraint solver iterations", 100, 1, 10000, ParamType::kInteger},
         {"tolerance", "main solver tolerance", 1e-8, 0.0, 1e-2},
         {"impratio", "frictional-to-normal constraint impedance ratio (elliptic cones)", 1.0, 1.0,
          100.0},
         {"contacts_per_box",
          "initial contact buffer per box (plus 32); grown on overflow and the interval redone, "
          "so it trades memory for speed and changes no outcome",
-         12, 0, 1000}},
+         12, 0, 1000, ParamType::kInteger}},
        [](const Scene& scene, const ParamValues& config) -> Result<std::unique_ptr<Simulation>> {
          if (config.at("cone") != 0.0 && config.at("cone") != 1.0)
            return Error{"mujoco's cone is 0 (pyramidal) or 1 (elliptic)"};

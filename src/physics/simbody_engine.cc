@@ -122,7 +122,7 @@ void register_simbody(EngineRegistry& registry) {
         {"slip_speed", "friction damping mu f_n / slip_speed, m/s (the regularised Coulomb law)",
          1e-2, 1e-6, 1.0},
         {"accuracy", "integrator relative accuracy", 1e-3, 1e-8, 0.1},
-        {"integrator", "0: Runge-Kutta-Merson, 1: Runge-Kutta 3", 0, 0, 1},
+        {"integrator", "0: Runge-Kutta-Merson, 1: Runge-Kutta 3", 0, 0, 1, ParamType::kInteger},
         {"fixed_step", "s; > 0 replaces error control by steps of exactly this size", 0.0, 0.0,
          0.01}},
        [](const Scene& scene, const ParamValues& config) -> Result<std::unique_ptr<Simulation>> {

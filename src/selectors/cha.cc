@@ -24,7 +24,9 @@ void register_cha(SelectorRegistry& registry) {
       {"cha",
        "Centroid-Height: the box with the highest centroid (rank: z, m)",
        {},
-       [](const ParamValues&, const SelectorContext&) { return std::make_unique<Cha>(); }});
+       [](const ParamValues&, const SelectorContext&) { return std::make_unique<Cha>(); },
+       true,
+       "m"});
 }
 
 }  // namespace adom

@@ -121,12 +121,12 @@ void register_dba(SelectorRegistry& registry) {
        "Dynamics-Based: simulate the observed pile without each candidate; rank: the largest "
        "individual |dU| of the other observed boxes (J); the lowest wins",
        {{"horizon", "simulated seconds per rollout (it stops earlier at rest)", 1.0, 0.05, 20.0},
-        {"threads", "parallel rollouts (0: one per core)", 0, 0, 64},
+        {"threads", "parallel rollouts (0: one per core)", 0, 0, 64, ParamType::kInteger},
         {"shortcuts", "1: order candidates and stop hopeless rollouts (same choice), 0: off", 1, 0,
-         1},
+         1, ParamType::kBoolean},
         {"peak",
          "1: rank by the peak |dU| during the rollout, 0: by the final |dU| (no early stop)", 1, 0,
-         1},
+         1, ParamType::kBoolean},
         {"resolution", "J; ranks closer than this are tied (the lowest id wins): integration noise",
          1e-3, 0, 1e3}},
        [](const ParamValues& p, const SelectorContext& context) {
@@ -134,7 +134,9 @@ void register_dba(SelectorRegistry& registry) {
                                                 p.at("shortcuts") != 0.0 && p.at("peak") != 0.0,
                                                 p.at("peak") != 0.0, p.at("resolution")},
                                       context.physics);
-       }});
+       },
+       false,
+       "J"});
 }
 
 }  // namespace adom

@@ -61,10 +61,12 @@ void register_kba(SelectorRegistry& registry) {
         {"assume_support",
          "1: a box with no known downward contact (its support hidden) is taken to rest on one "
          "below; 0: no",
-         1, 0, 1}},
+         1, 0, 1, ParamType::kBoolean}},
        [](const ParamValues& p, const SelectorContext&) {
          return std::make_unique<Kba>(p.at("up_tolerance"), p.at("assume_support") != 0.0);
-       }});
+       },
+       true,
+       "sr"});
 }
 
 }  // namespace adom
