@@ -187,6 +187,21 @@ TEST(Perception, MedianPoseErrorsOnGeneratedPilesStayWithinBounds) {
   EXPECT_LT(median(ori[1]), 10.0);
 }
 
+// A generated pile once had a box thrown 118 m away (seed 2013, pile 425): the default camera
+// then stands ~180 m off and a range-limited frame would be empty. Perceived knowledge still
+// answers (with whatever markers are big enough to see), it does not fail.
+TEST(Perception, AWidelySpreadPileIsObservedNotRefused) {
+  Scene s = testing::support_and_lone_box();
+  s.boxes.push_back(aligned_box(9, {0.3, 0.3, 0.3}, 60, 100, 0));
+  ObserveOptions o;
+  o.knowledge = Knowledge::kPerceived;
+  const auto obs = observe(s, o);
+  ASSERT_TRUE(obs) << obs.error();
+  o.viewpoint = Eigen::Vector3d(2.5, 1.0, 1.5);  // near the three
+  const auto near = observe(s, o);
+  ASSERT_TRUE(near) << near.error();
+}
+
 TEST(Perception, OrientationErrorRespectsTheBoxSymmetries) {
   const Box b = aligned_box(1, {0.4, 0.3, 0.2}, 0, 0, 0);
   const Eigen::Quaterniond half_turn(Eigen::AngleAxisd(testing::kPi, Eigen::Vector3d::UnitX()));

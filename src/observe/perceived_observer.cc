@@ -2,6 +2,8 @@
 // Perceived knowledge: the simulated camera at the viewpoint renders the truth with its colour
 // markers, perception recovers the boxes it can see (docs/hardware.md), and their contacts are
 // inferred from those boxes alone.
+#include <cmath>
+
 #include "adom/observe.h"
 #include "adom/render.h"
 
@@ -21,6 +23,9 @@ class PerceivedObserver final : public Observer {
     RenderOptions render;
     render.depth_noise = options_.depth_noise;
     render.noise_seed = options_.noise_seed;
+    // This camera has no range limit: a pile spread wider than a Kinect's 10 m must not become
+    // an empty frame (which perception rightly refuses from a real sensor).
+    render.max_range = INFINITY;
     const Frame frame = render_frame(truth, *camera, &*table, render);
     auto perception = perceive(frame, *camera, *table, options_.perception);
     if (!perception) return perception.failure();

@@ -176,7 +176,8 @@ Frame render_frame(const Scene& scene, const CameraModel& camera, const Dimensio
     for (int u = 0; u < w; ++u) {
       const size_t i = static_cast<size_t>(v) * w + u;
       const Hit& hit = hits[i];
-      if (!(hit.depth <= options.max_range)) continue;  // background: black, no return
+      // Nothing hit, or out of range: black, no return.
+      if (!std::isfinite(hit.depth) || hit.depth > options.max_range) continue;
       // A headlight: faces turned towards the camera are brighter.
       const Eigen::Vector3d d = (camera.X_WC.linear() * camera.ray(u, v)).normalized();
       const double shade = 0.35 + 0.65 * std::max(0.0, -hit.normal.dot(d));
