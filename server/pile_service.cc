@@ -134,7 +134,7 @@ template <class Work>
 Status PileService::call(const char* name, grpc::ServerContext* ctx, const std::string& session,
                          Work&& work, bool needs_token) {
   const auto t0 = Clock::now();
-  Status status = stopping_     ? Status(StatusCode::UNAVAILABLE,
+  Status status = draining_     ? Status(StatusCode::UNAVAILABLE,
                                          "the server is shutting down; retry on another instance")
                   : needs_token ? authorize(ctx)
                                 : Status::OK;
@@ -237,8 +237,13 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
       auto made = rig_pile(req->rig(), scene, physics, limits_.recordings_dir, drivers_);
       if (!made) return status_of(made.failure());
       pile = std::move(made).value();
-      auto seen = pile->observe({.knowledge = Knowledge::kPerceived});
-      shown = scene ? *scene : seen->as_scene();
+      if (scene) {
+        shown = *scene;
+      } else {
+        auto seen = pile->observe({.knowledge = Knowledge::kPerceived});
+        if (!seen) return status_of(seen.failure());
+        shown = seen->as_scene();
+      }
     } else {
       shown = *scene;
       pile = simulated_pile(*scene, physics);

@@ -10,6 +10,7 @@
 #include "adom/io/proto.h"
 #include "adom/v1/pile_service.grpc.pb.h"
 #include "server.h"
+#include "test_utilities/scenes.h"
 
 namespace adom::testing {
 
@@ -48,6 +49,25 @@ grpc::Status rpc(Stub& stub, Method method, const Req& req, Res& res,
   ctx.set_deadline(std::chrono::system_clock::now() + timeout);
   ctx.set_wait_for_ready(wait_for_ready);
   return (stub.*method)(&ctx, req, &res);
+}
+
+// Boxes (two by default) 1 km up a frictionless 30 degree slope: whichever DBA removes, the other
+// slides for the whole 20 s rollout (it needs 20 s to reach the ground), far longer than the
+// deadline.
+inline Scene sliding_pair(int boxes = 2) {
+  Scene s;
+  const double a = deg(30);
+  const Eigen::Vector3d up(-std::sin(a), 0, std::cos(a)), along(std::cos(a), 0, std::sin(a));
+  s.walls.push_back(Plane{up, 0.0, 0.0});
+  for (int k = 0; k < boxes; ++k) {
+    Box b;
+    b.id = k + 1;
+    b.size = {0.3, 0.3, 0.2};
+    b.orientation = about_y(-a);
+    b.position = (1000.0 + 0.5 * k) * along + 0.1 * up;
+    s.boxes.push_back(b);
+  }
+  return s;
 }
 
 inline v1::SelectObjectRequest select_request(const std::string& session,

@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: Apache-2.0
+// A session's and the server's life around long calls: expiry, closing, shutdown, and a
+// generation past its deadline.
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "test_utilities/scenes.h"
+#include "test_utilities/test_server.h"
+
+namespace adom {
+namespace {
+
+using grpc::StatusCode;
+using testing::create_session;
+using testing::rpc;
+using testing::select_request;
+using testing::sliding_pair;
+using testing::TestServer;
+using Stub = v1::PileService::Stub;
+
+// A DBA selection that would run for minutes (sliding_pair, 20 s rollouts, no shortcuts).
+v1::SelectObjectRequest endless_dba(const std::string& session) {
+  auto slow = select_request(session, "dba");
+  (*slow.mutable_params())["horizon"] = 20;
+  (*slow.mutable_params())["shortcuts"] = 0;
+  (*slow.mutable_params())["peak"] = 0;
+  return slow;
+}
+
+TEST(Server, ASessionInUseDoesNotExpire) {
+  server::ServerOptions o;
+  o.limits.idle_expiry = std::chrono::seconds(1);
+  TestServer t(o);
+  // Six boxes sliding for 20 s each: a DBA of several seconds, far longer than the 1 s expiry.
+  const std::string id = create_session(*t.stub, sliding_pair(6));
+  v1::SelectObjectResponse sel;
+  const auto t0 = std::chrono::steady_clock::now();
+  const grpc::Status s =
+      rpc(*t.stub, &Stub::SelectObject, endless_dba(id), sel, std::chrono::seconds(120));
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_TRUE(s.ok()) << s.error_message();
+  ASSERT_GT(took, 1.5);  // the expiry and a reaper round passed while the call ran
+  v1::GetSceneRequest g;
+  g.set_session_id(id);
+  v1::GetSceneResponse scene;
+  EXPECT_TRUE(rpc(*t.stub, &Stub::GetScene, g, scene).ok());
+}
+
+TEST(Server, ClosingASessionStopsTheCallRunningOnIt) {
+  TestServer t;
+  const std::string id = create_session(*t.stub, sliding_pair());
+  grpc::Status s;
+  auto stub = t.new_stub();
+  std::chrono::steady_clock::time_point answered;
+  std::thread call([&] {
+    v1::SelectObjectResponse sel;
+    s = rpc(*stub, &Stub::SelectObject, endless_dba(id), sel, std::chrono::seconds(60));
+    answered = std::chrono::steady_clock::now();
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  v1::CloseSessionRequest close;
+  close.set_session_id(id);
+  v1::CloseSessionResponse closed;
+  ASSERT_TRUE(rpc(*t.stub, &Stub::CloseSession, close, closed).ok());
+  const auto at_close = std::chrono::steady_clock::now();
+  call.join();
+  EXPECT_EQ(s.error_code(), StatusCode::NOT_FOUND) << s.error_message();
+  EXPECT_NE(s.error_message().find("was closed"), std::string::npos) << s.error_message();
+  EXPECT_LT(std::chrono::duration<double>(answered - at_close).count(), 1.0);
+}
+
+TEST(Server, ShutdownAnswersRunningAndNewCallsWithUnavailable) {
+  TestServer t;
+  const std::string id = create_session(*t.stub, sliding_pair());
+  grpc::Status s;
+  auto stub = t.new_stub();
+  std::thread call([&] {
+    v1::SelectObjectResponse sel;
+    s = rpc(*stub, &Stub::SelectObject, endless_dba(id), sel, std::chrono::seconds(60));
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const auto t0 = std::chrono::steady_clock::now();
+  t.server->shutdown(std::chrono::milliseconds(300));
+  call.join();
+  EXPECT_EQ(s.error_code(), StatusCode::UNAVAILABLE) << s.error_message();
+  // Within the grace plus gRPC's margin (0.5 s) and a little.
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.5);
+}
+
+TEST(Server, ACreateSessionPastItsDeadlineLeavesNoSession) {
+  server::ServerOptions o;
+  o.limits.max_sessions = 1;
+  TestServer t(o);
+  v1::CreateSessionRequest req;
+  req.mutable_generator()->set_seed(3);
+  req.mutable_generator()->set_objects(25);  // seconds of simbody settling
+  v1::CreateSessionResponse res;
+  const auto t0 = std::chrono::steady_clock::now();
+  const grpc::Status s =
+      rpc(*t.stub, &Stub::CreateSession, req, res, std::chrono::milliseconds(300));
+  EXPECT_EQ(s.error_code(), StatusCode::DEADLINE_EXCEEDED) << s.error_message();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.5);
+  v1::ListSessionsResponse list;
+  ASSERT_TRUE(rpc(*t.stub, &Stub::ListSessions, v1::ListSessionsRequest{}, list).ok());
+  EXPECT_EQ(list.sessions_size(), 0);
+  // The one session slot is free.
+  create_session(*t.stub, testing::support_and_lone_box());
+}
+
+TEST(Server, SaysWhatItIs) {
+  TestServer t;
+  v1::GetServerInfoResponse info;
+  ASSERT_TRUE(rpc(*t.stub, &Stub::GetServerInfo, v1::GetServerInfoRequest{}, info).ok());
+  EXPECT_EQ(info.version().rfind("adom 0.", 0), 0u) << info.version();
+  EXPECT_EQ(info.default_engine(), "simbody");
+  EXPECT_EQ(std::count(info.engines().begin(), info.engines().end(), "mujoco"), 1);
+  EXPECT_EQ(std::count(info.selectors().begin(), info.selectors().end(), "kba"), 1);
+  EXPECT_EQ(std::count(info.arm_drivers().begin(), info.arm_drivers().end(), "replay"), 1);
+  EXPECT_FALSE(info.recordings());
+}
+
+}  // namespace
+}  // namespace adom
