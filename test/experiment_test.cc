@@ -247,6 +247,32 @@ TEST_F(Experiment, PlotsAreImagesWithLabelledAxes) {
   }
 }
 
+// A 3145762.5% "increase" over a full-knowledge mean of 1e-12 J is noise, not a finding.
+TEST(ExperimentTable, PercentIncreaseNeedsAFullMeanAboveTheResolution) {
+  ExperimentSpec spec;
+  spec.selectors = {{"kba", {}}};
+  auto rows_with = [](double full_du) {
+    std::vector<ResultRow> rows;
+    for (Knowledge k : {Knowledge::kFull, Knowledge::kPartial}) {
+      ResultRow r;
+      r.pile = 1, r.selector = "kba", r.knowledge = k, r.selected = 1, r.object = 2;
+      r.dU = k == Knowledge::kFull ? full_du : 2 * full_du + 1e-3;
+      rows.push_back(r);
+    }
+    return rows;
+  };
+  // The dU row's "% increase" line (the first of the two), full then partial column.
+  auto du_increase = [](const std::string& table) {
+    const size_t at = table.find("| % increase |");
+    return table.substr(at, table.find('\n', at) - at);
+  };
+  const std::string noise = table1_markdown(rows_with(1e-12), spec);
+  EXPECT_EQ(du_increase(noise), "| % increase | N/A | N/A |");
+  EXPECT_NE(noise.find("below 1e-6"), std::string::npos);
+  // (1.001 - 0.5) / 0.5 = 100.2%
+  EXPECT_EQ(du_increase(table1_markdown(rows_with(0.5), spec)), "| % increase | N/A | 100.2% |");
+}
+
 TEST(ExperimentCsv, RoundTripsExactly) {
   ResultRow a;
   a.pile = 3, a.seed = 18446744073709551615ull, a.objects = 7, a.selector = "kba";

@@ -34,8 +34,11 @@ std::string num(double x) {
   return buf;
 }
 
+// Means below this (J for dU, m for dS) are integration noise: a percentage of them means nothing.
+constexpr double kResolution = 1e-6;
+
 std::string percent(double full, double partial) {
-  if (!(full > 0) || std::isnan(partial)) return "N/A";
+  if (!(full >= kResolution) || std::isnan(partial)) return "N/A";
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1f%%", 100.0 * (partial - full) / full);
   return buf;
@@ -117,7 +120,8 @@ std::string table1_markdown(const std::vector<ResultRow>& rows, const Experiment
          (spec.hidden_contacts_known ? "observed boxes' contacts with hidden boxes are known"
                                      : "contacts with hidden boxes are unknown") +
          ". Physics: the " + spec.physics.engine +
-         " engine (experiment.json lists every parameter).\n\n";
+         " engine (experiment.json lists every parameter). % increase is N/A where the "
+         "full-knowledge mean is below 1e-6 (J or m: integration noise).\n\n";
   out += head + "\n" + rule + "\n";
   out +=
       line("Mean runtime (s)", [&](const Key&, const Column& c) { return num(seconds(c).mean()); });
