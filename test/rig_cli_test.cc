@@ -73,6 +73,10 @@ TEST(RigCli, SelectOnPerceivedKnowledge) {
       adom("select --scene " + fig10b_file() + kCamera + " --selector kba --knowledge perceived");
   ASSERT_EQ(run.code, 0) << run.err;
   EXPECT_EQ(nlohmann::json::parse(run.out)["selected"], 3);
+  const auto noisy = adom("select --scene " + fig10b_file() + kCamera +
+                          " --selector kba --knowledge perceived --depth-noise 1.425e-3");
+  ASSERT_EQ(noisy.code, 0) << noisy.err;
+  EXPECT_EQ(nlohmann::json::parse(noisy.out)["observed"].size(), 3u);
 }
 
 TEST(RigCli, BadFlagsExit2WithASentence) {
@@ -87,6 +91,8 @@ TEST(RigCli, BadFlagsExit2WithASentence) {
       {"perceive --scene " + scene + " --inflate 0.5 --out " + out, "inflation"},
       {"perceive --scene " + scene + " --viewpoint 0,0,0.3 --out " + out, "inside box"},
       {"select --scene " + scene + " --selector kba --knowledge seen", "perceived"},
+      {"select --scene " + scene + " --selector kba --knowledge perceived --depth-noise -1",
+       "depth noise"},
   };
   for (const auto& [args, words] : cases) {
     const auto run = adom(args);

@@ -63,10 +63,11 @@ std::string select_json(const adom::v1::SelectResult& msg) {
 }
 
 adom::Observation observe_or_throw(const adom::Scene& scene, const std::string& knowledge,
-                                   const std::vector<double>& viewpoint,
-                                   bool hidden_contacts_known) {
+                                   const std::vector<double>& viewpoint, bool hidden_contacts_known,
+                                   double depth_noise) {
   adom::ObserveOptions options;
   options.hidden_contacts_known = hidden_contacts_known;
+  options.depth_noise = depth_noise;
   options.knowledge = need(adom::knowledge_from_string(knowledge));
   if (!viewpoint.empty()) {
     if (viewpoint.size() != 3) throw BadInput{"--viewpoint takes x,y,z"};
@@ -147,6 +148,10 @@ int main(int argc, char** argv) {
                 "partial knowledge: observed boxes' contacts with hidden boxes are known "
                 "(docs/selectors.md)");
 
+  double depth_noise = 0.0;
+  sel->add_option("--depth-noise", depth_noise,
+                  "perceived knowledge: depth noise k in sigma = k z^2, 1/m (1.425e-3: Kinect)")
+      ->capture_default_str();
   add_physics_options(sel, physics_options);  // DBA's rollouts
 
   auto* list =
@@ -204,7 +209,7 @@ int main(int argc, char** argv) {
       const auto selector = need(adom::default_registry().create(selector_name, values, {physics}));
       const auto scene = need(adom::load_scene(scene_path));
       const adom::Observation obs =
-          observe_or_throw(scene, knowledge, viewpoint, hidden_contacts_known);
+          observe_or_throw(scene, knowledge, viewpoint, hidden_contacts_known, depth_noise);
       const adom::Selection selection = selector->rank(obs, adom::StopCondition{});
       write_or_print("", select_json(adom::io::to_proto(selector_name, obs, selection)));
     } else if (rig.render->parsed() || rig.perceive->parsed()) {
