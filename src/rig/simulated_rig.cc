@@ -68,6 +68,14 @@ class SimulatedArm final : public Arm {
   std::shared_ptr<SimulatedWorld> world_;
 };
 
+// How deep the box's deepest corner is inside the support's solid (negative: clear of it).
+double depth_in(const Box& box, const Plane& support) {
+  double d = -INFINITY;
+  for (const Eigen::Vector3d& c : box.corners())
+    d = std::max(d, support.offset - support.normal.dot(c));
+  return d;
+}
+
 double depth_against(const geometry::BoxGeom& moving, const Scene& scene, size_t j) {
   geometry::PairContact c;
   return geometry::box_box_contact(moving, geometry::geom_of(scene.boxes[j]), c) ? c.depth
@@ -86,12 +94,7 @@ std::optional<int> sweep_blocker(const Scene& scene, int id, const Eigen::Vector
   std::vector<double> start(scene.boxes.size()), start_plane(supports.size());
   for (size_t j = 0; j < scene.boxes.size(); ++j)
     if (j != index) start[j] = depth_against(moving, scene, j);
-  for (size_t k = 0; k < supports.size(); ++k) {
-    double d = -INFINITY;
-    for (const Eigen::Vector3d& c : box.corners())
-      d = std::max(d, supports[k].offset - supports[k].normal.dot(c));
-    start_plane[k] = d;
-  }
+  for (size_t k = 0; k < supports.size(); ++k) start_plane[k] = depth_in(box, supports[k]);
   // Far enough that the box has left the scene's bounds entirely.
   const Eigen::AlignedBox3d bounds = scene.bounds();
   const double travel = bounds.diagonal().norm() + box.size.norm();
@@ -102,13 +105,9 @@ std::optional<int> sweep_blocker(const Scene& scene, int id, const Eigen::Vector
         return scene.boxes[j].id;
     Box moved = box;
     moved.position = moving.center;
-    for (size_t k = 0; k < supports.size(); ++k) {
-      double d = -INFINITY;  // how deep the deepest corner is inside the support's solid
-      for (const Eigen::Vector3d& c : moved.corners())
-        d = std::max(d, supports[k].offset - supports[k].normal.dot(c));
-      if (d > std::max(start_plane[k], 0.0) + kSweepTolerance)
+    for (size_t k = 0; k < supports.size(); ++k)
+      if (depth_in(moved, supports[k]) > std::max(start_plane[k], 0.0) + kSweepTolerance)
         return k == 0 ? kGroundId : -static_cast<int>(k);
-    }
   }
   return std::nullopt;
 }
