@@ -82,17 +82,6 @@ v1::KnowledgeMode mode_of(Knowledge k) {
   return v1::KNOWLEDGE_MODE_UNSPECIFIED;
 }
 
-v1::RemoveResult observed_result(int removed, const Disturbance& d) {
-  v1::RemoveResult m;
-  m.set_removed(removed);
-  m.set_max_du(d.max_dU), m.set_sum_du(d.sum_dU), m.set_max_ds(d.max_dS), m.set_sum_ds(d.sum_dS);
-  for (const BoxDisturbance& b : d.boxes) {
-    v1::BoxDisturbance* o = m.add_objects();
-    o->set_id(b.id), o->set_du(b.dU), o->set_ds(b.dS);
-  }
-  return m;
-}
-
 // The time taken does not depend on where the strings differ (the length is not a secret).
 bool equal_in_constant_time(const std::string& a, const std::string& b) {
   if (a.size() != b.size()) return false;
@@ -384,7 +373,7 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
       event.set_sim_time(removal->truth->settle_time);
     }
     if (removal->observed) {
-      *res->mutable_observed() = observed_result(id, *removal->observed);
+      *res->mutable_observed() = io::to_proto(id, *removal->observed);
       if (!removal->truth) res->set_within_threshold(removal->observed->max_dU <= threshold);
     }
     *res->mutable_scene() = io::to_proto(shown);

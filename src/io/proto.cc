@@ -98,22 +98,27 @@ v1::Scene to_proto(const Scene& scene) {
   return msg;
 }
 
-v1::RemoveResult to_proto(const Removal& r) {
+v1::RemoveResult to_proto(int removed, const Disturbance& d) {
   v1::RemoveResult m;
-  m.set_removed(r.removed);
-  m.set_rest(r.rest);
-  m.set_max_du(r.disturbance.max_dU);
-  m.set_sum_du(r.disturbance.sum_dU);
-  m.set_max_ds(r.disturbance.max_dS);
-  m.set_sum_ds(r.disturbance.sum_dS);
-  m.set_settle_time(r.settle_time);
-  m.set_certified_drift(r.certificate.drift.distance);
-  for (const BoxDisturbance& b : r.disturbance.boxes) {
+  m.set_removed(removed);
+  m.set_max_du(d.max_dU);
+  m.set_sum_du(d.sum_dU);
+  m.set_max_ds(d.max_dS);
+  m.set_sum_ds(d.sum_dS);
+  for (const BoxDisturbance& b : d.boxes) {
     v1::BoxDisturbance* o = m.add_objects();
     o->set_id(b.id);
     o->set_du(b.dU);
     o->set_ds(b.dS);
   }
+  return m;
+}
+
+v1::RemoveResult to_proto(const Removal& r) {
+  v1::RemoveResult m = to_proto(r.removed, r.disturbance);
+  m.set_rest(r.rest);
+  m.set_settle_time(r.settle_time);
+  m.set_certified_drift(r.certificate.drift.distance);
   return m;
 }
 

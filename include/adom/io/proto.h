@@ -30,6 +30,8 @@ v1::Box to_proto(const Box& box);
 v1::Contact to_proto(const Contact& contact);
 
 v1::RemoveResult to_proto(const Removal& removal);
+/// Only the disturbance (a hardware removal measured between two observations: no settle).
+v1::RemoveResult to_proto(int removed, const Disturbance& disturbance);
 v1::SettleResult to_proto(const SettleOutcome& outcome, const RestCertificate& certificate);
 v1::EngineList to_proto(const EngineRegistry& engines);
 v1::ContactsResult to_proto(const std::vector<BoxContacts>& contacts);
