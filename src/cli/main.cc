@@ -69,10 +69,7 @@ adom::Observation observe_or_throw(const adom::Scene& scene, const std::string& 
   options.hidden_contacts_known = hidden_contacts_known;
   options.depth_noise = depth_noise;
   options.knowledge = need(adom::knowledge_from_string(knowledge));
-  if (!viewpoint.empty()) {
-    if (viewpoint.size() != 3) throw BadInput{"--viewpoint takes x,y,z"};
-    options.viewpoint = Eigen::Vector3d(viewpoint[0], viewpoint[1], viewpoint[2]);
-  }
+  options.viewpoint = adom::cli::vector_option(viewpoint, "--viewpoint");
   return need(adom::observe(scene, options));
 }
 

@@ -18,12 +18,6 @@
 namespace adom::cli {
 namespace {
 
-std::optional<Eigen::Vector3d> vector_option(const std::vector<double>& v, const char* flag) {
-  if (v.empty()) return std::nullopt;
-  if (v.size() != 3) throw BadInput{std::string(flag) + " takes x,y,z"};
-  return Eigen::Vector3d(v[0], v[1], v[2]);
-}
-
 void write_rgb(const std::string& path, const Frame& frame, std::vector<uint8_t> rgb) {
   need(io::write_png(path, io::Image<uint8_t>{frame.width, frame.height, 3, std::move(rgb)}));
 }
