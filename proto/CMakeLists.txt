@@ -20,3 +20,27 @@ protobuf_generate(TARGET adom_grpc LANGUAGE grpc GENERATE_EXTENSIONS .grpc.pb.h 
                   PLUGIN "protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>")
 target_link_libraries(adom_grpc PUBLIC adom_proto gRPC::grpc++)
 set_target_properties(adom_grpc PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Python stubs for scripted clients (examples/python), importable as `adom.v1` from
+# build/python. Debian's python3-grpc-tools bundles a protoc too old for proto3 `optional`, so
+# the system protoc and grpc_python_plugin generate them (TOOLCHAIN-NOTES).
+find_program(ADOM_GRPC_PYTHON_PLUGIN grpc_python_plugin REQUIRED)
+set(ADOM_PYTHON_OUT ${PROJECT_BINARY_DIR}/python)
+set(ADOM_PYTHON_STUBS ${ADOM_PYTHON_OUT}/adom/__init__.py ${ADOM_PYTHON_OUT}/adom/v1/__init__.py
+                      ${ADOM_PYTHON_OUT}/adom/v1/pile_service_pb2_grpc.py)
+foreach(proto ${ADOM_PROTOS} adom/v1/pile_service.proto)
+  get_filename_component(stem ${proto} NAME_WE)
+  list(APPEND ADOM_PYTHON_STUBS ${ADOM_PYTHON_OUT}/adom/v1/${stem}_pb2.py)
+endforeach()
+add_custom_command(
+  OUTPUT ${ADOM_PYTHON_STUBS}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${ADOM_PYTHON_OUT}/adom/v1
+  COMMAND protobuf::protoc -I ${CMAKE_CURRENT_SOURCE_DIR} --python_out=${ADOM_PYTHON_OUT}
+          --grpc_out=${ADOM_PYTHON_OUT} --plugin=protoc-gen-grpc=${ADOM_GRPC_PYTHON_PLUGIN}
+          ${ADOM_PROTOS} adom/v1/pile_service.proto
+  COMMAND ${CMAKE_COMMAND} -E touch ${ADOM_PYTHON_OUT}/adom/__init__.py
+          ${ADOM_PYTHON_OUT}/adom/v1/__init__.py
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  DEPENDS ${ADOM_PROTOS} adom/v1/pile_service.proto
+  COMMENT "Generating the Python stubs in ${ADOM_PYTHON_OUT}")
+add_custom_target(adom_python ALL DEPENDS ${ADOM_PYTHON_STUBS})

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
+# Runs the scripted-client examples end to end against a fresh adom-server:
+#   examples_test.sh ADOM_SERVER ADOM_CLIENT CPP_EXAMPLE PYTHON_STUBS_DIR EXAMPLES_DIR
+# Both examples clear the same seeded pile; they must remove every box, report the same steps
+# (the server is deterministic, so two clients of one pile agree line for line) and leave no
+# session behind.
+set -euo pipefail
+server=$1 client=$2 cpp_example=$3 stubs=$4 examples=$5
+work=$(mktemp -d)
+"$server" --listen 127.0.0.1:0 --log-level warn --engine mujoco >"$work/server.txt" &
+pid=$!
+trap 'kill "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true; rm -rf "$work"' EXIT
+for _ in $(seq 200); do
+  grep -q '^listening on' "$work/server.txt" && break
+  sleep 0.05
+done
+port=$(sed -n 's/^listening on .*:\([0-9][0-9]*\)$/\1/p' "$work/server.txt")
+[[ -n $port ]] || { echo "adom-server did not start"; exit 1; }
+args=(--server "127.0.0.1:$port" --seed 1 --objects 10)
+
+"$cpp_example" "${args[@]}" --selector kba | tee "$work/cpp.txt"
+PYTHONPATH=$stubs /usr/bin/python3 "$examples/python/clear_pile.py" "${args[@]}" --selector kba |
+  tee "$work/py.txt"
+
+for f in cpp py; do
+  grep -q '^cleared in 10 removals' "$work/$f.txt" || { echo "$f: the pile was not cleared"; exit 1; }
+  # One box fewer after every step: 5 left, then 4, ..., 0.
+  left=$(sed -n 's/.*, \([0-9]*\) left$/\1/p' "$work/$f.txt" | tr '\n' ' ')
+  [[ $left == "9 8 7 6 5 4 3 2 1 0 " ]] || { echo "$f: boxes left after each step: $left"; exit 1; }
+done
+diff <(tail -n +2 "$work/cpp.txt") <(tail -n +2 "$work/py.txt") ||
+  { echo "the C++ and Python clients disagree on the same pile"; exit 1; }
+
+sessions=$("$client" --server "127.0.0.1:$port" sessions)
+if grep -q sessionId <<<"$sessions"; then echo "a session was left open: $sessions"; exit 1; fi
+
+# A failed call is a sentence with the status, exit 1, and no session left behind.
+if PYTHONPATH=$stubs /usr/bin/python3 "$examples/python/clear_pile.py" "${args[@]}" \
+    --selector nope 2>"$work/err.txt"; then
+  echo "an unknown selector was accepted"; exit 1
+fi
+grep -q 'SelectObject failed: NOT_FOUND' "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
+if "$cpp_example" "${args[@]}" --selector nope 2>"$work/err.txt"; then
+  echo "an unknown selector was accepted"; exit 1
+fi
+grep -q 'SelectObject failed: NOT_FOUND' "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
+# adom-client clear refuses a misspelt selector before generating a pile for it.
+if "$client" --server "127.0.0.1:$port" clear --seed 1 --objects 10 --selector nope 2>"$work/err.txt"; then
+  echo "adom-client clear accepted an unknown selector"; exit 1
+fi
+grep -q "no selector named 'nope' (known: cha, dba, kba)" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
+sessions=$("$client" --server "127.0.0.1:$port" sessions)
+if grep -q sessionId <<<"$sessions"; then echo "a failed run left a session: $sessions"; exit 1; fi
+
+# adom-client watch prints one line per event, as README says.
+id=$("$client" --server "127.0.0.1:$port" create --seed 3 --objects 5 --engine mujoco)
+"$client" --server "127.0.0.1:$port" watch --session "$id" >"$work/watch.txt" &
+watcher=$!
+for _ in $(seq 200); do
+  grep -q '^WATCHING' "$work/watch.txt" && break
+  sleep 0.05
+done
+"$client" --server "127.0.0.1:$port" remove --session "$id" --object 1 >/dev/null
+"$client" --server "127.0.0.1:$port" close --session "$id"
+wait "$watcher"
+kinds=$(cut -d' ' -f1 "$work/watch.txt" | uniq | tr '\n' ' ')
+[[ $kinds == "WATCHING REMOVING POSES SETTLED CLOSED " ]] || { cat "$work/watch.txt"; exit 1; }
+grep -Eq '^SETTLED sim_time=[0-9.]+ object=1 boxes=4 max_du=[-0-9.e]+ sum_du=[-0-9.e]+ rest=(true|false)$' \
+  "$work/watch.txt" || { cat "$work/watch.txt"; exit 1; }
+echo "examples: both clients cleared the pile"
