@@ -35,6 +35,7 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+find_package(TinyGLTF REQUIRED)  # Debian builds it as a shared library (its README.Debian)
 
 # The revision, when configured from a git checkout (empty otherwise), for --version.
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
@@ -45,6 +46,7 @@ add_subdirectory(proto)
 add_subdirectory(src)
 add_subdirectory(server)
 add_subdirectory(client)
+add_subdirectory(examples)
 
 if(ADOM_FUZZ)
   add_subdirectory(test/fuzz)

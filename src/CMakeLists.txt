@@ -64,6 +64,7 @@ add_library(adom
   pile/hardware_pile.cc
   perception/pose_error.cc
   io/png.cc
+  io/gltf.cc
   io/rig_files.cc
   plugins/plugin_loader.cc
   selectors/selector_registry.cc
@@ -76,7 +77,9 @@ add_library(adom
   experiment/results_csv.cc
   experiment/table1.cc
   experiment/plots.cc
+  experiment/experiment_dir.cc
   experiment/experiment.cc
+  experiment/merge.cc
   io/proto.cc
   io/scene_io.cc
   $<TARGET_OBJECTS:adom_simbody>
@@ -88,7 +91,7 @@ target_include_directories(adom
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adom
   PUBLIC Eigen3::Eigen adom_proto spdlog::spdlog Threads::Threads
-  PRIVATE ${Simbody_LIBRARIES} fcl ${MUJOCO_LIBRARY} ${OpenCV_LIBS} PNG::PNG ${CMAKE_DL_LIBS})
+  PRIVATE ${Simbody_LIBRARIES} fcl ${MUJOCO_LIBRARY} ${OpenCV_LIBS} PNG::PNG TinyGLTF::TinyGLTF ${CMAKE_DL_LIBS})
 target_compile_options(adom PRIVATE -Wall -Wextra)
 set_target_properties(adom PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -25,6 +25,9 @@ struct RenderOptions {
 };
 
 /// Renders `scene` as the camera sees it. `markers` may be null (no rectangles drawn).
+/// The pale colour `adom render` gives the box at `index` (a palette hue, lightened).
+Rgb illustration_colour(int index);
+
 Frame render_frame(const Scene& scene, const CameraModel& camera, const DimensionTable* markers,
                    const RenderOptions& options = {});
 

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "adom/io/gltf.h"
 #include "adom/io/png.h"
 #include "adom/io/proto.h"
 #include "adom/io/rig_files.h"
@@ -45,6 +46,12 @@ int render(const RigCommands& c, const Scene& scene) {
   const Frame frame = render_frame(scene, camera, nullptr, options);
   write_rgb(c.out, frame,
             annotated_picture(frame, render_ids(scene, camera), camera, scene, arrow));
+  return 0;
+}
+
+int export_model(const RigCommands& c, const Scene& scene) {
+  if (c.format != "gltf") throw BadInput{"--format: the one 3-D format is gltf"};
+  need(io::write_gltf(c.out, scene));
   return 0;
 }
 
@@ -103,6 +110,12 @@ void add_rig_commands(CLI::App& app, RigCommands& c) {
   c.render->add_option("--width", c.width, "picture width in pixels (height 3/4 of it)")
       ->capture_default_str();
 
+  c.exporter = app.add_subcommand(
+      "export", "write a pile as a 3-D model for glTF viewers (each box a node named by its id)");
+  c.exporter->add_option("--scene", c.scene, "scene file")->required();
+  c.exporter->add_option("--format", c.format, "gltf")->capture_default_str();
+  c.exporter->add_option("--out", c.out, "*.glb (binary glTF) or *.gltf (text)")->required();
+
   c.perceive = app.add_subcommand(
       "perceive", "the simulated RGB-D camera's frames of a pile and the boxes perceived in them");
   c.perceive->add_option("--scene", c.scene, "scene file (the truth)")->required();
@@ -124,8 +137,11 @@ void add_rig_commands(CLI::App& app, RigCommands& c) {
 }
 
 int run_rig_command(const RigCommands& c) {
+  if (!c.perceive->parsed()) check_writable(c.out, "--out");  // perceive's --out is a folder
   const Scene scene = need(load_scene(c.scene));
-  return c.render->parsed() ? render(c, scene) : perceive(c, scene);
+  if (c.render->parsed()) return render(c, scene);
+  if (c.exporter->parsed()) return export_model(c, scene);
+  return perceive(c, scene);
 }
 
 }  // namespace adom::cli

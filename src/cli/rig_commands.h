@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// `adom render` (a picture of a pile for people) and `adom perceive` (the simulated camera's
-// frames and what perception recovers from them, against the truth).
+// Views of a pile: `adom render` (a picture for people), `adom export` (a 3-D model for glTF
+// viewers) and `adom perceive` (the simulated camera's frames and what perception recovers from
+// them, against the truth).
 
 #include <CLI/CLI.hpp>
 #include <optional>
@@ -13,13 +14,16 @@ namespace adom::cli {
 struct RigCommands {
   CLI::App* render = nullptr;
   CLI::App* perceive = nullptr;
-  std::string scene, out;
+  CLI::App* exporter = nullptr;  // `adom export`
+  std::string scene, out, format = "gltf";
   std::vector<double> viewpoint, direction;
   std::optional<int> highlight;
   int width = 1280;
   int noise = 0;
   uint64_t noise_seed = 1;
   double inflate = 1.0;
+
+  bool parsed() const { return render->parsed() || perceive->parsed() || exporter->parsed(); }
 };
 
 void add_rig_commands(CLI::App& app, RigCommands& commands);

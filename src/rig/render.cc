@@ -86,14 +86,6 @@ bool intersect(const BoxInCamera& p, double u, double v, double best, double& de
   return true;
 }
 
-// Pale, so that the highlighted box's saturated red stands out.
-Rgb illustration_colour(int index) {
-  const Rgb c = palette_colour(index % kPaletteSize);
-  Rgb out;
-  for (int k = 0; k < 3; ++k) out[k] = static_cast<uint8_t>(c[k] * 2 / 5 + 140);
-  return out;
-}
-
 Rgb box_colour(const BoxInCamera& p, size_t index, int face, const Eigen::Vector3d& point,
                const DimensionTable* markers, const RenderOptions& options) {
   if (options.illustration)
@@ -153,6 +145,14 @@ std::vector<Hit> cast(const Scene& scene, const CameraModel& camera, const Dimen
 }
 
 }  // namespace
+
+// Pale, so that the highlighted box's saturated red stands out.
+Rgb illustration_colour(int index) {
+  const Rgb c = palette_colour(index % kPaletteSize);
+  Rgb out;
+  for (int k = 0; k < 3; ++k) out[k] = static_cast<uint8_t>(c[k] * 2 / 5 + 140);
+  return out;
+}
 
 std::vector<int> render_ids(const Scene& scene, const CameraModel& camera, double max_range) {
   RenderOptions options;
