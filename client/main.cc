@@ -30,7 +30,7 @@ struct Options {
   std::string knowledge;  // empty: the session's default (full; perceived for hardware)
   std::vector<double> viewpoint;
   bool hidden_contacts_known = false;
-  std::string backend = "simulated", recording, table_path, frames_dir;
+  std::string backend = "simulated", recording, table_path, frames_dir, gltf_path;
   double depth_noise = 0.0;
   uint64_t seed = 1;
   int objects = 0, object = 0, max_steps = 1000;
@@ -217,6 +217,18 @@ int clear_session(Client& c, const Options& o, const std::string& session);
 // is closed when it ends, also on an error; a session it was given is left open.
 int clear(Client& c, const Options& o) {
   if (!o.session.empty()) return clear_session(c, o, o.session);
+  // A misspelt selector is refused before a pile is generated for it.
+  const auto listed = c.call<adom::v1::ListSelectorsRequest, adom::v1::ListSelectorsResponse>(
+      "ListSelectors", {}, &PileService::Stub::ListSelectors);
+  bool found = false;
+  std::string known;
+  for (const auto& d : listed.selectors()) {
+    found = found || d.name() == o.selector;
+    known += (known.empty() ? "" : ", ") + d.name();
+  }
+  if (!found)
+    throw std::invalid_argument("the server has no selector named '" + o.selector +
+                                "' (known: " + known + ")");
   const std::string session = create(c, o);
   try {
     const int code = clear_session(c, o, session);
@@ -281,9 +293,15 @@ int watch(Client& c, const Options& o) {
   auto reader = c.stub().WatchSession(&ctx, req);
   adom::v1::WatchSessionResponse event;
   while (reader->Read(&event)) {
-    std::printf("%s sim_time=%.2f object=%d boxes=%d\n",
-                adom::v1::SessionEventKind_Name(event.kind()).c_str(), event.sim_time(),
+    // One line per event (README): the kind without its prefix, then what it carries.
+    std::string kind = adom::v1::SessionEventKind_Name(event.kind());
+    kind = kind.substr(std::string("SESSION_EVENT_KIND_").size());
+    std::printf("%s sim_time=%.2f object=%d boxes=%d", kind.c_str(), event.sim_time(),
                 event.object_id(), event.scene().objects_size());
+    if (event.has_result())
+      std::printf(" max_du=%.4g sum_du=%.4g rest=%s", event.result().max_du(),
+                  event.result().sum_du(), event.result().rest() ? "true" : "false");
+    std::printf("\n");
     std::fflush(stdout);
   }
   const grpc::Status s = reader->Finish();
@@ -395,6 +413,7 @@ int main(int argc, char** argv) {
   add_session(watch_cmd);
   auto* scene_cmd = app.add_subcommand("scene", "the session's pile now");
   add_session(scene_cmd);
+  scene_cmd->add_option("--gltf", o.gltf_path, "also save the pile as binary glTF (.glb) here");
   auto* close_cmd = app.add_subcommand("close", "close a session");
   add_session(close_cmd);
   auto* sessions_cmd = app.add_subcommand("sessions", "list the server's sessions");
@@ -437,8 +456,16 @@ int main(int argc, char** argv) {
     if (scene_cmd->parsed()) {
       GetSceneRequest req;
       req.set_session_id(o.session);
-      print(
-          c.call<GetSceneRequest, GetSceneResponse>("GetScene", req, &PileService::Stub::GetScene));
+      req.set_gltf(!o.gltf_path.empty());
+      auto res =
+          c.call<GetSceneRequest, GetSceneResponse>("GetScene", req, &PileService::Stub::GetScene);
+      if (!o.gltf_path.empty()) {
+        std::ofstream f(o.gltf_path, std::ios::binary);
+        f << res.glb();
+        if (!f) throw std::runtime_error("cannot write " + o.gltf_path);
+        res.clear_glb();  // saved; not printed as base64
+      }
+      print(res);
     }
     if (close_cmd->parsed()) {
       CloseSessionRequest req;

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "adom/generator.h"
+#include "adom/io/gltf.h"
 #include "adom/io/png.h"
 #include "adom/io/proto.h"
 #include "adom/io/rig_files.h"
@@ -68,18 +69,6 @@ Status read_knowledge(const v1::Knowledge& k, ObserveOptions& options) {
   options.hidden_contacts_known = k.hidden_contacts_known();
   if (k.has_depth_noise()) options.depth_noise = k.depth_noise();
   return Status::OK;
-}
-
-v1::KnowledgeMode mode_of(Knowledge k) {
-  switch (k) {
-    case Knowledge::kFull:
-      return v1::KNOWLEDGE_MODE_FULL;
-    case Knowledge::kPartial:
-      return v1::KNOWLEDGE_MODE_PARTIAL;
-    case Knowledge::kPerceived:
-      return v1::KNOWLEDGE_MODE_PERCEIVED;
-  }
-  return v1::KNOWLEDGE_MODE_UNSPECIFIED;
 }
 
 // The time taken does not depend on where the strings differ (the length is not a secret).
@@ -206,9 +195,13 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
       PileSpec spec;
       spec.seed = req->generator().seed();
       spec.objects = req->generator().objects();
-      if (spec.objects > limits_.max_boxes)
+      // objects 0 draws the count, up to max_objects: the limit holds for every draw.
+      if ((spec.objects == 0 ? spec.max_objects : spec.objects) > limits_.max_boxes)
         return {StatusCode::RESOURCE_EXHAUSTED,
-                "this server generates at most " + std::to_string(limits_.max_boxes) + " boxes"};
+                "this server generates at most " + std::to_string(limits_.max_boxes) + " boxes" +
+                    (spec.objects == 0
+                         ? " (objects 0 draws up to " + std::to_string(spec.max_objects) + ")"
+                         : "")};
       if (auto e = spec.invalid_reason(); !e.empty()) return invalid("generator: " + e);
       const StopCondition stop = stop_condition(ctx);
       auto made =
@@ -258,7 +251,7 @@ Status PileService::Observe(grpc::ServerContext* ctx, const v1::ObserveRequest* 
             observe_session(ctx, req->session_id(), req->knowledge(), session, lock, observation);
         !s.ok())
       return s;
-    res->set_mode(mode_of(observation.knowledge));
+    res->set_mode(io::to_proto(observation.knowledge));
     *res->mutable_viewpoint() = io::to_proto(observation.viewpoint);
     for (const ObservedBox& b : observation.boxes) {
       v1::ObservedObject* o = res->add_objects();
@@ -431,6 +424,11 @@ Status PileService::GetScene(grpc::ServerContext* ctx, const v1::GetSceneRequest
     std::lock_guard lock(session->scene_mutex);
     *res->mutable_scene() = io::to_proto(session->scene);
     for (int id : session->removed) res->add_removed(id);
+    if (req->gltf()) {
+      auto glb = io::scene_to_gltf(session->scene);
+      if (!glb) return status_of(glb.failure());
+      res->set_glb(std::move(*glb));
+    }
     return Status::OK;
   });
 }

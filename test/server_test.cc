@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "adom/generator.h"
+#include "adom/io/gltf.h"
 #include "adom/observation.h"
 #include "adom/scene_io.h"
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -97,6 +98,11 @@ TEST(Server, EveryRpcOnAHandBuiltPile) {
   EXPECT_EQ(scene.scene().objects_size(), 2);
   ASSERT_EQ(scene.removed_size(), 1);
   EXPECT_EQ(scene.removed(0), 1);
+  EXPECT_TRUE(scene.glb().empty());  // only when asked for
+  greq.set_gltf(true);
+  ASSERT_TRUE(rpc(*t.stub, &Stub::GetScene, greq, scene).ok());
+  EXPECT_EQ(scene.glb(), *io::scene_to_gltf(*io::from_proto(scene.scene())));  // adom export's
+  greq.set_gltf(false);
 
   v1::ListSessionsResponse sessions;
   ASSERT_TRUE(rpc(*t.stub, &Stub::ListSessions, v1::ListSessionsRequest{}, sessions).ok());
@@ -168,6 +174,16 @@ TEST(Server, CreatesAGeneratedPileAndObservesItPartially) {
   ASSERT_TRUE(rpc(*t.stub, &Stub::Observe, oreq, obs).ok());
   EXPECT_EQ(obs.objects_size() + obs.hidden_size(), 5);
   for (const auto& o : obs.objects()) EXPECT_GE(o.visible_vertices(), 5);
+  EXPECT_EQ(obs.mode(), v1::KNOWLEDGE_MODE_PARTIAL);
+  // A selection answers in the enum it was asked in.
+  v1::SelectObjectRequest sreq;
+  sreq.set_session_id(res.session_id());
+  sreq.set_selector("cha");
+  *sreq.mutable_knowledge() = oreq.knowledge();
+  v1::SelectObjectResponse sel;
+  ASSERT_TRUE(rpc(*t.stub, &Stub::SelectObject, sreq, sel).ok());
+  EXPECT_EQ(sel.result().knowledge(), v1::KNOWLEDGE_MODE_PARTIAL);
+  EXPECT_EQ(sel.result().observed_size(), obs.objects_size());
 
   // Both readings of partial knowledge give what the library observes; this pile has an observed
   // box touching a hidden one, so the readings differ.

@@ -141,6 +141,18 @@ v1::ContactsResult to_proto(const std::vector<BoxContacts>& contacts) {
   return m;
 }
 
+v1::KnowledgeMode to_proto(Knowledge knowledge) {
+  switch (knowledge) {
+    case Knowledge::kFull:
+      return v1::KNOWLEDGE_MODE_FULL;
+    case Knowledge::kPartial:
+      return v1::KNOWLEDGE_MODE_PARTIAL;
+    case Knowledge::kPerceived:
+      return v1::KNOWLEDGE_MODE_PERCEIVED;
+  }
+  return v1::KNOWLEDGE_MODE_UNSPECIFIED;
+}
+
 v1::SelectResult to_proto(const std::string& selector, const Observation& obs,
                           const Selection& sel) {
   v1::SelectResult m;
@@ -155,7 +167,7 @@ v1::SelectResult to_proto(const std::string& selector, const Observation& obs,
   }
   if (sel.direction) *m.mutable_direction() = to_proto(*sel.direction);
   m.set_seconds(sel.seconds);
-  m.set_knowledge(to_string(obs.knowledge));
+  m.set_knowledge(to_proto(obs.knowledge));
   if (obs.knowledge == Knowledge::kPartial) *m.mutable_viewpoint() = to_proto(obs.viewpoint);
   m.set_stopped(sel.stopped);
   return m;
