@@ -171,9 +171,39 @@ TEST_F(Experiment, TwoShardsMergedEqualOneRun) {
   EXPECT_EQ(read(merged + "/results.csv"), read(fixture() + "/results.csv"));
   EXPECT_EQ(read(merged + "/fig6.dat"), read(fixture() + "/fig6.dat"));
 
-  const CliRun half = adom("experiment merge " + shards[0] + " --out " + fresh_dir("half"));
+  EXPECT_NE(read(shards[0] + "/experiment.json").find("\"pilesFrom\": \"" + fixture() + "\""),
+            std::string::npos);
+
+  // A failed merge leaves nothing behind.
+  const std::string half_dir = fresh_dir("half");
+  const CliRun half = adom("experiment merge " + shards[0] + " --out " + half_dir);
   EXPECT_EQ(half.code, 2);
   EXPECT_NE(half.err.find("pile 2 is in none"), std::string::npos) << half.err;
+  EXPECT_FALSE(fs::exists(half_dir));
+  const std::string twice_dir = fresh_dir("twice");
+  const CliRun twice = adom("experiment merge " + shards[0] + " " + shards[1] + " " + shards[0] +
+                            "/ --out " + twice_dir);
+  EXPECT_EQ(twice.code, 2);
+  EXPECT_NE(twice.err.find("is named twice"), std::string::npos) << twice.err;
+  EXPECT_FALSE(fs::exists(twice_dir));
+}
+
+TEST_F(Experiment, PilesFromRefusesPilesOfAnotherSeed) {
+  ExperimentSpec spec = fixture_spec();
+  spec.seed = 12;
+  spec.piles_from = fixture();
+  const auto by_manifest = run_experiment(spec, fresh_dir("other-seed"));
+  ASSERT_FALSE(by_manifest);
+  EXPECT_NE(by_manifest.error().find("holds the piles of seed 11"), std::string::npos)
+      << by_manifest.error();
+  // Without a manifest, each pile's own seed is checked.
+  const std::string bare = fresh_dir("bare-piles");
+  fs::create_directories(bare);
+  fs::copy(fixture() + "/piles", bare + "/piles", fs::copy_options::recursive);
+  spec.piles_from = bare;
+  const auto by_pile = run_experiment(spec, fresh_dir("other-seed-bare"));
+  ASSERT_FALSE(by_pile);
+  EXPECT_NE(by_pile.error().find("was drawn from"), std::string::npos) << by_pile.error();
 }
 
 TEST_F(Experiment, AResumedRunEqualsAnUninterruptedOne) {
@@ -245,6 +275,55 @@ TEST_F(Experiment, PlotsAreImagesWithLabelledAxes) {
     EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
     EXPECT_NE(svg.find(std::string(name) == "fig6" ? "piles" : "boxes"), std::string::npos) << name;
   }
+}
+
+// Each plotted series' title and style, in plots.gp's first `plot` of each figure (the PNG one).
+std::map<std::string, std::string> plotted_styles(const std::string& script,
+                                                  const std::string& data, const std::string& dir) {
+  std::istringstream header(read(dir + "/" + data).substr(0, read(dir + "/" + data).find('\n')));
+  std::vector<std::string> columns;
+  for (std::string c; std::getline(header, c, '\t');) columns.push_back(c);
+  const size_t at = script.find("plot '" + data + "'");
+  EXPECT_NE(at, std::string::npos) << data;
+  const std::string line = script.substr(at, script.find('\n', at) - at);
+  std::map<std::string, std::string> styles;
+  for (size_t c = 2; c <= columns.size(); ++c) {
+    const std::string head = "title columnhead(" + std::to_string(c) + ")";
+    const size_t t = line.find(head);
+    if (t == std::string::npos) continue;
+    const size_t lc = line.find("lc rgb", t);
+    const size_t end = std::min(line.find(", ''", t), line.size());
+    std::string name = columns[c - 1];
+    name = name.substr(1, name.size() - 2);  // quoted in the data file
+    styles[name] = line.substr(lc, end - lc);
+  }
+  return styles;
+}
+
+TEST_F(Experiment, EveryLegendEntryIsPlottedInOneColourPerSelector) {
+  const std::string script = read(fixture() + "/plots.gp");
+  const auto fig6 = plotted_styles(script, "fig6.dat", fixture());
+  ASSERT_EQ(fig6.size(), 6u);  // 3 selectors x 2 modes, every column of fig6.dat
+  std::set<std::string> colours;
+  for (const std::string sel : {"CHA", "DBA", "KBA"}) {
+    const std::string full = fig6.at(sel + " full"), partial = fig6.at(sel + " partial");
+    const std::string colour = full.substr(0, full.find(" dt"));
+    EXPECT_EQ(colour, partial.substr(0, partial.find(" dt"))) << sel;  // one colour per selector
+    EXPECT_NE(full.substr(full.find(" dt")), partial.substr(partial.find(" dt"))) << sel;
+    colours.insert(colour);
+    for (const std::string mode : {"full", "partial"}) {
+      const auto fig7 = plotted_styles(script, "fig7-" + mode + ".dat", fixture());
+      EXPECT_EQ(fig7.size(), 3u);
+      EXPECT_EQ(fig7.at(sel + " " + mode), fig6.at(sel + " " + mode)) << sel << " " << mode;
+    }
+  }
+  EXPECT_EQ(colours.size(), 3u);
+  // Fig. 7's data closes its last bin: one edge row more than bins, the last one empty.
+  std::istringstream bins(read(fixture() + "/fig7-full.dat"));
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(bins, l);) lines.push_back(l);
+  ASSERT_EQ(lines.size(), 1u + 42u);
+  EXPECT_EQ(lines.back().substr(lines.back().find('\t')), "\t0\t0\t0");
 }
 
 // A 3145762.5% "increase" over a full-knowledge mean of 1e-12 J is noise, not a finding.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <iterator>
 #include <map>
 #include <set>
 
@@ -59,24 +60,25 @@ std::string fig6_data(const std::vector<ResultRow>& rows, const ExperimentSpec& 
 }
 
 // Counts of individual dU in log-spaced bins, 4 per decade from 1e-6 J; smaller values (boxes
-// that did not move) are counted at 1e-6.
+// that did not move) are counted in the first bin. Each row is a bin's lower edge; a last row at
+// the top edge closes the last bin, so that gnuplot's `steps` draws every bin as a flat top.
 constexpr double kLowest = 1e-6;
 constexpr int kBinsPerDecade = 4, kDecades = 10;
 
 std::string fig7_data(const std::vector<ResultRow>& rows, const ExperimentSpec& spec,
                       Knowledge mode) {
+  constexpr int kBins = kBinsPerDecade * kDecades + 1;
   std::map<std::string, std::vector<long>> counts;
-  for (const SelectorChoice& s : spec.selectors)
-    counts[s.name].assign(kBinsPerDecade * kDecades + 1, 0);
+  for (const SelectorChoice& s : spec.selectors) counts[s.name].assign(kBins + 1, 0);
   for (const ResultRow& r : rows) {
     if (!r.object || r.knowledge != mode || !counts.count(r.selector)) continue;
     const double bins = std::floor(std::log10(std::max(r.dU, kLowest) / kLowest) * kBinsPerDecade);
-    counts[r.selector][static_cast<size_t>(std::min<double>(bins, kBinsPerDecade * kDecades))]++;
+    counts[r.selector][static_cast<size_t>(std::min<double>(bins, kBins - 1))]++;
   }
   std::string out = "dU_bin_J";
   for (const SelectorChoice& s : spec.selectors) out += "\t\"" + series_name(s.name, mode) + "\"";
   out += "\n";
-  for (int b = 0; b <= kBinsPerDecade * kDecades; ++b) {
+  for (int b = 0; b <= kBins; ++b) {
     char buf[40];
     std::snprintf(buf, sizeof buf, "%.6g",
                   kLowest * std::pow(10.0, static_cast<double>(b) / kBinsPerDecade));
@@ -87,8 +89,37 @@ std::string fig7_data(const std::vector<ResultRow>& rows, const ExperimentSpec& 
   return out;
 }
 
-std::string script(int fig6_series, int fig7_series, const std::vector<Knowledge>& modes,
-                   double fig6_floor) {
+// One colour per selector (its place in the experiment) in every figure, one dash pattern per
+// knowledge mode: solid full, dashed partial, dotted perceived.
+std::string series_style(size_t selector, Knowledge k) {
+  static const char* const kColours[] = {"#1b9e77", "#d95f02", "#7570b3",
+                                         "#e7298a", "#66a61e", "#a6761d"};
+  const int dash = k == Knowledge::kFull ? 1 : k == Knowledge::kPartial ? 2 : 3;
+  return std::string("lw 2 lc rgb '") + kColours[selector % std::size(kColours)] + "' dt " +
+         std::to_string(dash);
+}
+
+// "plot 'file' using 1:(y of column 2) ... , '' using 1:(y of column 3) ..." with each series'
+// title from its column head and its style.
+std::string plot_command(const std::string& file, const std::string& y_of_column,
+                         const std::string& with,
+                         const std::vector<std::pair<size_t, Knowledge>>& series) {
+  std::string s = "plot";
+  for (size_t i = 0; i < series.size(); ++i) {
+    std::string y = y_of_column;
+    for (size_t at; (at = y.find('#')) != std::string::npos;)
+      y.replace(at, 1, std::to_string(i + 2));
+    s += std::string(i ? ", ''" : " '" + file + "'") + " using 1:" + y + " title columnhead(" +
+         std::to_string(i + 2) + ") with " + with + " " +
+         series_style(series[i].first, series[i].second);
+  }
+  return s + "\n";
+}
+
+std::string script(const ExperimentSpec& spec, double fig6_floor) {
+  std::vector<std::pair<size_t, Knowledge>> fig6_series;
+  for (size_t s = 0; s < spec.selectors.size(); ++s)
+    for (Knowledge k : spec.knowledge) fig6_series.emplace_back(s, k);
   std::string s =
       "set datafile separator '\\t'\nset key autotitle columnhead outside right\nset grid\n";
   for (const char* format : {"png", "svg"}) {
@@ -101,22 +132,22 @@ std::string script(int fig6_series, int fig7_series, const std::vector<Knowledge
       char range[64];
       std::snprintf(range, sizeof range, "set yrange [%g:*]\n", fig6_floor);
       s += "set format y '10^{%L}'\nset logscale y\n" + std::string(range);
-      s += "plot for [i=2:" + std::to_string(fig6_series + 1) +
-           "] 'fig6.dat' using 1:(column(i) > 0 ? column(i) : 1/0) with lines lw 2\n";
+      s += plot_command("fig6.dat", "(column(#) > 0 ? column(#) : 1/0)", "lines", fig6_series);
     } else {  // nothing moved on any pile: a flat line at 0, not a log axis with no points
       s += "set format y '%g'\nset yrange [*:*]\n";
-      s += "plot for [i=2:" + std::to_string(fig6_series + 1) +
-           "] 'fig6.dat' using 1:i with lines lw 2\n";
+      s += plot_command("fig6.dat", "#", "lines", fig6_series);
     }
-    s += "set autoscale y\n";
-    for (Knowledge k : modes) {
+    for (Knowledge k : spec.knowledge) {
+      std::vector<std::pair<size_t, Knowledge>> fig7_series;
+      for (size_t i = 0; i < spec.selectors.size(); ++i) fig7_series.emplace_back(i, k);
       const std::string name = to_string(k);
       s += "set output 'fig7-" + name + "." + format + "'\n";
       s += "set title 'Fig. 7: individual dU after one removal, " + name + " knowledge'\n";
-      s += "set xlabel 'dU (J), log bins (first bin: dU <= 1e-6 J)'\nset ylabel 'boxes'\n";
-      s += "set logscale xy\nset autoscale y\nset format x '10^{%L}'\nset format y '%g'\n";
-      s += "plot for [i=2:" + std::to_string(fig7_series + 1) + "] 'fig7-" + name +
-           ".dat' using 1:(column(i) > 0 ? column(i) : 1/0) with histeps lw 2\n";
+      s += "set xlabel 'dU (J), log bins (first bin: dU < 1.78e-6 J)'\nset ylabel 'boxes'\n";
+      // Empty bins sit on the axis's bottom (0.5 on a log axis), so a bin of 1 stands above it.
+      s += "set logscale xy\nset yrange [0.5:*]\nset format x '10^{%L}'\nset format y '%g'\n";
+      s += plot_command("fig7-" + name + ".dat", "(column(#) > 0 ? column(#) : 0.5)", "steps",
+                        fig7_series);
     }
   }
   return s;
@@ -126,18 +157,13 @@ std::string script(int fig6_series, int fig7_series, const std::vector<Knowledge
 
 Result<bool> write_plots(const std::string& dir, const std::vector<ResultRow>& rows,
                          const ExperimentSpec& spec) {
-  const int series = static_cast<int>(spec.selectors.size() * spec.knowledge.size());
   double fig6_floor = 0;
   if (auto w = write_text_file(dir + "/fig6.dat", fig6_data(rows, spec, fig6_floor)); !w) return w;
   for (Knowledge k : spec.knowledge)
     if (auto w = write_text_file(dir + "/fig7-" + to_string(k) + ".dat", fig7_data(rows, spec, k));
         !w)
       return w;
-  if (auto w = write_text_file(
-          dir + "/plots.gp",
-          script(series, static_cast<int>(spec.selectors.size()), spec.knowledge, fig6_floor));
-      !w)
-    return w;
+  if (auto w = write_text_file(dir + "/plots.gp", script(spec, fig6_floor)); !w) return w;
   const std::string command = "cd '" + dir + "' && gnuplot plots.gp 2> gnuplot.log";
   if (std::system(command.c_str()) != 0)
     return Error{"gnuplot failed drawing the plots (see " + dir +

@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "experiment/experiment_dir.h"
+
+#include <spdlog/spdlog.h>
+
+#include <charconv>
+#include <cstdio>
+#include <filesystem>
+
+#include "adom/io/proto.h"
+#include "adom/scene_io.h"
+
+namespace adom::experiment_dir {
+namespace fs = std::filesystem;
+namespace {
+
+std::string pile_name(int k) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "pile-%05d", k);
+  return buf;
+}
+// "key=value" with the shortest text that reads back as the same double.
+std::string key_value(const std::string& key, double value) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, value);
+  return key + "=" + std::string(buf, r.ptr);
+}
+
+}  // namespace
+
+std::string pile_path(const std::string& dir, int k) {
+  return dir + "/piles/" + pile_name(k) + ".json";
+}
+std::string rows_path(const std::string& dir, int k) {
+  return dir + "/rows/" + pile_name(k) + ".csv";
+}
+
+Result<bool> write_atomically(const std::string& path, std::string_view text) {
+  const std::string tmp = path + ".tmp";
+  if (auto w = write_text_file(tmp, text); !w) return w;
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) return Error{"cannot write " + path + ": " + ec.message()};
+  return true;
+}
+
+v1::ExperimentManifest manifest_of(const ExperimentSpec& spec) {
+  v1::ExperimentManifest m;
+  m.set_seed(spec.seed);
+  m.set_piles(spec.piles);
+  for (const SelectorChoice& s : spec.selectors) {
+    m.add_selectors(s.name);
+    for (const auto& [key, value] : s.params) m.add_params(s.name + "." + key_value(key, value));
+  }
+  for (Knowledge k : spec.knowledge) m.add_knowledge(to_string(k));
+  m.set_min_objects(spec.min_objects);
+  m.set_max_objects(spec.max_objects);
+  m.set_timing(spec.timing);
+  m.set_hidden_contacts_known(spec.hidden_contacts_known);
+  m.set_shard(spec.shard);
+  m.set_shards(spec.shards);
+  m.set_engine(spec.physics.engine);
+  m.set_piles_from(spec.piles_from);
+  for (const auto& [key, value] : physics_param_list(spec.physics))
+    m.add_physics(key_value(key, value));
+  return m;
+}
+
+Result<v1::ExperimentManifest> read_manifest(const std::string& dir) {
+  const auto text = read_text_file(dir + "/experiment.json");
+  if (!text) return Error{dir + " is not an experiment directory: " + text.error()};
+  v1::ExperimentManifest m;
+  if (auto p = io::parse_json(*text, m); !p) return Error{dir + "/experiment.json: " + p.error()};
+  return m;
+}
+
+ExperimentSpec spec_of(const v1::ExperimentManifest& m) {
+  ExperimentSpec spec;
+  spec.seed = m.seed();
+  spec.piles = m.piles();
+  spec.selectors.clear();
+  for (const std::string& s : m.selectors()) spec.selectors.push_back({s, {}});
+  spec.knowledge.clear();
+  for (const std::string& k : m.knowledge())
+    spec.knowledge.push_back(knowledge_from_string(k).value());
+  spec.min_objects = m.min_objects();
+  spec.max_objects = m.max_objects();
+  spec.timing = m.timing();
+  spec.hidden_contacts_known = m.hidden_contacts_known();
+  spec.physics.engine = m.engine();
+  return spec;
+}
+
+bool same_experiment(v1::ExperimentManifest a, v1::ExperimentManifest b) {
+  a.clear_shard(), b.clear_shard();
+  return a.SerializeAsString() == b.SerializeAsString();
+}
+
+Result<std::vector<ResultRow>> read_rows(const std::string& path) {
+  const auto text = read_text_file(path);
+  if (!text) return Error{text.error()};
+  auto rows = rows_from_csv(*text);
+  if (!rows) return Error{path + ": " + rows.error()};
+  return rows;
+}
+
+Result<bool> write_report(const std::string& dir, const std::vector<ResultRow>& rows,
+                          const ExperimentSpec& spec) {
+  if (auto w = write_atomically(dir + "/results.csv", rows_to_csv(rows)); !w) return w;
+  if (auto w = write_atomically(dir + "/table1.md", table1_markdown(rows, spec)); !w) return w;
+  // Shards may run where gnuplot is not installed (the slim container); `merge` draws them later.
+  if (auto p = write_plots(dir, rows, spec); !p) spdlog::warn("no plots: {}", p.error());
+  return true;
+}
+
+Result<bool> prepare(const std::string& dir, const v1::ExperimentManifest& manifest) {
+  if (dir.find('\'') != std::string::npos)
+    return Error{"the output directory's name must not contain a quote"};
+  std::error_code ec;
+  fs::create_directories(dir + "/piles", ec);
+  if (!ec) fs::create_directories(dir + "/rows", ec);
+  if (ec) return Error{"cannot create " + dir + ": " + ec.message()};
+  if (fs::exists(dir + "/experiment.json")) {
+    auto existing = read_manifest(dir);
+    if (!existing) return Error{existing.error()};
+    if (!same_experiment(*existing, manifest) || existing->shard() != manifest.shard())
+      return Error{dir + " holds a different experiment (see its experiment.json: engine " +
+                   existing->engine() + "); use another --out"};
+    return true;
+  }
+  return write_atomically(dir + "/experiment.json", io::to_json(manifest));
+}
+
+}  // namespace adom::experiment_dir

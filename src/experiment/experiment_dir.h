@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The experiment directory's layout and manifest (docs/experiment.md), shared by running an
+// experiment (experiment.cc) and merging shards (merge.cc).
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "adom/experiment.h"
+#include "adom/v1/experiment.pb.h"
+
+namespace adom::experiment_dir {
+
+std::string pile_path(const std::string& dir, int k);  // DIR/piles/pile-NNNNN.json
+std::string rows_path(const std::string& dir, int k);  // DIR/rows/pile-NNNNN.csv
+/// Written under a temporary name and renamed, so an interrupted run never leaves half a file
+/// that a resume would trust.
+Result<bool> write_atomically(const std::string& path, std::string_view text);
+
+v1::ExperimentManifest manifest_of(const ExperimentSpec& spec);
+Result<v1::ExperimentManifest> read_manifest(const std::string& dir);
+/// The spec a manifest describes, as far as the report needs it.
+ExperimentSpec spec_of(const v1::ExperimentManifest& m);
+/// The same experiment, whichever shard each holds.
+bool same_experiment(v1::ExperimentManifest a, v1::ExperimentManifest b);
+
+Result<std::vector<ResultRow>> read_rows(const std::string& path);
+/// results.csv, table1.md and the plots.
+Result<bool> write_report(const std::string& dir, const std::vector<ResultRow>& rows,
+                          const ExperimentSpec& spec);
+/// Creates DIR/piles and DIR/rows and writes the manifest, or checks the one already there.
+Result<bool> prepare(const std::string& dir, const v1::ExperimentManifest& manifest);
+
+}  // namespace adom::experiment_dir
