@@ -55,6 +55,17 @@ TEST(Cli, ContactsReportsTheDocumentedKeys) {
   EXPECT_NE(r.out.find("\"depth\""), std::string::npos);
 }
 
+TEST(Cli, SelectShowsZeroAndFalseValuesAndTheKnowledgeEnum) {
+  const CliRun r = adom("select --scene " + support_scene() + " --selector cha");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* key :
+       {"\"stopped\": false", "\"knowledge\": \"KNOWLEDGE_MODE_FULL\"", "\"exact\": true"})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << " missing from " << r.out;
+  // A box standing on the ground at z = 0 touches it at depth 0, which is printed, not dropped.
+  const CliRun c = adom("contacts --scene " + support_scene());
+  EXPECT_NE(c.out.find("\"depth\": 0,"), std::string::npos) << c.out;
+}
+
 TEST(Cli, PluginSelectorsWorkOnTheCommandLine) {
   const std::string plugins = std::string("--plugin-dir ") + ADOM_PLUGIN_DIR + " ";
   const CliRun list = adom(plugins + "selectors");
@@ -131,7 +142,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadArgs{"unwritable_out",
                 "settle --scene " + support_scene() +
                     " --physics max_time=0.1 --out /nonexistent/x.json",
-                2, "cannot write"}),
+                2, "cannot write"},
+        // Refused before the minute a 25-box pile takes to generate, not after it.
+        BadArgs{"unwritable_generate_out", "generate --objects 25 --out /nonexistent/x.json", 2,
+                "--out: cannot write /nonexistent/x.json: no folder /nonexistent"},
+        BadArgs{"export_out_is_a_folder",
+                "export --scene " + support_scene() + " --out " + scratch().string(), 2,
+                "it is a folder"}),
     [](const ::testing::TestParamInfo<BadArgs>& info) { return std::string(info.param.name); });
 
 }  // namespace

@@ -2,7 +2,10 @@
 #pragma once
 // How the CLI's commands report bad input: thrown, caught once in main, exit code 2.
 
+#include <unistd.h>
+
 #include <Eigen/Core>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +30,19 @@ inline std::optional<Eigen::Vector3d> vector_option(const std::vector<double>& v
   if (v.empty()) return std::nullopt;
   if (v.size() != 3) throw BadInput{std::string(flag) + " takes x,y,z"};
   return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+/// Refuses an output path that cannot be written, before any work is done for it.
+inline void check_writable(const std::string& path, const char* flag) {
+  namespace fs = std::filesystem;
+  if (path.empty()) return;
+  std::error_code ec;
+  const std::string cannot = std::string(flag) + ": cannot write " + path + ": ";
+  if (fs::is_directory(path, ec)) throw BadInput{cannot + "it is a folder"};
+  fs::path dir = fs::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  if (!fs::is_directory(dir, ec)) throw BadInput{cannot + "no folder " + dir.string()};
+  if (::access(dir.c_str(), W_OK) != 0) throw BadInput{cannot + "the folder is not writable"};
 }
 
 }  // namespace adom::cli

@@ -21,6 +21,7 @@
 #include "cli/bad_input.h"
 #include "cli/experiment_command.h"
 #include "cli/physics_options.h"
+#include "cli/progress.h"
 #include "cli/rig_commands.h"
 
 namespace {
@@ -174,8 +175,14 @@ int main(int argc, char** argv) {
       need(adom::load_plugins(plugin_dir, adom::default_registry(), unused));
     }
     const adom::PhysicsParams physics = adom::cli::physics_from(physics_options);
+    if (gen->parsed() || set->parsed() || rem->parsed())
+      adom::cli::check_writable(out_path, "--out");
     if (gen->parsed() || run->parsed()) {
-      const auto pile = need(adom::generate_pile(spec, physics));
+      const auto pile =
+          need(adom::generate_pile(spec, physics, {},
+                                   adom::cli::generation_progress("generating the pile of seed " +
+                                                                  std::to_string(spec.seed))));
+      adom::cli::end_progress_line();
       spdlog::info(
           "generated {} boxes from seed {} with {} (certified at rest: {}, {} resettles, {} "
           "redraws, "
@@ -209,7 +216,7 @@ int main(int argc, char** argv) {
           observe_or_throw(scene, knowledge, viewpoint, hidden_contacts_known, depth_noise);
       const adom::Selection selection = selector->rank(obs, adom::StopCondition{});
       write_or_print("", select_json(adom::io::to_proto(selector_name, obs, selection)));
-    } else if (rig.render->parsed() || rig.perceive->parsed()) {
+    } else if (rig.parsed()) {
       return adom::cli::run_rig_command(rig);
     } else if (experiment.run->parsed()) {
       return adom::cli::run_experiment_command(experiment);
