@@ -16,9 +16,15 @@ add_executable(adom_tests
   rig_conformance_test.cc
   statics_test.cc
   observer_conformance_test.cc
+  gltf_test.cc
 )
-target_link_libraries(adom_tests PRIVATE adom GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(adom_tests PRIVATE adom GTest::gtest_main nlohmann_json::nlohmann_json
+                      TinyGLTF::TinyGLTF)
 target_include_directories(adom_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+# The selector conformance suite loads the example plug-ins, which resolve the selector API from
+# the process that loads them.
+set_target_properties(adom_tests PROPERTIES ENABLE_EXPORTS ON)
+target_link_options(adom_tests PRIVATE -Wl,--whole-archive $<TARGET_FILE:adom> -Wl,--no-whole-archive)
 target_compile_definitions(adom_tests PRIVATE ADOM_CLI="$<TARGET_FILE:adom_cli>"
                            ADOM_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
 add_dependencies(adom_tests adom_cli adom_plugin_top_first adom_plugin_one_box_camera)
@@ -62,3 +68,10 @@ gtest_discover_tests(adom_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES ${adom_se
 add_test(NAME fuzz_scene_brief COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz 20)
 set_tests_properties(fuzz_scene_brief PROPERTIES TIMEOUT 1200 PASS_REGULAR_EXPRESSION "Done [0-9]+ runs"
                      FAIL_REGULAR_EXPRESSION "ERROR: |runtime error:|SUMMARY: ")
+
+# The scripted-client examples (C++ and Python) against an adom-server binary.
+add_test(NAME examples_clear_pile
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples_test.sh $<TARGET_FILE:adom_server>
+                 $<TARGET_FILE:adom_client> $<TARGET_FILE:adom_example_clear_pile>
+                 ${PROJECT_BINARY_DIR}/python ${PROJECT_SOURCE_DIR}/examples)
+set_tests_properties(examples_clear_pile PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "examples: both clients")

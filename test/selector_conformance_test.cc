@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
-// One suite run over every registered selector: a new selector gets it for free.
+// One suite run over every registered selector, built in or loaded from a plug-in (the example
+// plug-ins in build/plugins): a new selector gets it for free.
 
 #include <gtest/gtest.h>
 
 #include <set>
 
+#include "adom/plugin_loader.h"
 #include "adom/render.h"
 #include "adom/selector_registry.h"
 #include "test_utilities/scenes.h"
@@ -14,12 +16,38 @@ namespace {
 
 using testing::aligned_box;
 
+constexpr std::string_view kPluginPrefix = "plugin_";
+
+// The selectors of the plug-ins in ADOM_PLUGIN_DIR, loaded once, apart from the built-ins.
+const SelectorRegistry& plugin_registry() {
+  static const SelectorRegistry& registry = *[] {
+    auto* r = new SelectorRegistry;  // plug-ins stay loaded for the process's life
+    RigDrivers drivers;
+    if (auto loaded = load_plugins(ADOM_PLUGIN_DIR, *r, drivers); !loaded)
+      ADD_FAILURE() << loaded.error();
+    return r;
+  }();
+  return registry;
+}
+
 class Conformance : public ::testing::TestWithParam<std::string> {
  protected:
+  // The parameter's registry and the selector's name in it.
+  std::pair<const SelectorRegistry*, std::string> entry() const {
+    const std::string& name = GetParam();
+    if (name.starts_with(kPluginPrefix))
+      return {&plugin_registry(), name.substr(kPluginPrefix.size())};
+    return {&default_registry(), name};
+  }
   std::unique_ptr<Selector> make() {
-    auto s = default_registry().create(GetParam());
+    const auto [registry, name] = entry();
+    auto s = registry->create(name);
     EXPECT_TRUE(s) << s.error();
     return std::move(s).value();
+  }
+  const SelectorInfo* info() const {
+    const auto [registry, name] = entry();
+    return registry->find(name);
   }
   static Observation full(const Scene& s) { return *observe(s, {}); }
 };
@@ -70,7 +98,7 @@ TEST_P(Conformance, RanksPerceivedObservations) {
 
 // The registry says whether higher or lower ranks win; the choice must be the best rank so read.
 TEST_P(Conformance, ChoosesTheBestRankAsItDeclares) {
-  const SelectorInfo* info = default_registry().find(GetParam());
+  const SelectorInfo* info = this->info();
   ASSERT_TRUE(info);
   EXPECT_FALSE(info->rank_unit.empty());
   const Observation obs = full(three_boxes());
@@ -124,7 +152,15 @@ TEST_P(Conformance, BreaksTiesByTheLowestId) {
 std::vector<std::string> registered() {
   std::vector<std::string> names;
   for (const SelectorInfo& i : default_registry().list()) names.push_back(i.name);
+  for (const SelectorInfo& i : plugin_registry().list())
+    names.push_back(std::string(kPluginPrefix) + i.name);
   return names;
+}
+
+// The suite cannot pass by loading nothing: the example plug-in is in it.
+TEST(ConformanceSuite, CoversThePluginSelectors) {
+  const auto names = registered();
+  EXPECT_NE(std::find(names.begin(), names.end(), "plugin_top"), names.end());
 }
 
 INSTANTIATE_TEST_SUITE_P(EverySelector, Conformance, ::testing::ValuesIn(registered()),

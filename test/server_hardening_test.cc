@@ -51,6 +51,23 @@ TEST(Server, UntrustedIdsAndNamesAreQuotedAndCutShortInStatusAndLog) {
   }
 }
 
+// A drawn box count (objects 0: 5 to 25) is held to the box limit too, before any simulation.
+TEST(Server, TheBoxLimitHoldsForADrawnBoxCount) {
+  server::ServerOptions o;
+  o.limits.max_boxes = 10;
+  TestServer t(o);
+  v1::CreateSessionRequest req;
+  req.mutable_generator()->set_seed(1);
+  req.mutable_generator()->set_objects(0);
+  v1::CreateSessionResponse res;
+  const grpc::Status drawn = rpc(*t.stub, &Stub::CreateSession, req, res);
+  EXPECT_EQ(drawn.error_code(), StatusCode::RESOURCE_EXHAUSTED) << drawn.error_message();
+  EXPECT_NE(drawn.error_message().find("draws up to 25"), std::string::npos);
+  req.mutable_generator()->set_objects(11);
+  EXPECT_EQ(rpc(*t.stub, &Stub::CreateSession, req, res).error_code(),
+            StatusCode::RESOURCE_EXHAUSTED);
+}
+
 TEST(Quoted, EscapesAndCutsShort) {
   EXPECT_EQ(quoted("abc"), "'abc'");
   EXPECT_EQ(quoted("a'b\\c\n"), "'a\\'b\\\\c\\x0a'");

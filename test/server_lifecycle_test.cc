@@ -109,6 +109,35 @@ TEST(Server, ACreateSessionPastItsDeadlineLeavesNoSession) {
   create_session(*t.stub, testing::support_and_lone_box());
 }
 
+// The removal of a box far from a frictionless incline, whose own box slides for the hour the
+// session allows a settle: the call ends at its deadline, the pile is as it was, and the session
+// and the server go on.
+TEST(Server, ARemovalThatWouldSettleForAnHourEndsAtItsDeadline) {
+  TestServer t;
+  testing::Incline slope = testing::incline(testing::deg(30));
+  slope.scene.friction = 0.0;
+  slope.scene.boxes.push_back(testing::aligned_box(2, {0.2, 0.2, 0.2}, -3.0, 0.0, 0.0));
+  v1::CreateSessionRequest req;
+  *req.mutable_scene() = io::to_proto(slope.scene);
+  (*req.mutable_physics()->mutable_params())["max_time"] = 3600;
+  v1::CreateSessionResponse res;
+  ASSERT_TRUE(rpc(*t.stub, &Stub::CreateSession, req, res).ok());
+  v1::RemoveObjectRequest rem;
+  rem.set_session_id(res.session_id());
+  rem.set_object_id(2);
+  v1::RemoveObjectResponse removed;
+  const auto t0 = std::chrono::steady_clock::now();
+  const grpc::Status s = rpc(*t.stub, &Stub::RemoveObject, rem, removed, std::chrono::seconds(1));
+  EXPECT_EQ(s.error_code(), StatusCode::DEADLINE_EXCEEDED) << s.error_message();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  v1::GetSceneRequest get;
+  get.set_session_id(res.session_id());
+  v1::GetSceneResponse scene;
+  ASSERT_TRUE(rpc(*t.stub, &Stub::GetScene, get, scene).ok());
+  EXPECT_EQ(scene.scene().objects_size(), 2);
+  EXPECT_EQ(scene.removed_size(), 0);
+}
+
 TEST(Server, SaysWhatItIs) {
   TestServer t;
   v1::GetServerInfoResponse info;
