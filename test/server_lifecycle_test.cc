@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // A session's and the server's life around long calls: expiry, closing, shutdown, and a
-// generation past its deadline.
+// generation or a removal past its deadline.
 
 #include <gtest/gtest.h>
 
@@ -109,11 +109,9 @@ TEST(Server, ACreateSessionPastItsDeadlineLeavesNoSession) {
   create_session(*t.stub, testing::support_and_lone_box());
 }
 
-// The removal of a box far from a frictionless incline, whose own box slides for the hour the
-// session allows a settle: the call ends at its deadline, the pile is as it was, and the session
-// and the server go on.
-TEST(Server, ARemovalThatWouldSettleForAnHourEndsAtItsDeadline) {
-  TestServer t;
+// A session whose removal of box 2 would settle for an hour: box 1 slides down a frictionless
+// incline and on along the ground for the session's 3600 s max_time.
+std::string endless_removal_session(Stub& stub) {
   testing::Incline slope = testing::incline(testing::deg(30));
   slope.scene.friction = 0.0;
   slope.scene.boxes.push_back(testing::aligned_box(2, {0.2, 0.2, 0.2}, -3.0, 0.0, 0.0));
@@ -121,21 +119,61 @@ TEST(Server, ARemovalThatWouldSettleForAnHourEndsAtItsDeadline) {
   *req.mutable_scene() = io::to_proto(slope.scene);
   (*req.mutable_physics()->mutable_params())["max_time"] = 3600;
   v1::CreateSessionResponse res;
-  ASSERT_TRUE(rpc(*t.stub, &Stub::CreateSession, req, res).ok());
+  EXPECT_TRUE(rpc(stub, &Stub::CreateSession, req, res).ok());
+  return res.session_id();
+}
+
+v1::RemoveObjectRequest remove_request(const std::string& session, int id) {
   v1::RemoveObjectRequest rem;
-  rem.set_session_id(res.session_id());
-  rem.set_object_id(2);
+  rem.set_session_id(session);
+  rem.set_object_id(id);
+  return rem;
+}
+
+// The call ends at its deadline, the pile is as it was, and the session and the server go on.
+TEST(Server, ARemovalThatWouldSettleForAnHourEndsAtItsDeadline) {
+  TestServer t;
+  const std::string id = endless_removal_session(*t.stub);
   v1::RemoveObjectResponse removed;
   const auto t0 = std::chrono::steady_clock::now();
-  const grpc::Status s = rpc(*t.stub, &Stub::RemoveObject, rem, removed, std::chrono::seconds(1));
+  const grpc::Status s =
+      rpc(*t.stub, &Stub::RemoveObject, remove_request(id, 2), removed, std::chrono::seconds(1));
   EXPECT_EQ(s.error_code(), StatusCode::DEADLINE_EXCEEDED) << s.error_message();
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
   v1::GetSceneRequest get;
-  get.set_session_id(res.session_id());
+  get.set_session_id(id);
   v1::GetSceneResponse scene;
   ASSERT_TRUE(rpc(*t.stub, &Stub::GetScene, get, scene).ok());
   EXPECT_EQ(scene.scene().objects_size(), 2);
   EXPECT_EQ(scene.removed_size(), 0);
+}
+
+// A shutdown does not wait for a long removal or a long generation: both answer UNAVAILABLE
+// within the grace and a little.
+TEST(Server, ShutdownStopsARunningRemovalAndARunningGeneration) {
+  TestServer t;
+  const std::string id = endless_removal_session(*t.stub);
+  grpc::Status removal, generation;
+  auto stub = t.new_stub(), other = t.new_stub();
+  std::thread removing([&] {
+    v1::RemoveObjectResponse res;
+    removal = rpc(*stub, &Stub::RemoveObject, remove_request(id, 2), res, std::chrono::seconds(60));
+  });
+  std::thread generating([&] {
+    v1::CreateSessionRequest req;
+    req.mutable_generator()->set_seed(3);
+    req.mutable_generator()->set_objects(25);  // a minute of simbody settling
+    v1::CreateSessionResponse res;
+    generation = rpc(*other, &Stub::CreateSession, req, res, std::chrono::seconds(60));
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const auto t0 = std::chrono::steady_clock::now();
+  t.server->shutdown(std::chrono::milliseconds(300));
+  removing.join();
+  generating.join();
+  EXPECT_EQ(removal.error_code(), StatusCode::UNAVAILABLE) << removal.error_message();
+  EXPECT_EQ(generation.error_code(), StatusCode::UNAVAILABLE) << generation.error_message();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.5);
 }
 
 TEST(Server, SaysWhatItIs) {

@@ -234,9 +234,11 @@ int main(int argc, char** argv) {
                      adom::io::to_json(adom::io::to_proto(adom::find_contacts(scene, tolerance))));
     }
   } catch (const BadInput& e) {
+    adom::cli::end_progress_line();
     std::cerr << "adom: " << e.message << "\n";
     return 2;
   } catch (const std::exception& e) {
+    adom::cli::end_progress_line();
     std::cerr << "adom: failed: " << e.what() << "\n";
     return 1;
   }

@@ -92,8 +92,8 @@ std::string fig7_data(const std::vector<ResultRow>& rows, const ExperimentSpec& 
 // One colour per selector (its place in the experiment) in every figure, one dash pattern per
 // knowledge mode: solid full, dashed partial, dotted perceived.
 std::string series_style(size_t selector, Knowledge k) {
-  static const char* const kColours[] = {"#1b9e77", "#d95f02", "#7570b3",
-                                         "#e7298a", "#66a61e", "#a6761d"};
+  static constexpr const char* kColours[] = {"#1b9e77", "#d95f02", "#7570b3",
+                                             "#e7298a", "#66a61e", "#a6761d"};
   const int dash = k == Knowledge::kFull ? 1 : k == Knowledge::kPartial ? 2 : 3;
   return std::string("lw 2 lc rgb '") + kColours[selector % std::size(kColours)] + "' dt " +
          std::to_string(dash);
