@@ -166,23 +166,78 @@ StopCondition PileService::stop_condition(grpc::ServerContext* ctx, const Sessio
   });
 }
 
+Status PileService::read_physics(const v1::CreateSessionRequest& req,
+                                 PhysicsParams& physics) const {
+  physics = physics_;
+  if (!req.has_physics()) return Status::OK;
+  if (!req.physics().engine().empty()) physics.engine = req.physics().engine();
+  for (const auto& [key, value] : req.physics().params())
+    if (auto set = set_physics_param(physics, key, value); !set)
+      return invalid("physics: " + set.error());
+  if (auto e = physics.invalid_reason(); !e.empty()) return invalid("physics: " + e);
+  return Status::OK;
+}
+
+Status PileService::read_generator(const v1::GeneratorSpec& g, PileSpec& spec) const {
+  spec.seed = g.seed();
+  spec.objects = g.objects();
+  // objects 0 draws the count, up to max_objects: the limit holds for every draw.
+  if ((spec.objects == 0 ? spec.max_objects : spec.objects) > limits_.max_boxes)
+    return {
+        StatusCode::RESOURCE_EXHAUSTED,
+        "this server generates at most " + std::to_string(limits_.max_boxes) + " boxes" +
+            (spec.objects == 0 ? " (objects 0 draws up to " + std::to_string(spec.max_objects) + ")"
+                               : "")};
+  if (auto e = spec.invalid_reason(); !e.empty()) return invalid("generator: " + e);
+  return Status::OK;
+}
+
+Status PileService::generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
+                                 const PhysicsParams& physics, Session& session, Scene& out) {
+  // Watchers see the pile settle: poses every 50 ms of simulated time, counted over the
+  // generator's successive settles (each starts its own clock).
+  double finished = 0.0, previous = 0.0, next_event = 0.0;
+  const StopCondition stop = stop_condition(ctx, &session);
+  auto made = generate_pile(spec, physics, {}, [&](const Simulation& sim) {
+    if (sim.time() < previous) finished += previous;
+    previous = sim.time();
+    if (finished + sim.time() >= next_event && session.watched()) {
+      next_event = finished + sim.time() + 0.05;
+      v1::WatchSessionResponse poses;
+      poses.set_kind(v1::SESSION_EVENT_KIND_GENERATING);
+      poses.set_sim_time(finished + sim.time());
+      *poses.mutable_scene() = io::to_proto(sim.scene());
+      session.publish(poses);
+    }
+    return !stop.should_stop();
+  });
+  if (!made && stop.should_stop())
+    return stopped_status(stop, "generating the pile", stopping_, &session);
+  if (!made) return invalid("generator: " + made.error());
+  out = std::move(made->pile);
+  return Status::OK;
+}
+
 Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSessionRequest* req,
                                   v1::CreateSessionResponse* res) {
   return call("CreateSession", ctx, "", [&]() -> Status {
     const bool hardware = req->backend() == v1::BACKEND_HARDWARE;
+    const v1::Backend backend = hardware ? v1::BACKEND_HARDWARE : v1::BACKEND_SIMULATED;
     if (!hardware && req->backend() != v1::BACKEND_UNSPECIFIED &&
         req->backend() != v1::BACKEND_SIMULATED)
       return invalid("unknown backend " + std::to_string(req->backend()));
     if (!hardware && req->has_rig()) return invalid("a rig is for BACKEND_HARDWARE sessions only");
-    PhysicsParams physics = physics_;
-    if (req->has_physics()) {
-      if (!req->physics().engine().empty()) physics.engine = req->physics().engine();
-      for (const auto& [key, value] : req->physics().params())
-        if (auto set = set_physics_param(physics, key, value); !set)
-          return invalid("physics: " + set.error());
-      if (auto e = physics.invalid_reason(); !e.empty()) return invalid("physics: " + e);
-    }
+    PhysicsParams physics;
+    if (Status s = read_physics(*req, physics); !s.ok()) return s;
     std::optional<Scene> scene;
+    // A generated pile's session exists (listed, watchable, busy) while it is generated; it is
+    // closed again if the generation fails or is stopped, so nothing is left behind.
+    std::shared_ptr<Session> reserved;
+    std::unique_lock<std::timed_mutex> busy;
+    auto fail = [&](Status s) {
+      if (reserved) (void)sessions_.close(reserved->id);
+      return s;
+    };
     if (req->has_scene()) {
       if (req->scene().objects_size() > limits_.max_boxes)
         return {StatusCode::RESOURCE_EXHAUSTED,
@@ -193,23 +248,11 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
       scene = std::move(parsed).value();
     } else if (req->has_generator()) {
       PileSpec spec;
-      spec.seed = req->generator().seed();
-      spec.objects = req->generator().objects();
-      // objects 0 draws the count, up to max_objects: the limit holds for every draw.
-      if ((spec.objects == 0 ? spec.max_objects : spec.objects) > limits_.max_boxes)
-        return {StatusCode::RESOURCE_EXHAUSTED,
-                "this server generates at most " + std::to_string(limits_.max_boxes) + " boxes" +
-                    (spec.objects == 0
-                         ? " (objects 0 draws up to " + std::to_string(spec.max_objects) + ")"
-                         : "")};
-      if (auto e = spec.invalid_reason(); !e.empty()) return invalid("generator: " + e);
-      const StopCondition stop = stop_condition(ctx);
-      auto made =
-          generate_pile(spec, physics, {}, [&](const Simulation&) { return !stop.should_stop(); });
-      if (!made && stop.should_stop())
-        return stopped_status(stop, "generating the pile", stopping_, nullptr);
-      if (!made) return invalid("generator: " + made.error());
-      scene = std::move(made->pile);
+      if (Status s = read_generator(req->generator(), spec); !s.ok()) return s;
+      if (Status s = sessions_.reserve(backend, physics.engine, reserved); !s.ok()) return s;
+      busy = std::unique_lock(reserved->busy, std::adopt_lock);
+      scene.emplace();
+      if (Status s = generate_for(ctx, spec, physics, *reserved, *scene); !s.ok()) return fail(s);
     } else if (!hardware || req->rig().has_simulated()) {
       return invalid("give either a generator spec or a scene");
     }
@@ -217,24 +260,35 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
     Scene shown;
     if (hardware) {
       auto made = rig_pile(req->rig(), scene, physics, limits_.recordings_dir, drivers_);
-      if (!made) return status_of(made.failure());
+      if (!made) return fail(status_of(made.failure()));
       pile = std::move(made).value();
       if (scene) {
         shown = *scene;
       } else {
         auto seen = pile->observe({.knowledge = Knowledge::kPerceived});
-        if (!seen) return status_of(seen.failure());
+        if (!seen) return fail(status_of(seen.failure()));
         shown = seen->as_scene();
       }
     } else {
       shown = *scene;
       pile = simulated_pile(*scene, physics);
     }
-    std::shared_ptr<Session> session;
-    if (Status s = sessions_.add(std::move(pile), shown,
-                                 hardware ? v1::BACKEND_HARDWARE : v1::BACKEND_SIMULATED, session);
-        !s.ok())
+    std::shared_ptr<Session> session = reserved;
+    if (session) {
+      session->pile = std::move(pile);
+      {
+        std::lock_guard lock(session->scene_mutex);
+        session->scene = shown;
+      }
+      session->generating = false;
+      v1::WatchSessionResponse ready;
+      ready.set_kind(v1::SESSION_EVENT_KIND_GENERATED);
+      *ready.mutable_scene() = io::to_proto(shown);
+      session->publish(ready);
+      session->touch();
+    } else if (Status s = sessions_.add(std::move(pile), shown, backend, session); !s.ok()) {
       return s;
+    }
     res->set_session_id(session->id);
     *res->mutable_scene() = io::to_proto(shown);
     return Status::OK;
@@ -446,7 +500,8 @@ Status PileService::ListSessions(grpc::ServerContext* ctx, const v1::ListSession
       v1::SessionInfo* info = res->add_sessions();
       info->set_session_id(s->id);
       info->set_backend(s->backend);
-      info->set_engine(s->pile->physics().engine);
+      info->set_engine(s->engine);
+      info->set_generating(s->generating);
       info->set_idle_seconds(s->idle_seconds());
       std::lock_guard lock(s->scene_mutex);
       info->set_objects(static_cast<int>(s->scene.boxes.size()));

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <string>
 
+#include "adom/generator.h"
 #include "adom/physics.h"
 #include "adom/rig_drivers.h"
 #include "adom/selector_registry.h"
@@ -69,6 +70,12 @@ class PileService final : public v1::PileService::Service {
                                std::unique_lock<std::timed_mutex>& lock, Observation& out);
   /// Stops on the deadline, the client leaving, shutdown, or `session` being closed.
   StopCondition stop_condition(grpc::ServerContext* ctx, const Session* session = nullptr) const;
+  // CreateSession's parts: the request's physics and generator spec, and generating the pile of
+  // a reserved session (its watchers see it settle).
+  grpc::Status read_physics(const v1::CreateSessionRequest& req, PhysicsParams& physics) const;
+  grpc::Status read_generator(const v1::GeneratorSpec& g, PileSpec& spec) const;
+  grpc::Status generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
+                            const PhysicsParams& physics, Session& session, Scene& out);
 
   const SelectorRegistry& registry_;
   const RigDrivers& drivers_;

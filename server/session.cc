@@ -58,9 +58,7 @@ bool Session::watched() {
   return !watchers_.empty();
 }
 
-grpc::Status SessionStore::add(std::unique_ptr<Pile> pile, Scene scene, v1::Backend backend,
-                               std::shared_ptr<Session>& out) {
-  std::lock_guard lock(mutex_);
+grpc::Status SessionStore::insert_locked(std::shared_ptr<Session>& out) {
   if (static_cast<int>(sessions_.size()) >= max_sessions_)
     return {grpc::StatusCode::RESOURCE_EXHAUSTED, "the server holds its maximum of " +
                                                       std::to_string(max_sessions_) +
@@ -70,13 +68,38 @@ grpc::Status SessionStore::add(std::unique_ptr<Pile> pile, Scene scene, v1::Back
   char id[40];
   std::snprintf(id, sizeof id, "s%llu-%08llx", static_cast<unsigned long long>(next_id_++),
                 static_cast<unsigned long long>(random() & 0xffffffffu));
-  out = std::make_shared<Session>();
   out->id = id;
-  out->backend = backend;
-  out->pile = std::move(pile);
-  out->scene = std::move(scene);
   out->touch();
   sessions_[out->id] = out;
+  return grpc::Status::OK;
+}
+
+grpc::Status SessionStore::add(std::unique_ptr<Pile> pile, Scene scene, v1::Backend backend,
+                               std::shared_ptr<Session>& out) {
+  auto made = std::make_shared<Session>();
+  made->backend = backend;
+  made->engine = pile->physics().engine;
+  made->pile = std::move(pile);
+  made->scene = std::move(scene);
+  std::lock_guard lock(mutex_);
+  if (grpc::Status s = insert_locked(made); !s.ok()) return s;
+  out = std::move(made);
+  return grpc::Status::OK;
+}
+
+grpc::Status SessionStore::reserve(v1::Backend backend, std::string engine,
+                                   std::shared_ptr<Session>& out) {
+  auto made = std::make_shared<Session>();
+  made->backend = backend;
+  made->engine = std::move(engine);
+  made->generating = true;
+  made->busy.lock();
+  std::lock_guard lock(mutex_);
+  if (grpc::Status s = insert_locked(made); !s.ok()) {
+    made->busy.unlock();
+    return s;
+  }
+  out = std::move(made);
   return grpc::Status::OK;
 }
 

@@ -40,6 +40,10 @@ class EventQueue {
 struct Session {
   std::string id;
   v1::Backend backend = v1::BACKEND_SIMULATED;
+  std::string engine;  // of its removals and DBA rollouts
+  // True while CreateSession generates the pile: it holds busy meanwhile, so calls on the session
+  // wait for the pile; pile is null until then.
+  std::atomic<bool> generating{false};
   std::timed_mutex busy;       // held by the call working on this session
   std::unique_ptr<Pile> pile;  // used only by the call holding busy (its physics() is fixed)
   // The pile as clients see it (the truth, or the perceived boxes where there is none). Written
@@ -70,6 +74,9 @@ class SessionStore {
   /// RESOURCE_EXHAUSTED when the store is full.
   grpc::Status add(std::unique_ptr<Pile> pile, Scene scene, v1::Backend backend,
                    std::shared_ptr<Session>& out);
+  /// A session whose pile is still to be generated: listed and watchable at once, `generating`,
+  /// its busy lock held by the caller (who must adopt it) before any other call can see it.
+  grpc::Status reserve(v1::Backend backend, std::string engine, std::shared_ptr<Session>& out);
   /// NOT_FOUND for an unknown (or expired, or closed) id.
   grpc::Status find(const std::string& id, std::shared_ptr<Session>& out);
   grpc::Status close(const std::string& id);
@@ -81,6 +88,7 @@ class SessionStore {
 
  private:
   void close_locked(std::map<std::string, std::shared_ptr<Session>>::iterator it);
+  grpc::Status insert_locked(std::shared_ptr<Session>& out);
 
   const int max_sessions_;
   const std::chrono::seconds idle_expiry_;

@@ -102,10 +102,16 @@ TEST(Server, ACreateSessionPastItsDeadlineLeavesNoSession) {
       rpc(*t.stub, &Stub::CreateSession, req, res, std::chrono::milliseconds(300));
   EXPECT_EQ(s.error_code(), StatusCode::DEADLINE_EXCEEDED) << s.error_message();
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.5);
+  // The session reserved for the pile goes at the generation's next check (one simulated
+  // interval, a fraction of a second of simbody here), and its slot is free again.
   v1::ListSessionsResponse list;
-  ASSERT_TRUE(rpc(*t.stub, &Stub::ListSessions, v1::ListSessionsRequest{}, list).ok());
+  for (int i = 0; i < 200; ++i) {
+    ASSERT_TRUE(rpc(*t.stub, &Stub::ListSessions, v1::ListSessionsRequest{}, list).ok());
+    if (list.sessions_size() == 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   EXPECT_EQ(list.sessions_size(), 0);
-  // The one session slot is free.
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.5);
   create_session(*t.stub, testing::support_and_lone_box());
 }
 
@@ -174,6 +180,90 @@ TEST(Server, ShutdownStopsARunningRemovalAndARunningGeneration) {
   EXPECT_EQ(removal.error_code(), StatusCode::UNAVAILABLE) << removal.error_message();
   EXPECT_EQ(generation.error_code(), StatusCode::UNAVAILABLE) << generation.error_message();
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.5);
+}
+
+// The id of the first session ListSessions shows as generating, polled for up to 10 s.
+std::string generating_session(Stub& stub) {
+  for (int i = 0; i < 1000; ++i) {
+    v1::ListSessionsResponse list;
+    EXPECT_TRUE(rpc(stub, &Stub::ListSessions, v1::ListSessionsRequest{}, list).ok());
+    for (const auto& info : list.sessions())
+      if (info.generating()) return info.session_id();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return "";
+}
+
+v1::CreateSessionRequest generator_request(int objects, const std::string& engine) {
+  v1::CreateSessionRequest req;
+  req.mutable_generator()->set_seed(3);
+  req.mutable_generator()->set_objects(objects);
+  req.mutable_physics()->set_engine(engine);
+  return req;
+}
+
+// While CreateSession generates a pile, its session is listed as generating and can be watched:
+// poses as the pile settles, then the pile CreateSession answers.
+TEST(Server, AGeneratingSessionCanBeWatchedAsItsPileSettles) {
+  TestServer t;
+  grpc::Status created;
+  v1::CreateSessionResponse res;
+  auto stub = t.new_stub();
+  std::thread creating(
+      [&] { created = rpc(*stub, &Stub::CreateSession, generator_request(20, "mujoco"), res); });
+  const std::string id = generating_session(*t.stub);
+  ASSERT_FALSE(id.empty());
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  v1::WatchSessionRequest wreq;
+  wreq.set_session_id(id);
+  auto reader = t.stub->WatchSession(&ctx, wreq);
+  v1::WatchSessionResponse event, ready;
+  int poses = 0;
+  double last = -1.0;
+  while (reader->Read(&event)) {
+    if (event.kind() == v1::SESSION_EVENT_KIND_GENERATING) {
+      ++poses;
+      EXPECT_GT(event.sim_time(), last);
+      EXPECT_EQ(event.scene().objects_size(), 20);
+      last = event.sim_time();
+    }
+    if (event.kind() == v1::SESSION_EVENT_KIND_GENERATED) {
+      ready = event;
+      break;
+    }
+  }
+  creating.join();
+  ASSERT_TRUE(created.ok()) << created.error_message();
+  EXPECT_EQ(res.session_id(), id);
+  EXPECT_GT(poses, 0);
+  EXPECT_EQ(ready.scene().SerializeAsString(), res.scene().SerializeAsString());
+  ctx.TryCancel();
+}
+
+// Closing a session while its pile is generated stops the generation: CreateSession answers
+// NOT_FOUND at once, and nothing is left.
+TEST(Server, ClosingAGeneratingSessionStopsItsCreateSession) {
+  TestServer t;
+  grpc::Status created;
+  auto stub = t.new_stub();
+  std::thread creating([&] {
+    v1::CreateSessionResponse res;
+    created = rpc(*stub, &Stub::CreateSession, generator_request(25, "simbody"), res);
+  });
+  const std::string id = generating_session(*t.stub);
+  ASSERT_FALSE(id.empty());
+  v1::CloseSessionRequest close;
+  close.set_session_id(id);
+  v1::CloseSessionResponse closed;
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(rpc(*t.stub, &Stub::CloseSession, close, closed).ok());
+  creating.join();
+  EXPECT_EQ(created.error_code(), StatusCode::NOT_FOUND) << created.error_message();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.5);
+  v1::ListSessionsResponse list;
+  ASSERT_TRUE(rpc(*t.stub, &Stub::ListSessions, v1::ListSessionsRequest{}, list).ok());
+  EXPECT_EQ(list.sessions_size(), 0);
 }
 
 TEST(Server, SaysWhatItIs) {
