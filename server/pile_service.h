@@ -4,6 +4,7 @@
 // into the core's plain structs; every failure is a status with a sentence.
 
 #include <atomic>
+#include <functional>
 #include <string>
 
 #include "adom/generator.h"
@@ -57,9 +58,10 @@ class PileService final : public v1::PileService::Service {
                              v1::GetServerInfoResponse*) override;
 
  private:
-  template <class Work>
+  // Every handler's frame: refuses while draining, checks the token, runs `work` (an exception
+  // becomes INTERNAL) and logs one line.
   grpc::Status call(const char* name, grpc::ServerContext* ctx, const std::string& session,
-                    Work&& work, bool needs_token = true);
+                    const std::function<grpc::Status()>& work, bool needs_token = true);
   grpc::Status authorize(const grpc::ServerContext* ctx) const;
   grpc::Status with_session(grpc::ServerContext* ctx, const std::string& id,
                             std::shared_ptr<Session>& session,

@@ -1,0 +1,146 @@
+// SPDX-License-Identifier: Apache-2.0
+// CreateSession: a pile from a scene, a generator (in a session reserved while it is generated,
+// so that it can be watched) or a rig, and the session that holds it.
+
+#include "adom/generator.h"
+#include "adom/io/proto.h"
+#include "handler_support.h"
+#include "pile_service.h"
+#include "rig_request.h"
+#include "status.h"
+
+namespace adom::server {
+
+using grpc::Status;
+using grpc::StatusCode;
+
+Status PileService::read_physics(const v1::CreateSessionRequest& req,
+                                 PhysicsParams& physics) const {
+  physics = physics_;
+  if (!req.has_physics()) return Status::OK;
+  if (!req.physics().engine().empty()) physics.engine = req.physics().engine();
+  for (const auto& [key, value] : req.physics().params())
+    if (auto set = set_physics_param(physics, key, value); !set)
+      return invalid("physics: " + set.error());
+  if (auto e = physics.invalid_reason(); !e.empty()) return invalid("physics: " + e);
+  return Status::OK;
+}
+
+Status PileService::read_generator(const v1::GeneratorSpec& g, PileSpec& spec) const {
+  spec.seed = g.seed();
+  spec.objects = g.objects();
+  // objects 0 draws the count, up to max_objects: the limit holds for every draw.
+  if ((spec.objects == 0 ? spec.max_objects : spec.objects) > limits_.max_boxes)
+    return {
+        StatusCode::RESOURCE_EXHAUSTED,
+        "this server generates at most " + std::to_string(limits_.max_boxes) + " boxes" +
+            (spec.objects == 0 ? " (objects 0 draws up to " + std::to_string(spec.max_objects) + ")"
+                               : "")};
+  if (auto e = spec.invalid_reason(); !e.empty()) return invalid("generator: " + e);
+  return Status::OK;
+}
+
+Status PileService::generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
+                                 const PhysicsParams& physics, Session& session, Scene& out) {
+  // Watchers see the pile settle: poses every 50 ms of simulated time, counted over the
+  // generator's successive settles (each starts its own clock).
+  double finished = 0.0, previous = 0.0, next_event = 0.0;
+  const StopCondition stop = stop_condition(ctx, &session);
+  auto made = generate_pile(spec, physics, {}, [&](const Simulation& sim) {
+    if (sim.time() < previous) finished += previous;
+    previous = sim.time();
+    if (finished + sim.time() >= next_event && session.watched()) {
+      next_event = finished + sim.time() + 0.05;
+      v1::WatchSessionResponse poses;
+      poses.set_kind(v1::SESSION_EVENT_KIND_GENERATING);
+      poses.set_sim_time(finished + sim.time());
+      *poses.mutable_scene() = io::to_proto(sim.scene());
+      session.publish(poses);
+    }
+    return !stop.should_stop();
+  });
+  if (!made && stop.should_stop())
+    return stopped_status(stop, "generating the pile", stopping_, &session);
+  if (!made) return invalid("generator: " + made.error());
+  out = std::move(made->pile);
+  return Status::OK;
+}
+
+Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSessionRequest* req,
+                                  v1::CreateSessionResponse* res) {
+  return call("CreateSession", ctx, "", [&]() -> Status {
+    const bool hardware = req->backend() == v1::BACKEND_HARDWARE;
+    const v1::Backend backend = hardware ? v1::BACKEND_HARDWARE : v1::BACKEND_SIMULATED;
+    if (!hardware && req->backend() != v1::BACKEND_UNSPECIFIED &&
+        req->backend() != v1::BACKEND_SIMULATED)
+      return invalid("unknown backend " + std::to_string(req->backend()));
+    if (!hardware && req->has_rig()) return invalid("a rig is for BACKEND_HARDWARE sessions only");
+    PhysicsParams physics;
+    if (Status s = read_physics(*req, physics); !s.ok()) return s;
+    std::optional<Scene> scene;
+    // A generated pile's session exists (listed, watchable, busy) while it is generated; it is
+    // closed again if the generation fails or is stopped, so nothing is left behind.
+    std::shared_ptr<Session> reserved;
+    std::unique_lock<std::timed_mutex> busy;
+    auto fail = [&](Status s) {
+      if (reserved) (void)sessions_.close(reserved->id);
+      return s;
+    };
+    if (req->has_scene()) {
+      if (req->scene().objects_size() > limits_.max_boxes)
+        return {StatusCode::RESOURCE_EXHAUSTED,
+                "the scene has " + std::to_string(req->scene().objects_size()) +
+                    " boxes; this server takes at most " + std::to_string(limits_.max_boxes)};
+      auto parsed = io::validated_scene(req->scene());
+      if (!parsed) return invalid("scene: " + parsed.error());
+      scene = std::move(parsed).value();
+    } else if (req->has_generator()) {
+      PileSpec spec;
+      if (Status s = read_generator(req->generator(), spec); !s.ok()) return s;
+      if (Status s = sessions_.reserve(backend, physics.engine, reserved); !s.ok()) return s;
+      busy = std::unique_lock(reserved->busy, std::adopt_lock);
+      scene.emplace();
+      if (Status s = generate_for(ctx, spec, physics, *reserved, *scene); !s.ok()) return fail(s);
+    } else if (!hardware || req->rig().has_simulated()) {
+      return invalid("give either a generator spec or a scene");
+    }
+    std::unique_ptr<Pile> pile;
+    Scene shown;
+    if (hardware) {
+      auto made = rig_pile(req->rig(), scene, physics, limits_.recordings_dir, drivers_);
+      if (!made) return fail(status_of(made.failure()));
+      pile = std::move(made).value();
+      if (scene) {
+        shown = *scene;
+      } else {
+        auto seen = pile->observe({.knowledge = Knowledge::kPerceived});
+        if (!seen) return fail(status_of(seen.failure()));
+        shown = seen->as_scene();
+      }
+    } else {
+      shown = *scene;
+      pile = simulated_pile(*scene, physics);
+    }
+    std::shared_ptr<Session> session = reserved;
+    if (session) {
+      session->pile = std::move(pile);
+      {
+        std::lock_guard lock(session->scene_mutex);
+        session->scene = shown;
+      }
+      session->generating = false;
+      v1::WatchSessionResponse ready;
+      ready.set_kind(v1::SESSION_EVENT_KIND_GENERATED);
+      *ready.mutable_scene() = io::to_proto(shown);
+      session->publish(ready);
+      session->touch();
+    } else if (Status s = sessions_.add(std::move(pile), shown, backend, session); !s.ok()) {
+      return s;
+    }
+    res->set_session_id(session->id);
+    *res->mutable_scene() = io::to_proto(shown);
+    return Status::OK;
+  });
+}
+
+}  // namespace adom::server

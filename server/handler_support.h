@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// What the PileService handler files share: statuses for bad input and for stopped work, and
+// the call's deadline.
+
+#include <grpcpp/grpcpp.h>
+
+#include <optional>
+#include <string>
+
+#include "adom/quote.h"
+#include "adom/selector.h"
+#include "deadline.h"
+#include "session.h"
+
+namespace adom::server {
+
+inline grpc::Status invalid(const std::string& message) {
+  return {grpc::StatusCode::INVALID_ARGUMENT, message};
+}
+
+// The client's deadline on the steady clock, or none.
+inline std::optional<Clock::time_point> deadline_of(const grpc::ServerContext* ctx) {
+  return deadline_from(ctx->raw_deadline());
+}
+
+// Why a stopped call stopped: its deadline, the server shutting down (retryable elsewhere), its
+// session closed under it, or the client going away.
+inline grpc::Status stopped_status(const StopCondition& stop, const char* what, bool shutting_down,
+                                   const Session* session) {
+  if (stop.past_deadline())
+    return {grpc::StatusCode::DEADLINE_EXCEEDED, std::string(what) + " passed the call's deadline"};
+  if (shutting_down)
+    return {grpc::StatusCode::UNAVAILABLE,
+            std::string(what) + " was stopped: the server is shutting down"};
+  if (session && session->closed)
+    return {grpc::StatusCode::NOT_FOUND,
+            std::string(what) + " was stopped: session " + quoted(session->id) + " was closed"};
+  return {grpc::StatusCode::CANCELLED, std::string(what) + " was cancelled"};
+}
+
+}  // namespace adom::server
