@@ -42,18 +42,17 @@ Status PileService::read_generator(const v1::GeneratorSpec& g, PileSpec& spec) c
 
 Status PileService::generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
                                  const PhysicsParams& physics, Session& session, Scene& out) {
-  // Watchers see the pile settle: poses every 50 ms of simulated time, counted over the
-  // generator's successive settles (each starts its own clock).
-  double finished = 0.0, previous = 0.0, next_event = 0.0;
+  // Watchers see the pile settle: poses every 50 ms of simulated time.
+  GenerationClock clock;
+  double next_event = 0.0;
   const StopCondition stop = stop_condition(ctx, &session);
   auto made = generate_pile(spec, physics, {}, [&](const Simulation& sim) {
-    if (sim.time() < previous) finished += previous;
-    previous = sim.time();
-    if (finished + sim.time() >= next_event && session.watched()) {
-      next_event = finished + sim.time() + 0.05;
+    const double simulated = clock(sim);
+    if (simulated >= next_event && session.watched()) {
+      next_event = simulated + 0.05;
       v1::WatchSessionResponse poses;
       poses.set_kind(v1::SESSION_EVENT_KIND_GENERATING);
-      poses.set_sim_time(finished + sim.time());
+      poses.set_sim_time(simulated);
       *poses.mutable_scene() = io::to_proto(sim.scene());
       session.publish(poses);
     }

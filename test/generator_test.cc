@@ -153,5 +153,30 @@ TEST(Generator, BadSpecsAreRefused) {
   EXPECT_FALSE(generate_pile(spec, PhysicsParams{}));
 }
 
+// A clock that only tells the time, as a settle monitor sees it.
+struct Clock : Simulation {
+  double t = 0.0;
+  void advance(double dt) override { t += dt; }
+  double time() const override { return t; }
+  Scene scene() const override { return {}; }
+  double max_speed() const override { return 0.0; }
+  double max_spin() const override { return 0.0; }
+  double energy() const override { return 0.0; }
+  long work() const override { return 0; }
+};
+
+TEST(GenerationClock, CountsEverySettleOfAGeneration) {
+  GenerationClock clock;
+  Clock first, second;
+  first.advance(0.5);
+  EXPECT_DOUBLE_EQ(clock(first), 0.5);
+  first.advance(0.5);
+  EXPECT_DOUBLE_EQ(clock(first), 1.0);
+  second.advance(0.01);  // the next settle starts its own clock
+  EXPECT_DOUBLE_EQ(clock(second), 1.01);
+  second.advance(0.99);
+  EXPECT_DOUBLE_EQ(clock(second), 2.0);
+}
+
 }  // namespace
 }  // namespace adom

@@ -45,6 +45,20 @@ struct CertifyPolicy {
   int max_redraws = 5;    // further draws, box set k from derive_seed(seed, k)
 };
 
+/// A generation's simulated time so far, for its monitor: generate_pile settles several times,
+/// and each simulation starts its own clock at 0.
+class GenerationClock {
+ public:
+  double operator()(const Simulation& sim) {
+    if (sim.time() < previous_) finished_ += previous_;  // a new settle began
+    previous_ = sim.time();
+    return finished_ + previous_;
+  }
+
+ private:
+  double finished_ = 0.0, previous_ = 0.0;
+};
+
 /// Drops, settles inside the walls, removes them and settles again; then certifies the pile at
 /// rest with a fresh simulation, settling again while that fails, and redrawing the pile (from
 /// seeds derived from spec.seed, so still reproducible) when it keeps failing. Fails when no draw

@@ -10,28 +10,25 @@
 #include <cstdio>
 #include <string>
 
-#include "adom/physics.h"
+#include "adom/generator.h"
 
 namespace adom::cli {
 
-/// A settle monitor reporting the simulated time of a generation (which settles several times;
-/// each settle starts its own clock). It never stops the work.
+/// A settle monitor reporting the simulated time of a generation. It never stops the work.
 inline SettleMonitor generation_progress(std::string what) {
   struct State {
     std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now(), last = start;
-    double finished_phases = 0.0, previous = 0.0;
+    GenerationClock clock;
     bool tty = isatty(STDERR_FILENO) != 0;
   };
   auto state = std::make_shared<State>();
   return [state, what = std::move(what)](const Simulation& sim) {
     State& s = *state;
-    if (sim.time() < s.previous) s.finished_phases += s.previous;  // a new settle began
-    s.previous = sim.time();
+    const double simulated = s.clock(sim);
     const auto now = std::chrono::steady_clock::now();
     const double interval = s.tty ? 0.5 : 5.0;
     if (std::chrono::duration<double>(now - s.last).count() < interval) return true;
     s.last = now;
-    const double simulated = s.finished_phases + sim.time();
     const double wall = std::chrono::duration<double>(now - s.start).count();
     if (s.tty)
       std::fprintf(stderr, "\r%s: %.1f s simulated in %.0f s  ", what.c_str(), simulated, wall);

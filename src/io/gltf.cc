@@ -3,7 +3,6 @@
 
 #include <tiny_gltf.h>
 
-#include <cstring>
 #include <fstream>
 #include <sstream>
 
