@@ -52,6 +52,14 @@ fi
 grep -q "no selector named 'nope' (known: cha, dba, kba)" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
 sessions=$("$client" --server "127.0.0.1:$port" sessions)
 if grep -q sessionId <<<"$sessions"; then echo "a failed run left a session: $sessions"; exit 1; fi
+# A negative seed is bad input (exit 2), in both examples.
+for example in "$cpp_example" "/usr/bin/python3 $examples/python/clear_pile.py"; do
+  set +e
+  PYTHONPATH=$stubs $example --server "127.0.0.1:$port" --seed -1 2>"$work/err.txt"
+  code=$?
+  set -e
+  [[ $code == 2 ]] && grep -q 'must be >= 0' "$work/err.txt" || { echo "$example: --seed -1 gave $code"; cat "$work/err.txt"; exit 1; }
+done
 
 # adom-client watch prints one line per event, as README says.
 id=$("$client" --server "127.0.0.1:$port" create --seed 3 --objects 5 --engine mujoco)

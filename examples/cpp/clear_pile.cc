@@ -144,7 +144,11 @@ int main(int argc, char** argv) {
   CLI::App app{"Clear a pile over adom's gRPC API (the C++ twin of examples/python/clear_pile.py)"};
   app.add_option("--server", o.server, "HOST:PORT of adom-server")->capture_default_str();
   app.add_option("--token-file", o.token_file, "send this file's token as 'authorization: Bearer'");
-  app.add_option("--seed", o.seed, "seed of the generated pile")->capture_default_str();
+  app.add_option("--seed", o.seed, "seed of the generated pile")
+      ->capture_default_str()
+      ->check([](const std::string& v) {  // CLI11 would wrap -1 to 2^64 - 1
+        return v.find('-') == std::string::npos ? std::string() : std::string("must be >= 0");
+      });
   app.add_option("--objects", o.objects, "boxes in the pile (0: 5..25)")->capture_default_str();
   app.add_option("--engine", o.engine, "physics engine (the server's when empty)");
   app.add_option("--selector", o.selector, "a selector the server lists")->capture_default_str();
@@ -152,7 +156,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"full", "partial", "perceived"}))
       ->capture_default_str();
   app.add_option("--timeout", o.timeout, "seconds per call")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // help, or the error as a sentence
+  }
 
   std::string token;
   if (!o.token_file.empty()) {
