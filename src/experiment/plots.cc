@@ -143,7 +143,11 @@ std::string script(const ExperimentSpec& spec, double fig6_floor) {
       const std::string name = to_string(k);
       s += "set output 'fig7-" + name + "." + format + "'\n";
       s += "set title 'Fig. 7: individual dU after one removal, " + name + " knowledge'\n";
-      s += "set xlabel 'dU (J), log bins (first bin: dU < 1.78e-6 J)'\nset ylabel 'boxes'\n";
+      char xlabel[96];  // the first bin's top edge, from the binning itself
+      std::snprintf(xlabel, sizeof xlabel,
+                    "set xlabel 'dU (J), log bins (first bin: dU < %.3g J)'\n",
+                    kLowest * std::pow(10.0, 1.0 / kBinsPerDecade));
+      s += std::string(xlabel) + "set ylabel 'boxes'\n";
       // Empty bins sit on the axis's bottom (0.5 on a log axis), so a bin of 1 stands above it.
       s += "set logscale xy\nset yrange [0.5:*]\nset format x '10^{%L}'\nset format y '%g'\n";
       s += plot_command("fig7-" + name + ".dat", "(column(#) > 0 ? column(#) : 0.5)", "steps",
