@@ -13,7 +13,7 @@ target_compile_options(adom_simbody PRIVATE -Wall -Wextra)
 # header and library are found directly.
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
 find_library(MUJOCO_LIBRARY mujoco REQUIRED)
-add_library(adom_mujoco OBJECT physics/mujoco_engine.cc)
+add_library(adom_mujoco OBJECT physics/mujoco_engine.cc physics/mujoco_box_box_guard.cc)
 set_target_properties(adom_mujoco PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(adom_mujoco PRIVATE ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(adom_mujoco SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})

@@ -162,6 +162,21 @@ TEST_P(Engine, EnergyDoesNotGrowAtRest) {
   EXPECT_LE(highest, e0 + 1e-3) << "energy grew by " << highest - e0 << " J";
 }
 
+TEST_P(Engine, BoxesTouchingEdgeToEdgeAreNotThrownApart) {
+  const Scene pair = testing::phantom_prone_pair();
+  ASSERT_LT(max_penetration(pair), 1e-3);  // a touch, by adom's own contact geometry
+  auto sim = start(pair);
+  const double e0 = sim->energy();
+  double fastest = 0.0, highest = e0;
+  for (int i = 0; i < 10; ++i) {
+    sim->advance(0.01);
+    fastest = std::max(fastest, sim->max_speed());
+    highest = std::max(highest, sim->energy());
+  }
+  EXPECT_LT(fastest, 2.0) << "m/s; free fall for 0.1 s gives 0.98";
+  EXPECT_LE(highest, e0 + 1.0) << "J gained";
+}
+
 TEST_P(Engine, FallingBoxFollowsFreeFallAndConservesEnergy) {
   Box b = aligned_box(1, {0.3, 0.3, 0.2}, 0, 0, 1.0);
   b.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 1, 0).normalized()));

@@ -16,16 +16,19 @@
 #include <string>
 
 #include "adom/physics.h"
+#include "physics/mujoco_box_box_guard.h"
 
 namespace adom {
 namespace {
 
 // MuJoCo reports through global hooks: warnings (contact buffer full, bad accelerations) are
 // read from mjData's counters instead of letting it print to stdout and MUJOCO_LOG.TXT, and an
-// error, which by default ends the process, becomes an exception.
+// error, which by default ends the process, becomes an exception. The box-box collider is
+// guarded against its phantom contacts (physics/mujoco_box_box_guard.h).
 void install_hooks() {
   static std::once_flag once;
   std::call_once(once, [] {
+    mujoco::guard_box_box_collider();
     mju_user_warning = [](const char* msg) { spdlog::debug("mujoco: {}", msg); };
     mju_user_error = [](const char* msg) {
       throw std::runtime_error(std::string("mujoco: ") + msg);

@@ -152,4 +152,26 @@ inline Incline incline(double angle) {
   return inc;
 }
 
+/// Not computed by hand: two boxes of a MuJoCo generation (seed 2013, pile 425, t = 0.516 s),
+/// poses to the last bit, touching edge to edge with 0.1 mm overlap. MuJoCo 2.2.2's box-box
+/// collider returns a phantom contact 0.57 m deep for them (upstream mujoco#3476), which threw
+/// them apart at 27 m/s before physics/mujoco_box_box_guard.h.
+inline Scene phantom_prone_pair() {
+  Scene s;
+  Box a;
+  a.id = 5;
+  a.size = {0.41490503187189093, 0.38931350027378892, 0.31042203891322384};
+  a.position = {0.19730754030131709, 0.15873211128693321, 0.70813387301695929};
+  a.orientation = Eigen::Quaterniond(-0.76659167182786681, -0.39238897403426115,
+                                     -0.50815754666785307, 0.012000396035327212);
+  Box b;
+  b.id = 11;
+  b.size = {0.46137209436814986, 0.34151485900781014, 0.52322640000648656};
+  b.position = {-0.070172410137031432, -0.23556971077938876, 0.54423233053952502};
+  b.orientation = Eigen::Quaterniond(-0.30923240911393346, 0.63640817201264266, -0.6355973930815203,
+                                     0.30882990408491046);
+  s.boxes = {a, b};
+  return s;
+}
+
 }  // namespace adom::testing
