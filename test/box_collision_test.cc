@@ -32,7 +32,6 @@ void expect_within_overlap(const BoxGeom& a, const BoxGeom& b, const PairContact
 
 TEST(BoxCollision, NoContactIsDeeperThanTheBoxesOverlapAlongItsNormal) {
   Rng rng(17);
-  int touching = 0;
   for (int i = 0; i < 20000; ++i) {
     const auto size = [&] {
       return Eigen::Vector3d(rng.uniform(0.1, 0.35), rng.uniform(0.1, 0.35),
@@ -57,11 +56,9 @@ TEST(BoxCollision, NoContactIsDeeperThanTheBoxesOverlapAlongItsNormal) {
     }
     b.center = (inside - rng.uniform(0.0, 1e-3)) * dir;
     ASSERT_TRUE(box_box_contact(a, b, pc));
-    ++touching;
     expect_within_overlap(a, b, pc);
     if (HasFailure()) return;
   }
-  EXPECT_EQ(touching, 20000);
 }
 
 TEST(BoxCollision, ThePairMujocoGivesAPhantomContactTouchesByATenthOfAMillimetre) {
