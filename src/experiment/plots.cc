@@ -65,6 +65,8 @@ std::string fig6_data(const std::vector<ResultRow>& rows, const ExperimentSpec& 
 constexpr double kLowest = 1e-6;
 constexpr int kBinsPerDecade = 4, kDecades = 10;
 
+double bin_edge(int b) { return kLowest * std::pow(10.0, static_cast<double>(b) / kBinsPerDecade); }
+
 std::string fig7_data(const std::vector<ResultRow>& rows, const ExperimentSpec& spec,
                       Knowledge mode) {
   constexpr int kBins = kBinsPerDecade * kDecades + 1;
@@ -80,8 +82,7 @@ std::string fig7_data(const std::vector<ResultRow>& rows, const ExperimentSpec& 
   out += "\n";
   for (int b = 0; b <= kBins; ++b) {
     char buf[40];
-    std::snprintf(buf, sizeof buf, "%.6g",
-                  kLowest * std::pow(10.0, static_cast<double>(b) / kBinsPerDecade));
+    std::snprintf(buf, sizeof buf, "%.6g", bin_edge(b));
     out += buf;
     for (const SelectorChoice& s : spec.selectors) out += "\t" + std::to_string(counts[s.name][b]);
     out += "\n";
@@ -145,8 +146,7 @@ std::string script(const ExperimentSpec& spec, double fig6_floor) {
       s += "set title 'Fig. 7: individual dU after one removal, " + name + " knowledge'\n";
       char xlabel[96];  // the first bin's top edge, from the binning itself
       std::snprintf(xlabel, sizeof xlabel,
-                    "set xlabel 'dU (J), log bins (first bin: dU < %.3g J)'\n",
-                    kLowest * std::pow(10.0, 1.0 / kBinsPerDecade));
+                    "set xlabel 'dU (J), log bins (first bin: dU < %.3g J)'\n", bin_edge(1));
       s += std::string(xlabel) + "set ylabel 'boxes'\n";
       // Empty bins sit on the axis's bottom (0.5 on a log axis), so a bin of 1 stands above it.
       s += "set logscale xy\nset yrange [0.5:*]\nset format x '10^{%L}'\nset format y '%g'\n";
