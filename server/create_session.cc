@@ -46,7 +46,7 @@ Status PileService::generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
   GenerationClock clock;
   double next_event = 0.0;
   const StopCondition stop = stop_condition(ctx, &session);
-  auto made = generate_pile(spec, physics, {}, [&](const Simulation& sim) {
+  const auto progress = [&](const Simulation& sim) {
     const double simulated = clock(sim);
     if (simulated >= next_event && session.watched()) {
       next_event = simulated + 0.05;
@@ -56,14 +56,27 @@ Status PileService::generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
       *poses.mutable_scene() = io::to_proto(sim.scene());
       session.publish(poses);
     }
-    return !stop.should_stop();
-  });
+    return true;
+  };
+  auto made = generate_pile(spec, physics, {}, progress, stop);
   if (!made && stop.should_stop())
     return stopped_status(stop, "generating the pile", stopping_, &session);
   if (!made) return invalid("generator: " + made.error());
   out = std::move(made->pile);
   return Status::OK;
 }
+
+namespace {
+
+// The session's engine configuration is built once, on the pile it will simulate, so that what
+// cannot be built is refused now with a sentence instead of failing the first removal.
+Status engine_builds(const Scene& scene, const PhysicsParams& physics) {
+  auto sim = start_simulation(scene, physics);
+  if (!sim) return invalid("physics: " + sim.error());
+  return Status::OK;
+}
+
+}  // namespace
 
 Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSessionRequest* req,
                                   v1::CreateSessionResponse* res) {
@@ -93,9 +106,11 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
       auto parsed = io::validated_scene(req->scene());
       if (!parsed) return invalid("scene: " + parsed.error());
       scene = std::move(parsed).value();
+      if (Status s = engine_builds(*scene, physics); !s.ok()) return s;
     } else if (req->has_generator()) {
       PileSpec spec;
       if (Status s = read_generator(req->generator(), spec); !s.ok()) return s;
+      if (Status s = engine_builds(drop_boxes(spec), physics); !s.ok()) return s;
       if (Status s = sessions_.reserve(backend, physics.engine, reserved); !s.ok()) return s;
       busy = std::unique_lock(reserved->busy, std::adopt_lock);
       scene.emplace();
@@ -106,7 +121,9 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
     std::unique_ptr<Pile> pile;
     Scene shown;
     if (hardware) {
-      auto made = rig_pile(req->rig(), scene, physics, limits_.recordings_dir, drivers_);
+      auto made = rig_pile(req->rig(), scene, physics,
+                           {limits_.recordings_dir, limits_.max_frame_bytes}, drivers_,
+                           stop_condition(ctx));
       if (!made) return fail(status_of(made.failure()));
       pile = std::move(made).value();
       if (scene) {

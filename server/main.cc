@@ -41,6 +41,11 @@ int main(int argc, char** argv) {
   app.add_option("--max-sessions", o.limits.max_sessions, "sessions held at once")
       ->capture_default_str();
   app.add_option("--max-boxes", o.limits.max_boxes, "boxes per pile")->capture_default_str();
+  app.add_option("--max-watchers", o.limits.max_watchers, "open WatchSession streams")
+      ->capture_default_str();
+  app.add_option("--max-frame-bytes", o.limits.max_frame_bytes,
+                 "bytes of a hardware session's current frame (7 a pixel)")
+      ->capture_default_str();
   app.add_option("--max-message-bytes", o.max_message_bytes, "largest request or response")
       ->capture_default_str();
   app.add_option("--idle-expiry", idle, "seconds after which an unused session is closed")

@@ -18,6 +18,7 @@
 #include "handler_support.h"
 #include "rig_request.h"
 #include "status.h"
+#include "watch_stream.h"
 
 namespace adom::server {
 namespace {
@@ -76,7 +77,14 @@ void PileService::stop() {
   sessions_.close_all();
 }
 
-Status PileService::authorize(const grpc::ServerContext* ctx) const {
+void PileService::stop_watches() {
+  watches_ending_ = true;
+  v1::WatchSessionResponse bye;
+  bye.set_kind(v1::SESSION_EVENT_KIND_CLOSED);
+  for (const auto& s : sessions_.list()) s->publish(bye);
+}
+
+Status PileService::authorize(const grpc::ServerContextBase* ctx) const {
   if (token_.empty()) return Status::OK;
   const auto& md = ctx->client_metadata();
   const auto it = md.find("authorization");
@@ -90,6 +98,7 @@ Status PileService::authorize(const grpc::ServerContext* ctx) const {
 Status PileService::call(const char* name, grpc::ServerContext* ctx, const std::string& session,
                          const std::function<Status()>& work, bool needs_token) {
   const auto t0 = Clock::now();
+  ++calls_running_;
   Status status = draining_     ? Status(StatusCode::UNAVAILABLE,
                                          "the server is shutting down; retry on another instance")
                   : needs_token ? authorize(ctx)
@@ -97,10 +106,15 @@ Status PileService::call(const char* name, grpc::ServerContext* ctx, const std::
   if (status.ok()) {
     try {
       status = work();
+    } catch (const std::bad_alloc&) {
+      status = Status(StatusCode::RESOURCE_EXHAUSTED,
+                      "the server ran out of memory for this call; try a smaller one");
     } catch (const std::exception& e) {
       status = Status(StatusCode::INTERNAL, std::string("internal error: ") + e.what());
     }
   }
+  --calls_running_;
+  if (!status.ok()) status = Status(status.error_code(), contained(status.error_message()));
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   const auto level = status.ok() ? spdlog::level::info : spdlog::level::warn;
   spdlog::log(level, "rpc={} session={} ms={:.2f} status={}{}{}", name,
@@ -175,6 +189,8 @@ Status PileService::Observe(grpc::ServerContext* ctx, const v1::ObserveRequest* 
       if (!colour || !depth) return {StatusCode::INTERNAL, "the frame could not be encoded"};
       res->set_colour_png(std::move(colour).value());
       res->set_depth_png(std::move(depth).value());
+      if (const auto camera = session->pile->camera())
+        *res->mutable_camera() = io::to_proto(*camera, io::kTumDepthScale);
     }
     return Status::OK;
   });
@@ -282,33 +298,43 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
   });
 }
 
-Status PileService::WatchSession(grpc::ServerContext* ctx, const v1::WatchSessionRequest* req,
-                                 grpc::ServerWriter<v1::WatchSessionResponse>* writer) {
-  return call("WatchSession", ctx, req->session_id(), [&]() -> Status {
-    std::shared_ptr<Session> session;
-    if (Status s = sessions_.find(req->session_id(), session); !s.ok()) return s;
-    const auto queue = session->watch();
-    v1::WatchSessionResponse event;
-    event.set_kind(v1::SESSION_EVENT_KIND_WATCHING);
-    {
-      std::lock_guard lock(session->scene_mutex);
-      *event.mutable_scene() = io::to_proto(session->scene);
-    }
-    if (!writer->Write(event)) return Status::OK;
-    while (!ctx->IsCancelled()) {
-      if (!queue->pop(event, std::chrono::milliseconds(100))) {
-        if (session->closed || watches_ending_) break;
-        continue;
-      }
-      if (!writer->Write(event) || event.kind() == v1::SESSION_EVENT_KIND_CLOSED) return Status::OK;
-    }
-    if (session->closed || watches_ending_) {
-      event.Clear();
-      event.set_kind(v1::SESSION_EVENT_KIND_CLOSED);
-      writer->Write(event);
-    }
-    return Status::OK;
-  });
+grpc::ServerWriteReactor<v1::WatchSessionResponse>* PileService::WatchSession(
+    grpc::CallbackServerContext* ctx, const v1::WatchSessionRequest* req) {
+  const auto t0 = Clock::now();
+  const std::string id = req->session_id();
+  // One log line per stream, when it ends.
+  auto done = [this, t0, id](const Status& given) {
+    --watchers_;
+    const Status status(given.error_code(), contained(given.error_message()));
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    spdlog::log(status.ok() ? spdlog::level::info : spdlog::level::warn,
+                "rpc=WatchSession session={} ms={:.2f} status={}{}{}",
+                id.empty() ? "-" : quoted(id), ms, static_cast<int>(status.error_code()),
+                status.ok() ? "" : " error=", status.error_message());
+  };
+  if (++watchers_ > limits_.max_watchers)
+    return WatchStream::refuse({StatusCode::RESOURCE_EXHAUSTED,
+                                "the server holds its maximum of " +
+                                    std::to_string(limits_.max_watchers) + " watch streams"},
+                               done);
+  if (draining_ || watches_ending_)
+    return WatchStream::refuse(
+        {StatusCode::UNAVAILABLE, "the server is shutting down; retry on another instance"},
+        done);
+  if (Status s = authorize(ctx); !s.ok()) return WatchStream::refuse(s, done);
+  std::shared_ptr<Session> session;
+  if (Status s = sessions_.find(id, session); !s.ok()) return WatchStream::refuse(s, done);
+  return WatchStream::start(
+      *session,
+      [&session] {
+        v1::WatchSessionResponse event;
+        event.set_kind(session->closed ? v1::SESSION_EVENT_KIND_CLOSED
+                                       : v1::SESSION_EVENT_KIND_WATCHING);
+        std::lock_guard lock(session->scene_mutex);
+        *event.mutable_scene() = io::to_proto(session->scene);
+        return event;
+      },
+      done);
 }
 
 Status PileService::ListSelectors(grpc::ServerContext* ctx, const v1::ListSelectorsRequest*,
@@ -372,6 +398,8 @@ Status PileService::GetServerInfo(grpc::ServerContext* ctx, const v1::GetServerI
         for (const auto& c : drivers_.cameras.list()) res->add_camera_drivers(c.name);
         for (const auto& a : drivers_.arms.list()) res->add_arm_drivers(a.name);
         res->set_recordings(!limits_.recordings_dir.empty());
+        res->set_frame_bytes_per_session(limits_.max_frame_bytes);
+        res->set_max_watchers(limits_.max_watchers);
         return Status::OK;
       },
       /*needs_token=*/false);

@@ -19,17 +19,24 @@ namespace adom::server {
 struct ServiceLimits {
   int max_sessions = 64;
   int max_boxes = 100;  // per pile
+  int max_watchers = 16384;  // open WatchSession streams, all sessions together
   std::chrono::seconds idle_expiry{600};
   std::string recordings_dir;  // hardware sessions replay recorded frames from folders in here
+  long max_frame_bytes = 64L << 20;  // a hardware session's current frame (rig_request.h)
 };
 
-class PileService final : public v1::PileService::Service {
+// WatchSession is on gRPC's callback API (a stream holds no thread while it waits); the other
+// calls are synchronous: their work runs on the thread gRPC gives them.
+class PileService final
+    : public v1::PileService::WithCallbackMethod_WatchSession<v1::PileService::Service> {
  public:
   PileService(const SelectorRegistry& registry, const RigDrivers& drivers, ServiceLimits limits,
               PhysicsParams physics, std::string token);
 
   /// Ends every watch stream (first step of a shutdown: they never finish on their own).
-  void stop_watches() { watches_ending_ = true; }
+  void stop_watches();
+  /// Calls running now (WatchSession streams not counted): a shutdown waits for them.
+  int calls_running() const { return calls_running_; }
   /// New calls are answered UNAVAILABLE (the first step of a shutdown).
   void drain() { draining_ = true; }
   /// Makes running selections and removals stop (answering UNAVAILABLE) and closes every session.
@@ -40,8 +47,8 @@ class PileService final : public v1::PileService::Service {
                              v1::CreateSessionResponse*) override;
   grpc::Status Observe(grpc::ServerContext*, const v1::ObserveRequest*,
                        v1::ObserveResponse*) override;
-  grpc::Status WatchSession(grpc::ServerContext*, const v1::WatchSessionRequest*,
-                            grpc::ServerWriter<v1::WatchSessionResponse>*) override;
+  grpc::ServerWriteReactor<v1::WatchSessionResponse>* WatchSession(
+      grpc::CallbackServerContext*, const v1::WatchSessionRequest*) override;
   grpc::Status SelectObject(grpc::ServerContext*, const v1::SelectObjectRequest*,
                             v1::SelectObjectResponse*) override;
   grpc::Status RemoveObject(grpc::ServerContext*, const v1::RemoveObjectRequest*,
@@ -62,7 +69,7 @@ class PileService final : public v1::PileService::Service {
   // becomes INTERNAL) and logs one line.
   grpc::Status call(const char* name, grpc::ServerContext* ctx, const std::string& session,
                     const std::function<grpc::Status()>& work, bool needs_token = true);
-  grpc::Status authorize(const grpc::ServerContext* ctx) const;
+  grpc::Status authorize(const grpc::ServerContextBase* ctx) const;
   grpc::Status with_session(grpc::ServerContext* ctx, const std::string& id,
                             std::shared_ptr<Session>& session,
                             std::unique_lock<std::timed_mutex>& lock);
@@ -88,6 +95,8 @@ class PileService final : public v1::PileService::Service {
   std::atomic<bool> draining_{false};
   std::atomic<bool> stopping_{false};
   std::atomic<bool> watches_ending_{false};
+  std::atomic<int> calls_running_{0};
+  std::atomic<int> watchers_{0};
 };
 
 }  // namespace adom::server

@@ -4,31 +4,47 @@
 #include <filesystem>
 
 #include "adom/io/rig_files.h"
+#include "adom/quote.h"
 #include "adom/recorded_camera.h"
 #include "adom/render.h"
 
 namespace adom::server {
 namespace {
 
-// A folder name relative to the recordings root that cannot climb out of it.
+// A folder name relative to the recordings root that cannot climb out of it, by name or by a
+// symbolic link (open_recorded_camera confines every file inside it the same way).
 Result<std::string> recording_folder(const std::string& root, const std::string& name) {
   if (root.empty())
     return Error{"this server replays no recordings (start it with --recordings-dir)",
                  ErrorCode::kFailedPrecondition};
   const std::filesystem::path relative(name);
-  if (name.empty() || relative.is_absolute())
+  if (name.empty() || relative.is_absolute() || name.find('\0') != std::string::npos)
     return Error{"recording must name a folder inside the server's recordings directory"};
   for (const auto& part : relative)
     if (part == "..") return Error{"recording must not leave the recordings directory ('..')"};
-  return (std::filesystem::path(root) / relative).string();
+  const std::string folder = (std::filesystem::path(root) / relative).string();
+  if (!inside_folder(folder, root))
+    return Error{"no recording " + adom::quoted(name) + " inside the server's recordings directory",
+                 ErrorCode::kNotFound};
+  return folder;
+}
+
+Result<bool> frame_fits(const Camera& camera, long budget) {
+  const Intrinsics k = camera.model().intrinsics;
+  const double bytes = static_cast<double>(k.width) * k.height * kFrameBytesPerPixel;
+  if (bytes <= static_cast<double>(budget)) return true;
+  return Error{"a " + std::to_string(k.width) + " x " + std::to_string(k.height) +
+                   " frame takes " + std::to_string(static_cast<long>(bytes / (1 << 20))) +
+                   " MiB; this server holds at most " + std::to_string(budget >> 20) +
+                   " MiB of frames per session",
+               ErrorCode::kResourceExhausted};
 }
 
 }  // namespace
 
 Result<std::unique_ptr<Pile>> rig_pile(const v1::Rig& rig, std::optional<Scene> truth,
-                                       const PhysicsParams& physics,
-                                       const std::string& recordings_dir,
-                                       const RigDrivers& drivers) {
+                                       const PhysicsParams& physics, const RigLimits& limits,
+                                       const RigDrivers& drivers, const StopCondition& stop) {
   RigParts parts;
   parts.physics = physics;
   if (rig.has_inflate()) parts.perception.inflate = rig.inflate();
@@ -59,13 +75,13 @@ Result<std::unique_ptr<Pile>> rig_pile(const v1::Rig& rig, std::optional<Scene> 
     parts.world = world;
   } else if (rig.has_recorded()) {
     if (truth) return Error{"recorded frames carry their own pile: give no generator or scene"};
-    auto folder = recording_folder(recordings_dir, rig.recorded().recording());
+    auto folder = recording_folder(limits.recordings_dir, rig.recorded().recording());
     if (!folder) return folder.failure();
     auto table = io::from_proto(rig.recorded().table());
     if (!table) return Error{"rig.recorded.table: " + table.error()};
     if (table->codes.empty()) return Error{"rig.recorded.table lists no markers"};
     parts.table = *table;
-    auto cam = open_recorded_camera(*folder);
+    auto cam = open_recorded_camera(*folder, limits.recordings_dir);
     if (!cam) return Error{"rig.recorded: " + cam.error(), cam.code()};
     parts.camera = std::move(cam).value();
     parts.arm = replay_arm();
@@ -74,13 +90,13 @@ Result<std::unique_ptr<Pile>> rig_pile(const v1::Rig& rig, std::optional<Scene> 
     if (truth) return Error{"a driver rig looks at a real pile: give no generator or scene"};
     const CameraDriver* camera = drivers.cameras.find(m.camera());
     if (!camera)
-      return Error{"no camera driver '" + m.camera() + "' (this server has: " +
+      return Error{"no camera driver " + adom::quoted(m.camera()) + " (this server has: " +
                        (drivers.cameras.list().empty() ? "none" : drivers.cameras.names()) + ")",
                    ErrorCode::kNotFound};
     const ArmDriver* arm = drivers.arms.find(m.arm());
     if (!arm)
       return Error{
-          "no arm driver '" + m.arm() + "' (this server has: " + drivers.arms.names() + ")",
+          "no arm driver " + adom::quoted(m.arm()) + " (this server has: " + drivers.arms.names() + ")",
           ErrorCode::kNotFound};
     auto table = io::from_proto(m.table());
     if (!table) return Error{"rig.driver.table: " + table.error()};
@@ -88,15 +104,16 @@ Result<std::unique_ptr<Pile>> rig_pile(const v1::Rig& rig, std::optional<Scene> 
     parts.table = *table;
     const DriverSettings settings(m.settings().begin(), m.settings().end());
     auto cam = camera->open(settings);
-    if (!cam) return Error{"camera " + m.camera() + ": " + cam.error(), cam.code()};
+    if (!cam) return Error{"camera " + adom::quoted(m.camera()) + ": " + cam.error(), cam.code()};
     auto a = arm->open(settings);
-    if (!a) return Error{"arm " + m.arm() + ": " + a.error(), a.code()};
+    if (!a) return Error{"arm " + adom::quoted(m.arm()) + ": " + a.error(), a.code()};
     parts.camera = std::move(cam).value();
     parts.arm = std::move(a).value();
   } else {
     return Error{"a hardware session needs rig.simulated, rig.recorded or rig.driver"};
   }
-  auto pile = hardware_pile(std::move(parts));
+  if (auto fits = frame_fits(*parts.camera, limits.frame_bytes); !fits) return fits.failure();
+  auto pile = hardware_pile(std::move(parts), stop);
   if (!pile) return Error{"rig: " + pile.error(), pile.code()};
   return pile;
 }

@@ -5,12 +5,13 @@
 #include <grpcpp/health_check_service_interface.h>
 #include <spdlog/spdlog.h>
 
-#include <condition_variable>
-#include <mutex>
+#include <thread>
+#include <vector>
 
 #include "adom/plugin_loader.h"
 #include "adom/scene_io.h"
 #include "grpc/health/v1/health.pb.h"
+#include "malformed_request.h"
 
 namespace adom::server {
 namespace {
@@ -52,7 +53,8 @@ Result<std::unique_ptr<Server>> Server::start(const ServerOptions& o) {
   if (!valid_listen_address(o.listen))
     return Error{"--listen takes HOST:PORT with a port in [0, 65535], not '" + o.listen + "'"};
   if (auto e = o.physics.invalid_reason(); !e.empty()) return Error{e};
-  if (o.limits.max_sessions < 1 || o.limits.max_boxes < 1 || o.max_message_bytes < 1024)
+  if (o.limits.max_sessions < 1 || o.limits.max_boxes < 1 || o.limits.max_watchers < 1 ||
+      o.limits.max_frame_bytes < 1 || o.max_message_bytes < 1024)
     return Error{"limits must be positive (and messages at least 1 KiB)"};
   RigDrivers drivers = builtin_rig_drivers();
   if (!o.plugin_dir.empty())
@@ -78,6 +80,9 @@ Result<std::unique_ptr<Server>> Server::start(const ServerOptions& o) {
   builder.AddListeningPort(o.listen, *creds, &s->port_);
   builder.RegisterService(s->service_.get());
   builder.SetMaxReceiveMessageSize(o.max_message_bytes);
+  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> intercept;
+  intercept.push_back(malformed_request_answer());
+  builder.experimental().SetInterceptorCreators(std::move(intercept));
   builder.SetMaxSendMessageSize(o.max_message_bytes);
   s->grpc_ = builder.BuildAndStart();
   if (!s->grpc_ || s->port_ == 0)
@@ -101,19 +106,15 @@ void Server::shutdown(std::chrono::milliseconds grace) {
   service_->stop_watches();
   service_->drain();  // calls arriving from now on: UNAVAILABLE, which clients may retry
   const auto t0 = std::chrono::steady_clock::now();
-  // At the end of the grace the running calls are told to stop, and answer UNAVAILABLE within a
-  // few checks; gRPC cancels whatever is left a margin later.
-  std::jthread stopper([this, grace](std::stop_token done) {
-    std::mutex m;
-    std::condition_variable_any wake;
-    std::unique_lock lock(m);
-    if (!wake.wait_for(lock, done, grace, [] { return false; }) && !done.stop_requested())
-      service_->stop();
-  });
-  grpc_->Shutdown(std::chrono::system_clock::now() + grace + std::chrono::milliseconds(500));
-  stopper.request_stop();
-  stopper.join();
+  // The grace ends early when the running calls do: idle connections hold nothing up.
+  while (service_->calls_running() > 0 && std::chrono::steady_clock::now() - t0 < grace)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  // Then the running calls are told to stop, and answer UNAVAILABLE within one engine step; gRPC
+  // cancels whatever is left a margin later.
   service_->stop();
+  const auto margin = service_->calls_running() > 0 ? std::chrono::milliseconds(500)
+                                                    : std::chrono::milliseconds(0);
+  grpc_->Shutdown(std::chrono::system_clock::now() + margin);
   grpc_->Wait();
   reaper_.request_stop();
   spdlog::info(

@@ -8,25 +8,20 @@
 namespace adom::server {
 
 void EventQueue::push(const v1::WatchSessionResponse& event) {
-  {
-    std::lock_guard lock(mutex_);
-    if (events_.size() >= kMaxQueued) {
-      auto pose = std::find_if(events_.begin(), events_.end(), [](const auto& e) {
-        return e.kind() == v1::SESSION_EVENT_KIND_POSES;
-      });
-      if (pose != events_.end())
-        events_.erase(pose);
-      else if (event.kind() == v1::SESSION_EVENT_KIND_POSES)
-        return;
-    }
-    events_.push_back(event);
+  if (events_.size() >= kMaxQueued) {
+    auto pose = std::find_if(events_.begin(), events_.end(), [](const auto& e) {
+      return e.kind() == v1::SESSION_EVENT_KIND_POSES;
+    });
+    if (pose != events_.end())
+      events_.erase(pose);
+    else if (event.kind() == v1::SESSION_EVENT_KIND_POSES)
+      return;
   }
-  ready_.notify_one();
+  events_.push_back(event);
 }
 
-bool EventQueue::pop(v1::WatchSessionResponse& event, std::chrono::milliseconds timeout) {
-  std::unique_lock lock(mutex_);
-  if (!ready_.wait_for(lock, timeout, [&] { return !events_.empty(); })) return false;
+bool EventQueue::pop(v1::WatchSessionResponse& event) {
+  if (events_.empty()) return false;
   event = std::move(events_.front());
   events_.pop_front();
   return true;
@@ -45,11 +40,10 @@ void Session::publish(const v1::WatchSessionResponse& event) {
     if (auto q = w.lock()) q->push(event);
 }
 
-std::shared_ptr<EventQueue> Session::watch() {
-  auto q = std::make_shared<EventQueue>();
+void Session::watch(const std::shared_ptr<Watcher>& watcher) {
   std::lock_guard lock(watchers_mutex_);
-  watchers_.push_back(q);
-  return q;
+  std::erase_if(watchers_, [](const auto& w) { return w.expired(); });
+  watchers_.push_back(watcher);
 }
 
 bool Session::watched() {

@@ -7,7 +7,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <deque>
 #include <map>
 #include <memory>
@@ -22,18 +21,24 @@ namespace adom::server {
 
 using Clock = std::chrono::steady_clock;
 
-/// Events for one watcher. Bounded: when a slow client falls behind, the oldest pose updates
+/// Whatever receives a session's events: a WatchSession stream (watch_stream.h). push() must not
+/// block: it is called by the call working on the session.
+class Watcher {
+ public:
+  virtual ~Watcher() = default;
+  virtual void push(const v1::WatchSessionResponse& event) = 0;
+};
+
+/// A watcher's pending events. Bounded: when a slow client falls behind, the oldest pose updates
 /// are dropped (events other than POSES are kept).
 class EventQueue {
  public:
   void push(const v1::WatchSessionResponse& event);
-  /// Waits up to `timeout`; false when nothing came.
-  bool pop(v1::WatchSessionResponse& event, std::chrono::milliseconds timeout);
+  bool pop(v1::WatchSessionResponse& event);
+  bool empty() const { return events_.empty(); }
 
  private:
   static constexpr size_t kMaxQueued = 64;
-  std::mutex mutex_;
-  std::condition_variable ready_;
   std::deque<v1::WatchSessionResponse> events_;
 };
 
@@ -58,12 +63,13 @@ struct Session {
   void touch() { last_used = Clock::now().time_since_epoch().count(); }
   double idle_seconds() const;
   void publish(const v1::WatchSessionResponse& event);
-  std::shared_ptr<EventQueue> watch();
+  /// Adds a watcher; it gets every event published from now on, until it expires.
+  void watch(const std::shared_ptr<Watcher>& watcher);
   bool watched();
 
  private:
   std::mutex watchers_mutex_;
-  std::vector<std::weak_ptr<EventQueue>> watchers_;
+  std::vector<std::weak_ptr<Watcher>> watchers_;
 };
 
 class SessionStore {

@@ -19,6 +19,8 @@ inline grpc::Status status_of(const Error& e, const std::string& context = "") {
       return {grpc::StatusCode::FAILED_PRECONDITION, message};
     case ErrorCode::kUnavailable:
       return {grpc::StatusCode::UNAVAILABLE, message};
+    case ErrorCode::kResourceExhausted:
+      return {grpc::StatusCode::RESOURCE_EXHAUSTED, message};
     case ErrorCode::kInternal:
       return {grpc::StatusCode::INTERNAL, message};
   }

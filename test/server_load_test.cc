@@ -12,12 +12,16 @@
 
 #include "adom/generator.h"
 #include "adom/scene_io.h"
+#include "test_utilities/server_process.h"
 #include "test_utilities/test_server.h"
 
 namespace adom {
 namespace {
 
+using testing::Child;
 using testing::rpc;
+using testing::spawn_server;
+using testing::wait_exit;
 using Stub = v1::PileService::Stub;
 
 const Scene& small_pile() {
@@ -92,53 +96,6 @@ TEST(ServerLoad, SixteenConcurrentClientsMatchSerialCalls) {
     ASSERT_EQ(concurrent[c].size(), 500u) << "client " << c << ": " << concurrent[c].front();
     for (size_t i = 0; i < 500; ++i)
       ASSERT_EQ(concurrent[c][i], serial[i]) << "client " << c << ", answer " << i;
-  }
-}
-
-struct Child {
-  pid_t pid = -1;
-  int port = 0;
-};
-
-// Starts adom-server and reads the port from its first line.
-Child spawn_server(const std::vector<std::string>& extra) {
-  int out[2];
-  EXPECT_EQ(pipe(out), 0);
-  Child c;
-  c.pid = fork();
-  if (c.pid == 0) {
-    dup2(out[1], STDOUT_FILENO);
-    close(out[0]);
-    std::vector<std::string> args{ADOM_SERVER, "--listen", "127.0.0.1:0", "--log-level", "warn"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  close(out[1]);
-  std::string line;
-  char ch;
-  while (read(out[0], &ch, 1) == 1 && ch != '\n') line += ch;
-  close(out[0]);
-  const auto colon = line.rfind(':');
-  if (colon != std::string::npos) c.port = std::atoi(line.c_str() + colon + 1);
-  return c;
-}
-
-int wait_exit(pid_t pid, double timeout_s, double& seconds) {
-  const auto t0 = std::chrono::steady_clock::now();
-  int status = 0;
-  for (;;) {
-    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    if (seconds > timeout_s) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      return -2;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 }
 

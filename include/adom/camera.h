@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "adom/result.h"
+#include "adom/stop.h"
 
 namespace adom {
 
@@ -57,6 +58,16 @@ class Camera {
   virtual CameraModel model() const = 0;
   /// The next frame; an Error (kUnavailable when the device is gone) when there is none.
   virtual Result<Frame> grab() = 0;
+
+  /// The condition the next grabs poll while they wait or decode (a driver that returns at once
+  /// may ignore it); a stopped grab fails with kUnavailable.
+  void stop_when(StopCondition stop) { stop_ = std::move(stop); }
+
+ protected:
+  const StopCondition& stop_condition() const { return stop_; }
+
+ private:
+  StopCondition stop_;
 };
 
 }  // namespace adom

@@ -62,10 +62,11 @@ class GenerationClock {
 /// Drops, settles inside the walls, removes them and settles again; then certifies the pile at
 /// rest with a fresh simulation, settling again while that fails, and redrawing the pile (from
 /// seeds derived from spec.seed, so still reproducible) when it keeps failing. Fails when no draw
-/// came to certified rest, and with kUnavailable as soon as `monitor` returns false (a deadline,
-/// a cancelled call).
+/// came to certified rest, and with kUnavailable as soon as `monitor` returns false or `stop`
+/// fires (a deadline, a cancelled call; polled inside the engines).
 Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& params,
                                     const CertifyPolicy& policy = {},
-                                    const SettleMonitor& monitor = {});
+                                    const SettleMonitor& monitor = {},
+                                    const StopCondition& stop = {});
 
 }  // namespace adom

@@ -16,6 +16,7 @@
 #include "adom/registry.h"
 #include "adom/result.h"
 #include "adom/scene.h"
+#include "adom/stop.h"
 
 namespace adom {
 
@@ -61,6 +62,7 @@ std::vector<std::pair<std::string, double>> physics_param_list(const PhysicsPara
 class Simulation {
  public:
   virtual ~Simulation() = default;
+  /// Advances by dt s, or less once the stop condition fired (see stop_when).
   virtual void advance(double dt) = 0;   // s
   virtual double time() const = 0;       // s since start
   virtual Scene scene() const = 0;       // the boxes where they are now
@@ -70,6 +72,24 @@ class Simulation {
   virtual double energy() const = 0;
   /// The engine's unit of work (force evaluations, time steps): for benchmarks.
   virtual long work() const = 0;
+
+  /// From now on advance() polls `stop` after every unit of engine work (a step, a force
+  /// evaluation) and returns early, short of its time, once it fires; stopped() then stays true.
+  /// Polling by work, not simulated time, is what makes a step that does not advance the clock
+  /// stoppable too.
+  void stop_when(StopCondition stop) { stop_ = std::move(stop); }
+  bool stopped() const { return stopped_; }
+
+ protected:
+  /// For engines, after each unit of work: true once the stop condition fired.
+  bool poll_stop() {
+    if (!stopped_ && stop_.can_stop()) stopped_ = stop_.should_stop();
+    return stopped_;
+  }
+
+ private:
+  StopCondition stop_;
+  bool stopped_ = false;
 };
 
 /// A registered engine: its name, what it is, its parameters, and how it starts a simulation of
@@ -79,6 +99,9 @@ struct PhysicsEngine {
   std::string description;
   std::vector<ParamSpec> params;
   std::function<Result<std::unique_ptr<Simulation>>(const Scene&, const ParamValues&)> start;
+  /// Why a complete, in-range configuration still cannot be used (a rule across keys, or a
+  /// value inside a range with a hole), or "". Optional.
+  std::function<std::string(const ParamValues&)> invalid_reason;
 };
 
 using EngineRegistry = Registry<PhysicsEngine>;
@@ -86,14 +109,15 @@ using EngineRegistry = Registry<PhysicsEngine>;
 /// The built-in engines, simbody first (the default).
 const EngineRegistry& engine_registry();
 
-/// Starts the engine of `params` (valid) on `scene` (valid).
+/// Starts the engine of `params` (valid) on `scene` (valid). Fails with kInvalidArgument when
+/// the engine cannot model the scene with these parameters (e.g. the memory they would take).
 Result<std::unique_ptr<Simulation>> start_simulation(const Scene& scene,
                                                      const PhysicsParams& params);
 
 struct SettleOutcome {
   Scene scene;             // where the boxes ended
   bool rest = false;       // true when the rest criteria held, false when max_time ran out
-  bool stopped = false;    // true when the monitor asked to stop early
+  bool stopped = false;    // true when the monitor or the stop condition ended it early
   double time = 0.0;       // simulated s
   double max_speed = 0.0;  // m/s, fastest box at the end
   long work = 0;           // the engine's work units
@@ -102,10 +126,11 @@ struct SettleOutcome {
 /// Called every check_interval; returning false stops the settle early.
 using SettleMonitor = std::function<bool(const Simulation&)>;
 
-/// Integrates until every box is at rest (params.rest) or max_time passes. Throws
-/// std::runtime_error when the engine cannot start or integrate the scene.
+/// Integrates until every box is at rest (params.rest) or max_time passes, or `stop` fires
+/// (polled by the engine after each unit of its work). Throws std::runtime_error when the engine
+/// cannot start or integrate the scene.
 SettleOutcome settle(const Scene& scene, const PhysicsParams& params,
-                     const SettleMonitor& monitor = {});
+                     const SettleMonitor& monitor = {}, const StopCondition& stop = {});
 
 /// The largest centroid displacement between two scenes with the same boxes, m, and whose.
 struct Drift {
@@ -118,13 +143,15 @@ struct RestCertificate {
   bool at_rest = false;  // no box moved more than certify_drift, nor rest_drift at the end
   Drift drift;           // the largest displacement seen
   double time = 0.0;     // simulated s checked
+  bool stopped = false;  // the monitor or the stop condition ended it early (not at rest then)
 };
 
 /// The independent rest check: a new simulation of `scene` (nothing carried over from the one
 /// that settled it, every box free) runs for certify_time; the scene is at rest when no box ever
 /// moved more than certify_drift from where the scene has it, nor more than rest_drift in the
 /// last rest_hold (a topple that has only begun).
+/// A stopped certificate is not at rest.
 RestCertificate certify_rest(const Scene& scene, const PhysicsParams& params,
-                             const SettleMonitor& monitor = {});
+                             const SettleMonitor& monitor = {}, const StopCondition& stop = {});
 
 }  // namespace adom

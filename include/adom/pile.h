@@ -51,6 +51,8 @@ class Pile {
   virtual std::optional<Scene> truth() const = 0;
   /// The latest camera frame, for piles that have a camera.
   virtual const Frame* frame() const { return nullptr; }
+  /// The camera that took it (intrinsics and pose), for piles that have a camera.
+  virtual std::optional<CameraModel> camera() const { return std::nullopt; }
 };
 
 std::unique_ptr<Pile> simulated_pile(Scene scene, PhysicsParams physics);
@@ -64,8 +66,9 @@ struct RigParts {
   std::shared_ptr<SimulatedWorld> world;  // the truth of a simulated rig; empty otherwise
 };
 
-/// Grabs the first frame; fails when the camera cannot give one or perception refuses it.
-Result<std::unique_ptr<Pile>> hardware_pile(RigParts parts);
+/// Grabs the first frame (polling `stop` while it waits or decodes); fails when the camera cannot
+/// give one or perception refuses it.
+Result<std::unique_ptr<Pile>> hardware_pile(RigParts parts, const StopCondition& stop = {});
 
 /// An arm for recorded frames: the recording was made with a real arm, so every removal
 /// succeeds and the next frame shows the pile after it.

@@ -15,8 +15,13 @@ namespace adom {
 
 /// Checks the folder whole (camera.json, associations.txt, every file it names) before the first
 /// frame, so a missing file fails here and not halfway through a session. grab() returns the
-/// frames in order, then kUnavailable.
-Result<std::unique_ptr<Camera>> open_recorded_camera(const std::string& folder);
+/// frames in order, then kUnavailable. With `confine_to`, every one of those files must resolve
+/// (symbolic links followed) inside that folder, or the recording is refused.
+Result<std::unique_ptr<Camera>> open_recorded_camera(const std::string& folder,
+                                                     const std::string& confine_to = "");
+
+/// True when `path` exists and, every symbolic link resolved, lies inside `root` (resolved too).
+bool inside_folder(const std::string& path, const std::string& root);
 
 /// Appends a frame to a recording folder (created if need be), writing camera.json too.
 Result<bool> record_frame(const std::string& folder, const CameraModel& camera, const Frame& frame);

@@ -15,13 +15,14 @@ struct Removal {
   RestCertificate
       certificate;  // the independent check of that rest (not run when the settle did not rest)
   double settle_time = 0.0;  // simulated s
+  bool stopped = false;      // the stop condition or the monitor ended it: not a result
   Disturbance disturbance;
   Scene after;
 };
 
 /// Fails when `id` is not a box of `pile`. The monitor sees the settle and then the certifying
-/// simulation.
+/// simulation; `stop` reaches into both (a stopped removal is not at rest).
 Result<Removal> remove_box(const Scene& pile, int id, const PhysicsParams& params,
-                           const SettleMonitor& monitor = {});
+                           const SettleMonitor& monitor = {}, const StopCondition& stop = {});
 
 }  // namespace adom

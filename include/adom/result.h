@@ -15,6 +15,7 @@ enum class ErrorCode {
   kNotFound,            // no such box, session, selector or file
   kFailedPrecondition,  // valid input, wrong state (a box already removed, an arm not homed)
   kUnavailable,         // a device or service is gone for now: retry later
+  kResourceExhausted,   // over a declared limit (memory, frame size): ask for less
   kInternal,            // our bug or a library's failure
 };
 

@@ -5,9 +5,6 @@
 // SelectorRegistry (selector_registry.h).
 
 #include <Eigen/Core>
-#include <atomic>
-#include <chrono>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,27 +12,9 @@
 
 #include "adom/observation.h"
 #include "adom/params.h"
+#include "adom/stop.h"
 
 namespace adom {
-
-/// When a selection must give up: a deadline, a cancel test (e.g. "the client went away"), or
-/// both. Selectors poll it.
-class StopCondition {
- public:
-  StopCondition() = default;
-  explicit StopCondition(std::optional<std::chrono::steady_clock::time_point> deadline,
-                         std::function<bool()> cancelled = {})
-      : deadline_(deadline), cancelled_(std::move(cancelled)) {}
-  bool should_stop() const {
-    return (cancelled_ && cancelled_()) ||
-           (deadline_ && std::chrono::steady_clock::now() >= *deadline_);
-  }
-  bool past_deadline() const { return deadline_ && std::chrono::steady_clock::now() >= *deadline_; }
-
- private:
-  std::optional<std::chrono::steady_clock::time_point> deadline_;
-  std::function<bool()> cancelled_;
-};
 
 struct Rank {
   int id = 0;

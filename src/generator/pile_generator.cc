@@ -96,31 +96,38 @@ Scene drop_boxes(const PileSpec& spec) {
 }
 
 Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& params,
-                                    const CertifyPolicy& policy, const SettleMonitor& monitor) {
+                                    const CertifyPolicy& policy, const SettleMonitor& monitor,
+                                    const StopCondition& stop) {
   if (auto e = spec.invalid_reason(); !e.empty()) return Error{e};
   if (auto e = params.invalid_reason(); !e.empty()) return Error{e};
   bool stopped = false;
   const SettleMonitor watch = [&](const Simulation& sim) {
     return !(stopped = stopped || (monitor && !monitor(sim)));
   };
-  const Error stop{"the generation was stopped", ErrorCode::kUnavailable};
+  // A settle the engine stopped returns at once; `stopped` then says why the pile is unfinished.
+  const auto settled = [&](const Scene& scene) {
+    SettleOutcome out = settle(scene, params, watch, stop);
+    stopped = stopped || out.stopped;
+    return out;
+  };
+  const Error stopped_error{"the generation was stopped", ErrorCode::kUnavailable};
   GeneratedPile g;
   for (g.redraws = 0; g.redraws <= policy.max_redraws; ++g.redraws) {
     PileSpec draw = spec;
     if (g.redraws > 0) draw.seed = derive_seed(spec.seed, static_cast<uint64_t>(g.redraws));
-    const SettleOutcome boxed = settle(drop_boxes(draw), params, watch);
-    if (stopped) return stop;
+    const SettleOutcome boxed = settled(drop_boxes(draw));
+    if (stopped) return stopped_error;
     Scene freed = boxed.scene;
     freed.walls.clear();
-    SettleOutcome standing = settle(freed, params, watch);
+    SettleOutcome standing = settled(freed);
     g.settle_time = boxed.time + standing.time;
     for (g.resettles = 0;; ++g.resettles) {
-      if (stopped) return stop;
-      g.certificate = certify_rest(standing.scene, params, watch);
-      if (stopped) return stop;
+      if (stopped) return stopped_error;
+      g.certificate = certify_rest(standing.scene, params, watch, stop);
+      if (stopped || g.certificate.stopped) return stopped_error;
       g.rest = standing.rest && g.certificate.at_rest;
       if (g.rest || g.resettles == policy.max_resettles) break;
-      standing = settle(standing.scene, params, watch);
+      standing = settled(standing.scene);
       g.settle_time += standing.time;
     }
     g.pile = standing.scene;

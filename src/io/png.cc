@@ -66,8 +66,21 @@ Result<bool> write_file(const std::string& path, Result<std::string> bytes) {
   return true;
 }
 
+// Why an image of this header cannot be decoded under `limits`, or "".
+std::string refused_size(png_uint_32 width, png_uint_32 height, const DecodeLimits& limits) {
+  const std::string size = std::to_string(width) + " x " + std::to_string(height);
+  if (limits.width > 0 && (width != static_cast<png_uint_32>(limits.width) ||
+                           height != static_cast<png_uint_32>(limits.height)))
+    return " is " + size + " pixels, but the camera's intrinsics say " +
+           std::to_string(limits.width) + " x " + std::to_string(limits.height);
+  if (static_cast<double>(width) * height > static_cast<double>(limits.max_pixels))
+    return " is " + size + " pixels, more than the " + std::to_string(limits.max_pixels) +
+           " a frame may have";
+  return {};
+}
+
 template <class T>
-Result<Image<T>> read(const std::string& path, int bit_depth) {
+Result<Image<T>> read(const std::string& path, int bit_depth, const DecodeLimits& limits) {
   File file = open_file(path, "rb");
   if (!file) return Error{"cannot open " + path, ErrorCode::kNotFound};
   unsigned char signature[8];
@@ -88,6 +101,12 @@ Result<Image<T>> read(const std::string& path, int bit_depth) {
   png_init_io(png, file.get());
   png_set_sig_bytes(png, 8);
   png_read_info(png, info);
+  if (auto refused =
+          refused_size(png_get_image_width(png, info), png_get_image_height(png, info), limits);
+      !refused.empty()) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return Error{path + refused};
+  }
   const int depth = png_get_bit_depth(png, info), type = png_get_color_type(png, info);
   const bool want_rgb = bit_depth == 8;
   const bool fits = want_rgb
@@ -99,6 +118,7 @@ Result<Image<T>> read(const std::string& path, int bit_depth) {
   }
   if (type == PNG_COLOR_TYPE_RGBA) png_set_strip_alpha(png);
   if (bit_depth == 16) png_set_swap(png);
+  const int passes = png_set_interlace_handling(png);
   png_read_update_info(png, info);
   image.width = static_cast<int>(png_get_image_width(png, info));
   image.height = static_cast<int>(png_get_image_height(png, info));
@@ -113,9 +133,16 @@ Result<Image<T>> read(const std::string& path, int bit_depth) {
     png_destroy_read_struct(&png, &info, nullptr);
     return Error{path + " is a damaged PNG file"};
   }
-  png_read_image(png, rows.data());
-  png_read_end(png, nullptr);
+  // Row by row, so that a stop condition is polled while a large image decodes.
+  bool stopped = false;
+  for (int pass = 0; pass < passes && !stopped; ++pass)
+    for (int y = 0; y < image.height && !stopped; ++y) {
+      png_read_row(png, rows[y], nullptr);
+      stopped = y % 16 == 15 && limits.stop.can_stop() && limits.stop.should_stop();
+    }
+  if (!stopped) png_read_end(png, nullptr);
   png_destroy_read_struct(&png, &info, nullptr);
+  if (stopped) return Error{"decoding " + path + " was stopped", ErrorCode::kUnavailable};
   return image;
 }
 
@@ -132,8 +159,12 @@ Result<bool> write_png(const std::string& path, const Image<uint8_t>& image) {
 Result<bool> write_png(const std::string& path, const Image<uint16_t>& image) {
   return write_file(path, encode_png(image));
 }
-Result<Image<uint8_t>> read_rgb_png(const std::string& path) { return read<uint8_t>(path, 8); }
-Result<Image<uint16_t>> read_depth_png(const std::string& path) { return read<uint16_t>(path, 16); }
+Result<Image<uint8_t>> read_rgb_png(const std::string& path, const DecodeLimits& limits) {
+  return read<uint8_t>(path, 8, limits);
+}
+Result<Image<uint16_t>> read_depth_png(const std::string& path, const DecodeLimits& limits) {
+  return read<uint16_t>(path, 16, limits);
+}
 
 std::vector<uint16_t> depth_to_tum(const std::vector<float>& metres) {
   std::vector<uint16_t> out(metres.size());

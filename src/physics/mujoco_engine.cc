@@ -48,6 +48,10 @@ std::string vec(const Eigen::Vector3d& v) {
 
 // Contacts are bounded by nconmax and constraint rows by njmax (MuJoCo 2.2 allocates both up
 // front, njmax quadratically); a simulation starts small and grows on overflow.
+// MuJoCo 2.2 allocates a simulation's whole working memory (its "stack") up front, growing with
+// the square of the contact rows: a bound keeps one request from taking the machine's memory.
+constexpr double kMaxDataBytes = 1024.0 * (1 << 20);
+
 struct Capacity {
   int contacts;
   int rows() const {
@@ -104,10 +108,20 @@ class MujocoSimulation final : public Simulation {
       : scene_(std::move(scene)), config_(std::move(config)) {}
   ~MujocoSimulation() override { release(); }
 
-  // Builds the model for `cap`; false with a reason in `error` if MuJoCo refuses the scene.
+  // Builds the model for `cap`; fails with a sentence if MuJoCo refuses the scene or its data
+  // would take more than kMaxDataBytes.
   Result<bool> build(Capacity cap) {
+    // The compiler itself allocates a trial mjData: refuse what is far too large before it tries
+    // (about 40 bytes per squared row, measured on 2.2.2), then check the exact size.
+    const double rows = cap.rows();
+    if (40.0 * rows * rows > 1.25 * kMaxDataBytes) return too_large(40.0 * rows * rows, cap);
     auto model = load(mjcf(scene_, config_, cap));
     if (!model) return Error{model.error()};
+    if (const double bytes = static_cast<double>((*model)->nstack) * sizeof(mjtNum);
+        bytes > kMaxDataBytes) {
+      mj_deleteModel(*model);
+      return too_large(bytes, cap);
+    }
     std::vector<double> qpos, qvel;
     double t = 0.0;
     if (data_) {
@@ -117,7 +131,15 @@ class MujocoSimulation final : public Simulation {
     }
     release();
     model_ = *model;
-    data_ = mj_makeData(model_);
+    try {
+      data_ = mj_makeData(model_);
+    } catch (const std::runtime_error&) {  // the error hook's: MuJoCo could not allocate
+      data_ = nullptr;
+    }
+    if (!data_)
+      return Error{"mujoco could not allocate its data for " + std::to_string(cap.contacts) +
+                       " contacts: lower contacts_per_box",
+                   ErrorCode::kInvalidArgument};
     if (!qpos.empty()) {
       std::copy(qpos.begin(), qpos.end(), data_->qpos);
       std::copy(qvel.begin(), qvel.end(), data_->qvel);
@@ -139,6 +161,7 @@ class MujocoSimulation final : public Simulation {
       while (data_->time < end - 0.5 * h) {
         mj_step(model_, data_);
         ++steps_;
+        if (poll_stop()) return;
       }
       if (data_->warning[mjWARN_BADQACC].number || data_->warning[mjWARN_BADQPOS].number ||
           data_->warning[mjWARN_BADQVEL].number)
@@ -154,6 +177,15 @@ class MujocoSimulation final : public Simulation {
   }
 
   double time() const override { return data_->time; }
+
+  Error too_large(double bytes, Capacity cap) const {
+    return Error{"mujoco would need about " +
+                     std::to_string(static_cast<long>(bytes / (1 << 20))) + " MiB for " +
+                     std::to_string(cap.contacts) + " contacts of " +
+                     std::to_string(scene_.boxes.size()) +
+                     " boxes (at most 1024 MiB): lower contacts_per_box, or use fewer boxes",
+                 ErrorCode::kInvalidArgument};
+  }
 
   Scene scene() const override {
     Scene out = scene_;

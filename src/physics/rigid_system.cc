@@ -104,7 +104,7 @@ RigidSystem::RigidSystem(const std::vector<RigidBodyInit>& bodies,
 
 RigidSystem::~RigidSystem() = default;
 
-void RigidSystem::advance_to(double time) {
+void RigidSystem::advance_to(double time, const std::function<bool()>& stopped) {
   Impl& m = *impl_;
   SimTK::Integrator& integ = *m.integrator;
   try {
@@ -117,6 +117,7 @@ void RigidSystem::advance_to(double time) {
       m.committed.clear();
       for (const auto& mob : m.mobs) m.committed.push_back(read_state(mob, s));
       m.field->commit(m.committed);
+      if (stopped()) break;
     }
   } catch (const std::exception& e) {
     // Simbody's exception types stay inside this translation unit.

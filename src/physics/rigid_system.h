@@ -3,6 +3,7 @@
 // Free rigid bodies under gravity and a ForceField, integrated by Simbody. Eigen-free on
 // purpose: see body_state.h.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,7 +27,8 @@ class RigidSystem {
   RigidSystem(const RigidSystem&) = delete;
   RigidSystem& operator=(const RigidSystem&) = delete;
 
-  void advance_to(double time);  // s
+  /// Integrates to `time` (s), or until `stopped` (polled after every step) returns true.
+  void advance_to(double time, const std::function<bool()>& stopped);
   double time() const;           // s
   std::vector<BodyState> states() const;
   long force_evaluations() const;

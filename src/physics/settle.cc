@@ -44,8 +44,10 @@ constexpr RestField kRestFields[] = {
      kTiny, 1.0},
     {"max_time", "simulated s before a settle gives up", &RestCriteria::max_time, kTiny, 3600.0},
     {"check_interval", "s between rest checks", &RestCriteria::check_interval, 1e-4, 1.0},
+    // A certificate longer than a minute of simulated time tells nothing a minute does not, and
+    // costs a minute of CPU per removal.
     {"certify_time", "s the independent re-settle of a rest runs", &RestCriteria::certify_time, 0.0,
-     3600.0},
+     60.0},
     {"certify_drift", "m a box may move in that re-settle", &RestCriteria::certify_drift, kTiny,
      1.0},
 };
@@ -76,8 +78,10 @@ std::string PhysicsParams::invalid_reason() const {
   if (!e)
     return "unknown physics engine " + quoted(engine) + " (known: " + engine_registry().names() +
            ")";
-  if (auto complete = complete_params(e->params, config, "engine " + quoted(engine)); !complete)
-    return complete.error();
+  auto complete = complete_params(e->params, config, "engine " + quoted(engine));
+  if (!complete) return complete.error();
+  if (e->invalid_reason)
+    if (auto why = e->invalid_reason(*complete); !why.empty()) return engine + ": " + why;
   return {};
 }
 
@@ -115,9 +119,11 @@ Result<std::unique_ptr<Simulation>> start_simulation(const Scene& scene,
 
 namespace {
 
-std::unique_ptr<Simulation> start_or_throw(const Scene& scene, const PhysicsParams& params) {
+std::unique_ptr<Simulation> start_or_throw(const Scene& scene, const PhysicsParams& params,
+                                           const StopCondition& stop) {
   auto sim = start_simulation(scene, params);
   if (!sim) throw std::runtime_error(sim.error());
+  (*sim)->stop_when(stop);
   return std::move(*sim);
 }
 
@@ -132,10 +138,10 @@ Drift max_drift(const Scene& before, const Scene& after) {
   return d;
 }
 
-SettleOutcome settle(const Scene& scene, const PhysicsParams& params,
-                     const SettleMonitor& monitor) {
+SettleOutcome settle(const Scene& scene, const PhysicsParams& params, const SettleMonitor& monitor,
+                     const StopCondition& stop) {
   const RestCriteria& c = params.rest;
-  const std::unique_ptr<Simulation> sim = start_or_throw(scene, params);
+  const std::unique_ptr<Simulation> sim = start_or_throw(scene, params, stop);
   SettleOutcome out;
   // A hold window opens when every box turns calm; at its end the boxes must also be within
   // rest_drift of where they were when it opened, so a pile creeping below rest_speed is not at
@@ -144,7 +150,7 @@ SettleOutcome settle(const Scene& scene, const PhysicsParams& params,
   Scene window_start;
   while (sim->time() < c.max_time - 1e-12) {
     sim->advance(c.check_interval);
-    if (monitor && !monitor(*sim)) {
+    if (sim->stopped() || (monitor && !monitor(*sim))) {
       out.stopped = true;
       break;
     }
@@ -174,9 +180,9 @@ SettleOutcome settle(const Scene& scene, const PhysicsParams& params,
 }
 
 RestCertificate certify_rest(const Scene& scene, const PhysicsParams& params,
-                             const SettleMonitor& monitor) {
+                             const SettleMonitor& monitor, const StopCondition& stop) {
   const RestCriteria& c = params.rest;
-  const std::unique_ptr<Simulation> sim = start_or_throw(scene, params);
+  const std::unique_ptr<Simulation> sim = start_or_throw(scene, params, stop);
   RestCertificate cert;
   bool stopped = false;
   std::optional<Scene> late;  // where the boxes were rest_hold before the end
@@ -185,12 +191,13 @@ RestCertificate certify_rest(const Scene& scene, const PhysicsParams& params,
     sim->advance(c.check_interval);
     const Drift d = max_drift(scene, sim->scene());
     if (d.distance > cert.drift.distance || cert.drift.id == 0) cert.drift = d;
-    if (monitor && !monitor(*sim)) {
+    if (sim->stopped() || (monitor && !monitor(*sim))) {
       stopped = true;
       break;
     }
   }
   cert.time = sim->time();
+  cert.stopped = stopped;
   // Still moving at the end is not rest either (a slow topple has only begun): the last rest_hold
   // must pass the rest_drift test. Displacement, not speed: integration buzz of a few mm/s that
   // goes nowhere is not motion.

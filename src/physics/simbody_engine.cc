@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cstdio>
 
 #include "adom/physics.h"
 #include "physics/contact_forces.h"
@@ -54,7 +55,7 @@ class SimbodySimulation final : public Simulation {
       empty_time_ += dt;
       return;
     }
-    system_->advance_to(system_->time() + dt);
+    system_->advance_to(system_->time() + dt, [this] { return poll_stop(); });
   }
   double time() const override { return system_ ? system_->time() : empty_time_; }
 
@@ -106,6 +107,22 @@ class SimbodySimulation final : public Simulation {
   double empty_time_ = 0.0;
 };
 
+// A fixed step below a microsecond is hundreds of times finer than the error-controlled steps
+// (~0.3 ms at rest) and, far enough below, does not move the clock at all.
+constexpr double kMinFixedStep = 1e-6;  // s
+
+std::string invalid_config(const ParamValues& config) {
+  if (config.at("integrator") != 0.0 && config.at("integrator") != 1.0)
+    return "integrator is 0 (Runge-Kutta-Merson) or 1 (Runge-Kutta 3)";
+  const double step = config.at("fixed_step");
+  if (step != 0.0 && step < kMinFixedStep) {
+    char given[32];
+    std::snprintf(given, sizeof given, "%g", step);
+    return "fixed_step is 0 (error control) or at least 1e-06 s, not " + std::string(given);
+  }
+  return {};
+}
+
 }  // namespace
 
 void register_simbody(EngineRegistry& registry) {
@@ -121,15 +138,18 @@ void register_simbody(EngineRegistry& registry) {
          1e10},
         {"slip_speed", "friction damping mu f_n / slip_speed, m/s (the regularised Coulomb law)",
          1e-2, 1e-6, 1.0},
-        {"accuracy", "integrator relative accuracy", 1e-3, 1e-8, 0.1},
+        // Below 1e-6 the error control only chases the penalty contacts' stiffness: hours of
+        // steps for nothing the 1 mm rest bound can see.
+        {"accuracy", "integrator relative accuracy", 1e-3, 1e-6, 0.1},
         {"integrator", "0: Runge-Kutta-Merson, 1: Runge-Kutta 3", 0, 0, 1, ParamType::kInteger},
-        {"fixed_step", "s; > 0 replaces error control by steps of exactly this size", 0.0, 0.0,
-         0.01}},
+        {"fixed_step",
+         "s; 0: error control, else steps of exactly this size (at least 1e-6 s)", 0.0,
+         0.0, 0.01}},
        [](const Scene& scene, const ParamValues& config) -> Result<std::unique_ptr<Simulation>> {
-         if (config.at("integrator") != 0.0 && config.at("integrator") != 1.0)
-           return Error{"simbody's integrator is 0 (Runge-Kutta-Merson) or 1 (Runge-Kutta 3)"};
+         if (auto why = invalid_config(config); !why.empty()) return Error{why};
          return std::unique_ptr<Simulation>(std::make_unique<SimbodySimulation>(scene, config));
-       }});
+       },
+       invalid_config});
 }
 
 }  // namespace adom

@@ -15,8 +15,11 @@ class HardwarePile final : public Pile {
 
   // The current frame and what perception made of it; taken at creation and after each removal,
   // so that observing twice sees the same frame.
-  Result<bool> look() {
+  // `stop` is the calling request's: the camera polls it only during this grab.
+  Result<bool> look(const StopCondition& stop) {
+    parts_.camera->stop_when(stop);
     auto frame = parts_.camera->grab();
+    parts_.camera->stop_when({});
     if (!frame) return frame.failure();
     const CameraModel camera = parts_.camera->model();
     auto perception = perceive(*frame, camera, parts_.table, parts_.perception);
@@ -33,6 +36,7 @@ class HardwarePile final : public Pile {
   const char* backend() const override { return "hardware"; }
   const PhysicsParams& physics() const override { return parts_.physics; }
   const Frame* frame() const override { return &frame_; }
+  std::optional<CameraModel> camera() const override { return parts_.camera->model(); }
   std::optional<Scene> truth() const override {
     if (!parts_.world) return std::nullopt;
     return parts_.world->scene;
@@ -53,7 +57,7 @@ class HardwarePile final : public Pile {
                    ErrorCode::kNotFound};
     const Observation before = seen_;
     if (auto done = parts_.arm->remove(id, approach, stop); !done) return done.failure();
-    if (auto looked = look(); !looked)
+    if (auto looked = look(stop); !looked)
       return Error{"the arm removed box " + std::to_string(id) +
                        " but the camera could not see the pile after: " + looked.error(),
                    ErrorCode::kUnavailable};
@@ -74,11 +78,11 @@ class HardwarePile final : public Pile {
 
 std::unique_ptr<Arm> replay_arm() { return std::make_unique<ReplayArm>(); }
 
-Result<std::unique_ptr<Pile>> hardware_pile(RigParts parts) {
+Result<std::unique_ptr<Pile>> hardware_pile(RigParts parts, const StopCondition& stop) {
   if (!parts.camera || !parts.arm) return Error{"a rig needs a camera and an arm"};
   if (auto e = parts.table.invalid_reason(); !e.empty()) return Error{"dimension table: " + e};
   auto pile = std::make_unique<HardwarePile>(std::move(parts));
-  if (auto looked = pile->look(); !looked) return looked.failure();
+  if (auto looked = pile->look(stop); !looked) return looked.failure();
   return std::unique_ptr<Pile>(std::move(pile));
 }
 

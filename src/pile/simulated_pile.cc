@@ -20,14 +20,16 @@ class SimulatedPile final : public Pile {
                              const PoseSink& poses) override {
     if (!scene_.find(id))
       return Error{"the pile has no box " + std::to_string(id), ErrorCode::kNotFound};
-    bool stopped = false;
     int checks = 0;
-    auto removal = remove_box(scene_, id, physics_, [&](const Simulation& sim) {
-      if (poses && ++checks % 5 == 0) poses({id, sim.time(), sim.scene()});  // every 50 ms
-      return !(stopped = stop.should_stop());
-    });
+    auto removal = remove_box(
+        scene_, id, physics_,
+        [&](const Simulation& sim) {
+          if (poses && ++checks % 5 == 0) poses({id, sim.time(), sim.scene()});  // every 50 ms
+          return true;
+        },
+        stop);
     if (!removal) return Error{removal.error(), ErrorCode::kInternal};
-    if (stopped) return Error{"stopped", ErrorCode::kUnavailable};
+    if (removal->stopped) return Error{"stopped", ErrorCode::kUnavailable};
     scene_ = removal->after;
     return PileRemoval{id, std::move(removal).value(), std::nullopt};
   }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "adom/recorded_camera.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include "adom/io/png.h"
 #include "adom/io/proto.h"
 #include "adom/io/rig_files.h"
+#include "adom/quote.h"
 #include "adom/scene_io.h"
 
 namespace adom {
@@ -18,7 +20,7 @@ namespace fs = std::filesystem;
 
 struct Pair {
   double timestamp = 0;
-  std::string rgb, depth;  // paths inside the folder
+  std::string rgb, depth;  // relative to the folder, or resolved (absolute) when confined
 };
 
 class RecordedCamera final : public Camera {
@@ -33,9 +35,12 @@ class RecordedCamera final : public Camera {
       return Error{"all " + std::to_string(pairs_.size()) + " recorded frames were replayed",
                    ErrorCode::kUnavailable};
     const Pair& pair = pairs_[next_++];
-    auto rgb = io::read_rgb_png((folder_ / pair.rgb).string());
+    // The header is checked against the intrinsics before any pixel buffer is allocated.
+    const io::DecodeLimits limits{file_.camera.intrinsics.width, file_.camera.intrinsics.height,
+                                  io::DecodeLimits{}.max_pixels, stop_condition()};
+    auto rgb = io::read_rgb_png((folder_ / pair.rgb).string(), limits);
     if (!rgb) return rgb.failure();
-    auto depth = io::read_depth_png((folder_ / pair.depth).string());
+    auto depth = io::read_depth_png((folder_ / pair.depth).string(), limits);
     if (!depth) return depth.failure();
     if (rgb->width != depth->width || rgb->height != depth->height)
       return Error{pair.rgb + " and " + pair.depth + " differ in size"};
@@ -60,11 +65,34 @@ class RecordedCamera final : public Camera {
 
 }  // namespace
 
-Result<std::unique_ptr<Camera>> open_recorded_camera(const std::string& folder) {
+bool inside_folder(const std::string& path, const std::string& root) {
+  std::error_code ec;
+  const fs::path real = fs::canonical(path, ec);
+  if (ec) return false;
+  const fs::path real_root = fs::canonical(root, ec);
+  if (ec) return false;
+  const auto [r, p] = std::mismatch(real_root.begin(), real_root.end(), real.begin(), real.end());
+  return r == real_root.end();
+}
+
+Result<std::unique_ptr<Camera>> open_recorded_camera(const std::string& folder,
+                                                     const std::string& confine_to) {
   const fs::path dir(folder);
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
-    return Error{"no recording folder " + folder, ErrorCode::kNotFound};
+    return Error{"no recording folder " + adom::quoted(folder), ErrorCode::kNotFound};
+  // Files are opened by their resolved paths, checked once here.
+  const auto confined = [&](const std::string& name) -> Result<fs::path> {
+    const fs::path path = dir / name;
+    if (!confine_to.empty() && !inside_folder(path.string(), confine_to))
+      return Error{adom::quoted(name) + " of recording " + adom::quoted(folder) +
+                       " is not inside the recordings directory (a symbolic link or an "
+                       "absolute name leads out of it)",
+                   ErrorCode::kNotFound};
+    return confine_to.empty() ? path : fs::canonical(path, ec);
+  };
+  for (const char* name : {"camera.json", "associations.txt"})
+    if (auto where = confined(name); !where && fs::exists(dir / name, ec)) return where.failure();
   auto file = io::load_camera_file((dir / "camera.json").string());
   if (!file) return file.failure();
   std::ifstream list(dir / "associations.txt");
@@ -81,11 +109,17 @@ Result<std::unique_ptr<Camera>> open_recorded_camera(const std::string& folder) 
     if (!(fields >> p.timestamp >> p.rgb >> t_depth >> p.depth))
       return Error{"associations.txt line " + std::to_string(n) +
                    ": expected 't_rgb rgb/F.png t_depth depth/F.png'"};
-    for (const std::string* f : {&p.rgb, &p.depth})
+    for (std::string* f : {&p.rgb, &p.depth}) {
       if (!fs::is_regular_file(dir / *f, ec))
-        return Error{"associations.txt line " + std::to_string(n) + " names " + *f +
-                         ", which is not in " + folder,
+        return Error{"associations.txt line " + std::to_string(n) + " names " + adom::quoted(*f) +
+                         ", which is not in " + adom::quoted(folder),
                      ErrorCode::kNotFound};
+      auto where = confined(*f);
+      if (!where)
+        return Error{"associations.txt line " + std::to_string(n) + ": " + where.error(),
+                     where.code()};
+      *f = where->string();
+    }
     pairs.push_back(p);
   }
   if (pairs.empty()) return Error{folder + "/associations.txt lists no frames"};

@@ -53,11 +53,9 @@ class SimulatedArm final : public Arm {
                         : *blocker == 0 ? std::string("the ground")
                                         : "wall " + std::to_string(-1 - *blocker)),
                    ErrorCode::kFailedPrecondition};
-    bool stopped = false;
-    auto removal = remove_box(world_->scene, id, world_->physics,
-                              [&](const Simulation&) { return !(stopped = stop.should_stop()); });
+    auto removal = remove_box(world_->scene, id, world_->physics, {}, stop);
     if (!removal) return Error{removal.error(), ErrorCode::kInternal};
-    if (stopped)
+    if (removal->stopped)
       return Error{"the removal was stopped before the pile settled", ErrorCode::kUnavailable};
     world_->scene = removal->after;
     world_->last_removal = std::move(removal).value();

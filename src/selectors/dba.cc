@@ -96,14 +96,19 @@ class Dba final : public Selector {
                std::atomic<bool>& stopped) const {
     double peak = 0.0;
     bool beaten = false;
-    const SettleOutcome out =
-        settle(without_box(observed, candidate), physics_, [&](const Simulation& sim) {
-          if (stopped || stop.should_stop()) return !(stopped = true);
+    // The call's stop reaches into the engine; the other workers' stop (one saw it fire) is
+    // read at every check.
+    const SettleOutcome out = settle(
+        without_box(observed, candidate), physics_,
+        [&](const Simulation& sim) {
+          if (stopped) return false;
           if (!p_.peak) return true;
           peak = std::max(peak, measure_disturbance(observed, sim.scene()).max_dU);
           beaten = peak > bound && !ranks_tied(peak, bound, p_.resolution);
           return !beaten;
-        });
+        },
+        stop);
+    if (out.stopped && !beaten) stopped = true;
     const double final_du = measure_disturbance(observed, out.scene).max_dU;
     const double rank = p_.peak ? std::max(peak, final_du) : final_du;
     return {candidate, rank, !beaten && !out.stopped};

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "adom/result.h"
+#include "adom/stop.h"
 
 namespace adom::io {
 
@@ -23,10 +24,17 @@ Result<std::string> encode_png(const Image<uint8_t>& image);                    
 Result<std::string> encode_png(const Image<uint16_t>& image);                   // 1 channel
 Result<bool> write_png(const std::string& path, const Image<uint8_t>& image);   // 1 or 3 channels
 Result<bool> write_png(const std::string& path, const Image<uint16_t>& image);  // 1 channel
+/// What a decoder accepts, checked on the header before anything is allocated for the pixels.
+struct DecodeLimits {
+  int width = 0, height = 0;     // the size the image must have (a camera's intrinsics); 0: any
+  long max_pixels = 8192L * 8192;  // and at most this many pixels
+  StopCondition stop;            // polled every few rows; a stopped decode fails (kUnavailable)
+};
+
 /// Reads an 8-bit RGB or RGBA PNG (alpha dropped) as 3 channels; fails on anything else.
-Result<Image<uint8_t>> read_rgb_png(const std::string& path);
+Result<Image<uint8_t>> read_rgb_png(const std::string& path, const DecodeLimits& limits = {});
 /// Reads a 16-bit single-channel PNG; fails on anything else.
-Result<Image<uint16_t>> read_depth_png(const std::string& path);
+Result<Image<uint16_t>> read_depth_png(const std::string& path, const DecodeLimits& limits = {});
 
 /// Depth in m to TUM units (rounded; beyond 13.1 m, or no return, becomes 0) and back.
 std::vector<uint16_t> depth_to_tum(const std::vector<float>& metres);

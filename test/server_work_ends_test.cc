@@ -1,0 +1,214 @@
+// SPDX-License-Identifier: Apache-2.0
+// Work that always ends, against the adom-server binary: physics no engine can build is refused
+// when the session is made; stiff, precise physics stops at the call's deadline, its session's
+// close and SIGTERM, and leaves the core idle; an idle connection does not hold a shutdown.
+// Bounds are generous (deadline + 0.5 s, idle within 1 s, exit within 2 s): the machines are
+// shared.
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "test_utilities/scenes.h"
+#include "test_utilities/server_process.h"
+#include "test_utilities/test_server.h"
+
+namespace adom {
+namespace {
+
+using grpc::StatusCode;
+using testing::rpc;
+using Stub = v1::PileService::Stub;
+using Seconds = std::chrono::duration<double>;
+
+struct Binary {
+  testing::Child child;
+  std::shared_ptr<grpc::Channel> channel;
+  std::unique_ptr<Stub> stub;
+
+  explicit Binary(std::vector<std::string> extra = {}) {
+    child = testing::spawn_server(extra);
+    EXPECT_GT(child.port, 0);
+    channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(child.port),
+                                  grpc::InsecureChannelCredentials());
+    stub = v1::PileService::NewStub(channel);
+  }
+  ~Binary() {
+    if (child.pid <= 0) return;
+    kill(child.pid, SIGKILL);
+    waitpid(child.pid, nullptr, 0);
+  }
+  // SIGTERM, and the exit status (-2: had to be killed) and how long it took.
+  int terminate(double& seconds) {
+    kill(child.pid, SIGTERM);
+    const int status = testing::wait_exit(child.pid, 20.0, seconds);
+    child.pid = -1;
+    return status;
+  }
+  // CPU seconds the server burns over the next `window` s.
+  double cpu_over(double window) const {
+    const double before = testing::cpu_seconds(child.pid);
+    std::this_thread::sleep_for(Seconds(window));
+    return testing::cpu_seconds(child.pid) - before;
+  }
+};
+
+v1::CreateSessionRequest with_physics(const Scene& scene,
+                                      const std::map<std::string, double>& params,
+                                      const std::string& engine = "simbody") {
+  v1::CreateSessionRequest req;
+  *req.mutable_scene() = io::to_proto(scene);
+  req.mutable_physics()->set_engine(engine);
+  for (const auto& [k, v] : params) (*req.mutable_physics()->mutable_params())[k] = v;
+  return req;
+}
+
+// The stiff, precise physics: a removal under it never comes to rest (rest speeds of
+// 1e-12) and each simulated millisecond costs thousands of tiny steps.
+const std::map<std::string, double> kStiff = {{"accuracy", 1e-6},   {"stiffness", 1e10},
+                                              {"max_time", 3600},   {"rest_speed", 1e-12},
+                                              {"rest_spin", 1e-12}, {"tangential_stiffness", 1e10}};
+
+std::string stiff_session(Stub& stub) {
+  v1::CreateSessionResponse res;
+  const grpc::Status s =
+      rpc(stub, &Stub::CreateSession, with_physics(testing::support_and_lone_box(), kStiff), res);
+  EXPECT_TRUE(s.ok()) << s.error_message();
+  return res.session_id();
+}
+
+v1::RemoveObjectRequest removal(const std::string& session, int id) {
+  v1::RemoveObjectRequest req;
+  req.set_session_id(session);
+  req.set_object_id(id);
+  return req;
+}
+
+TEST(WorkEnds, PhysicsNoEngineCanRunIsRefusedWhenTheSessionIsMade) {
+  Binary server;
+  const Scene pile = testing::support_and_lone_box();
+  const std::pair<std::map<std::string, double>, std::string> refused[] = {
+      {{{"fixed_step", 1e-300}}, "fixed_step"},  // inside [0, 0.01], but the clock never moves
+      {{{"fixed_step", 4.9e-324}}, "fixed_step"},
+      {{{"accuracy", 1e-8}}, "accuracy"},
+      {{{"certify_time", 3600}}, "certify_time"},
+  };
+  v1::CreateSessionResponse res;
+  for (const auto& [params, word] : refused) {
+    const grpc::Status s = rpc(*server.stub, &Stub::CreateSession, with_physics(pile, params), res);
+    EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT) << word;
+    EXPECT_NE(s.error_message().find(word), std::string::npos) << s.error_message();
+  }
+  // In range, and accepted before: MuJoCo cannot allocate it (about 60 GiB of contact rows).
+  const std::map<std::string, double> huge = {{"timestep", 1e-5},         {"iterations", 1e4},
+                                              {"contacts_per_box", 1000}, {"noslip_iterations", 1000},
+                                              {"tolerance", 0}};
+  const grpc::Status s =
+      rpc(*server.stub, &Stub::CreateSession, with_physics(pile, huge, "mujoco"), res);
+  EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT) << s.error_message();
+  EXPECT_NE(s.error_message().find("lower contacts_per_box"), std::string::npos)
+      << s.error_message();
+  v1::ListSessionsResponse list;
+  ASSERT_TRUE(rpc(*server.stub, &Stub::ListSessions, v1::ListSessionsRequest{}, list).ok());
+  EXPECT_EQ(list.sessions_size(), 0);
+}
+
+TEST(WorkEnds, StiffPhysicsStopsAtTheDeadlineAndTheCoreGoesIdle) {
+  Binary server;
+  const std::string id = stiff_session(*server.stub);
+  v1::RemoveObjectResponse res;
+  const auto t0 = std::chrono::steady_clock::now();
+  const grpc::Status s =
+      rpc(*server.stub, &Stub::RemoveObject, removal(id, 3), res, std::chrono::seconds(3));
+  EXPECT_EQ(s.error_code(), StatusCode::DEADLINE_EXCEEDED) << s.error_message();
+  EXPECT_LT(Seconds(std::chrono::steady_clock::now() - t0).count(), 3.5);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  EXPECT_LT(server.cpu_over(1.0), 0.3) << "the removal went on after its deadline";
+  // The session is free again: a cheap call on it does not wait.
+  v1::GetSceneRequest get;
+  get.set_session_id(id);
+  v1::GetSceneResponse scene;
+  EXPECT_TRUE(rpc(*server.stub, &Stub::GetScene, get, scene, std::chrono::seconds(2)).ok());
+  v1::ObserveRequest look;
+  look.set_session_id(id);
+  v1::ObserveResponse seen;
+  EXPECT_TRUE(rpc(*server.stub, &Stub::Observe, look, seen, std::chrono::seconds(2)).ok());
+}
+
+TEST(WorkEnds, StiffDbaAndAStiffGenerationStopAtTheirDeadlines) {
+  Binary server;
+  const std::string id = stiff_session(*server.stub);
+  v1::SelectObjectRequest dba = testing::select_request(id, "dba");
+  (*dba.mutable_params())["horizon"] = 20;
+  v1::SelectObjectResponse sel;
+  auto t0 = std::chrono::steady_clock::now();
+  grpc::Status s = rpc(*server.stub, &Stub::SelectObject, dba, sel, std::chrono::seconds(2));
+  EXPECT_EQ(s.error_code(), StatusCode::DEADLINE_EXCEEDED) << s.error_message();
+  EXPECT_LT(Seconds(std::chrono::steady_clock::now() - t0).count(), 2.5);
+
+  v1::CreateSessionRequest gen;
+  gen.mutable_generator()->set_seed(3);
+  gen.mutable_generator()->set_objects(10);
+  for (const auto& [k, v] : kStiff) (*gen.mutable_physics()->mutable_params())[k] = v;
+  v1::CreateSessionResponse created;
+  t0 = std::chrono::steady_clock::now();
+  s = rpc(*server.stub, &Stub::CreateSession, gen, created, std::chrono::seconds(2));
+  EXPECT_EQ(s.error_code(), StatusCode::DEADLINE_EXCEEDED) << s.error_message();
+  EXPECT_LT(Seconds(std::chrono::steady_clock::now() - t0).count(), 2.5);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  EXPECT_LT(server.cpu_over(1.0), 0.3) << "a rollout or the generation went on";
+  v1::ListSessionsResponse list;
+  ASSERT_TRUE(rpc(*server.stub, &Stub::ListSessions, v1::ListSessionsRequest{}, list).ok());
+  EXPECT_EQ(list.sessions_size(), 1);  // the stiff session; no orphan of the generation
+}
+
+TEST(WorkEnds, ClosingTheSessionStopsItsStiffRemoval) {
+  Binary server;
+  const std::string id = stiff_session(*server.stub);
+  grpc::Status s;
+  auto stub = v1::PileService::NewStub(server.channel);
+  std::thread call([&] {
+    v1::RemoveObjectResponse res;
+    s = rpc(*stub, &Stub::RemoveObject, removal(id, 3), res, std::chrono::seconds(60));
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  v1::CloseSessionRequest close;
+  close.set_session_id(id);
+  v1::CloseSessionResponse closed;
+  ASSERT_TRUE(rpc(*server.stub, &Stub::CloseSession, close, closed).ok());
+  const auto t0 = std::chrono::steady_clock::now();
+  call.join();
+  EXPECT_EQ(s.error_code(), StatusCode::NOT_FOUND) << s.error_message();
+  EXPECT_LT(Seconds(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  EXPECT_LT(server.cpu_over(1.0), 0.3);
+}
+
+TEST(WorkEnds, SigtermWithStiffWorkRunningExitsWithinTwoSeconds) {
+  Binary server({"--grace", "1"});
+  const std::string id = stiff_session(*server.stub);
+  grpc::Status s;
+  auto stub = v1::PileService::NewStub(server.channel);
+  std::thread call([&] {
+    v1::RemoveObjectResponse res;
+    s = rpc(*stub, &Stub::RemoveObject, removal(id, 3), res, std::chrono::seconds(60));
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  double seconds = 0;
+  EXPECT_EQ(server.terminate(seconds), 0);
+  EXPECT_LT(seconds, 2.0);
+  call.join();
+  EXPECT_EQ(s.error_code(), StatusCode::UNAVAILABLE) << s.error_message();
+}
+
+TEST(WorkEnds, AnIdleConnectionDoesNotHoldSigtermForTheGrace) {
+  Binary server({"--grace", "10"});
+  v1::GetServerInfoResponse info;
+  ASSERT_TRUE(rpc(*server.stub, &Stub::GetServerInfo, v1::GetServerInfoRequest{}, info).ok());
+  // The channel stays connected and idle.
+  double seconds = 0;
+  EXPECT_EQ(server.terminate(seconds), 0);
+  EXPECT_LT(seconds, 2.0) << "the idle client held the shutdown";
+}
+
+}  // namespace
+}  // namespace adom
