@@ -85,14 +85,14 @@ Result<std::unique_ptr<Camera>> open_recorded_camera(const std::string& folder,
   const auto confined = [&](const std::string& name) -> Result<fs::path> {
     const fs::path path = dir / name;
     if (!confine_to.empty() && !inside_folder(path.string(), confine_to))
-      return Error{adom::quoted(name) + " of recording " + adom::quoted(folder) +
-                       " is not inside the recordings directory (a symbolic link or an "
-                       "absolute name leads out of it)",
+      return Error{"a file the recording names is not inside the recordings directory (a "
+                   "symbolic link or an absolute name leads out of it)",
                    ErrorCode::kNotFound};
     return confine_to.empty() ? path : fs::canonical(path, ec);
   };
   for (const char* name : {"camera.json", "associations.txt"})
-    if (auto where = confined(name); !where && fs::exists(dir / name, ec)) return where.failure();
+    if (auto where = confined(name); !where && fs::exists(dir / name, ec))
+      return Error{std::string(name) + ": " + where.error(), where.code()};
   auto file = io::load_camera_file((dir / "camera.json").string());
   if (!file) return file.failure();
   std::ifstream list(dir / "associations.txt");
