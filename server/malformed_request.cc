@@ -19,8 +19,12 @@ class MalformedRequest final : public grpc::experimental::Interceptor {
     if (batch->QueryInterceptionHookPoint(InterceptionHookPoints::POST_RECV_MESSAGE) &&
         batch->GetRecvMessage() == nullptr)
       malformed_ = true;
-    if (batch->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_STATUS) && malformed_ &&
-        batch->GetSendStatus().error_code() == grpc::StatusCode::INTERNAL) {
+    // Synchronous handlers answer it INTERNAL, callback streams UNIMPLEMENTED; both empty.
+    const auto code = batch->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_STATUS)
+                          ? batch->GetSendStatus().error_code()
+                          : grpc::StatusCode::OK;
+    if (malformed_ &&
+        (code == grpc::StatusCode::INTERNAL || code == grpc::StatusCode::UNIMPLEMENTED)) {
       const std::string message =
           "the request could not be parsed as " + method_ +
           "'s request message (malformed protobuf bytes, or a string field that is not UTF-8)";

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <sstream>
@@ -36,7 +37,9 @@ inline Child spawn_server(const std::vector<std::string>& extra, const std::stri
       const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       dup2(fd, STDERR_FILENO);
     }
-    std::vector<std::string> args{ADOM_SERVER, "--listen", "127.0.0.1:0", "--log-level", "warn"};
+    std::vector<std::string> args{ADOM_SERVER, "--listen", "127.0.0.1:0"};
+    if (std::find(extra.begin(), extra.end(), "--log-level") == extra.end())
+      args.insert(args.end(), {"--log-level", "warn"});
     args.insert(args.end(), extra.begin(), extra.end());
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
