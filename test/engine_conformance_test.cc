@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "adom/contacts.h"
@@ -235,6 +236,48 @@ TEST_P(Engine, UnknownAndOutOfRangeParametersAreNamed) {
   p.config[first.name] = first.max * 10 + 1;
   EXPECT_NE(p.invalid_reason().find(first.name), std::string::npos);
   EXPECT_EQ(params().invalid_reason(), "");
+}
+
+// The stop condition is polled per unit of engine work: one advance() of an hour of simulated
+// time returns soon after it fires, and a settle and a certificate report themselves stopped.
+TEST_P(Engine, AStopConditionEndsEvenOneLongAdvanceSoonAfterItFires) {
+  const Scene falling = testing::support_and_lone_box();
+  auto sim = start(falling);
+  const auto t0 = std::chrono::steady_clock::now();
+  sim->stop_when(StopCondition(t0 + std::chrono::milliseconds(50)));
+  sim->advance(3600.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  EXPECT_TRUE(sim->stopped());
+  EXPECT_LT(sim->time(), 3600.0);
+
+  // Stopped after 20 polls, i.e. 20 units of work: the box, 10 m up, is still falling then.
+  const Scene high = single(aligned_box(1, {0.4, 0.3, 0.2}, 0, 0, 10.0));
+  const SettleOutcome out =
+      settle(high, params(), {}, StopCondition({}, [n = 0]() mutable { return ++n > 20; }));
+  EXPECT_TRUE(out.stopped);
+  EXPECT_FALSE(out.rest);
+  EXPECT_GT(out.scene.boxes[0].position.z(), 5.0);
+  const RestCertificate cert = certify_rest(falling, params(), {}, StopCondition({}, [] {
+                                              return true;
+                                            }));
+  EXPECT_TRUE(cert.stopped);
+  EXPECT_FALSE(cert.at_rest);
+}
+
+// Polling changes nothing while the condition does not fire: the same trajectory to the bit.
+TEST_P(Engine, AStopConditionThatNeverFiresChangesNoTrajectory) {
+  Scene pile = testing::support_and_lone_box();
+  pile.boxes[1].position.z() += 0.05;  // a drop, so that contacts come and go
+  const Scene plain = advanced(pile, 0.5);
+  auto sim = start(pile);
+  sim->stop_when(StopCondition(std::chrono::steady_clock::now() + std::chrono::hours(1),
+                               [] { return false; }));
+  sim->advance(0.5);
+  const Scene polled = sim->scene();
+  for (size_t i = 0; i < pile.boxes.size(); ++i) {
+    EXPECT_EQ(polled.boxes[i].position, plain.boxes[i].position) << i;
+    EXPECT_EQ(polled.boxes[i].orientation.coeffs(), plain.boxes[i].orientation.coeffs()) << i;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllEngines, Engine, ::testing::ValuesIn([] {
