@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // libFuzzer target for the server's work: the first byte picks an RPC, the rest are its request
 // bytes, sent over loopback to an in-process adom-server whose sessions simulate small piles
-// (MuJoCo, short settles). Observe, SelectObject and GetScene run on a standing session unless
+// (MuJoCo, short settles; one operation draws any engine's parameters from the edges of their
+// ranges). Observe, SelectObject and GetScene run on a standing session unless
 // the request names another; RemoveObject runs on a fresh copy of it, so every removal has a pile
 // to work on. Every call has a deadline; a crash, a hang, INTERNAL or UNKNOWN is a bug.
 // Built and run by scripts/fuzz beside scene_fuzzer.cc.
@@ -10,11 +11,14 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
+#include <vector>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 
 #include "adom/io/proto.h"
+#include "adom/physics.h"
 #include "adom/v1/pile_service.grpc.pb.h"
 #include "server.h"
 
@@ -92,6 +96,34 @@ void close(const std::string& id) {
   (void)call(&Stub::CloseSession, req, res);
 }
 
+// Physics drawn from the edges of every declared range (the bounds, one ulp inside, zero, the
+// smallest denormal, 1e-300, the default), one byte per parameter: the class of input that once
+// wedged a core (a fixed step of 1e-300 s) is searched for, not only found by hand.
+v1::Physics edge_physics(const uint8_t* bytes, int n) {
+  v1::Physics spec;
+  const auto& engines = adom::engine_registry().list();
+  int at = 0;
+  auto next = [&] { return at < n ? bytes[at++] : uint8_t{0}; };
+  const adom::PhysicsEngine& engine = engines[next() % engines.size()];
+  spec.set_engine(engine.name);
+  std::vector<adom::ParamSpec> params = adom::rest_criteria_params();
+  params.insert(params.end(), engine.params.begin(), engine.params.end());
+  for (const adom::ParamSpec& p : params) {
+    const double edges[] = {p.min,
+                            p.max,
+                            std::nextafter(p.min, p.max),
+                            std::nextafter(p.max, p.min),
+                            0.0,
+                            4.9e-324,
+                            1e-300,
+                            p.default_value};
+    const uint8_t pick = next();
+    if (pick % 9 == 8) continue;  // left at the server's value
+    (*spec.mutable_params())[p.name] = edges[pick % 9];
+  }
+  return spec;
+}
+
 // A request naming no session works on `fallback`.
 template <class Req>
 void aim(Req& req, const std::string& fallback) {
@@ -102,7 +134,7 @@ void aim(Req& req, const std::string& fallback) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
-  const int op = data[0] % 7;
+  const int op = data[0] % 8;
   const uint8_t* bytes = data + 1;
   const int n = static_cast<int>(size - 1);
   v1::CreateSessionRequest standing;
@@ -155,6 +187,23 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (!req.ParseFromArray(bytes, n) || req.session_id() == pile) return 0;
       v1::CloseSessionResponse res;
       (void)call(&Stub::CloseSession, req, res);
+      return 0;
+    }
+    case 6: {  // a removal under physics from the edges of the declared ranges
+      v1::CreateSessionRequest req;
+      *req.mutable_scene() = standing_pile();
+      *req.mutable_physics() = edge_physics(bytes, n);
+      v1::CreateSessionResponse created;
+      if (!call(&Stub::CreateSession, req, created).ok()) return 0;
+      v1::RemoveObjectRequest rem;
+      rem.set_session_id(created.session_id());
+      rem.set_object_id(2);
+      v1::RemoveObjectResponse removed;
+      const auto t0 = std::chrono::steady_clock::now();
+      (void)call(&Stub::RemoveObject, rem, removed);
+      // The deadline is 3 s: past it and half a second more, the work did not stop.
+      if (std::chrono::steady_clock::now() - t0 > std::chrono::milliseconds(3500)) __builtin_trap();
+      close(created.session_id());
       return 0;
     }
     default: {
