@@ -319,8 +319,7 @@ grpc::ServerWriteReactor<v1::WatchSessionResponse>* PileService::WatchSession(
                                done);
   if (draining_ || watches_ending_)
     return WatchStream::refuse(
-        {StatusCode::UNAVAILABLE, "the server is shutting down; retry on another instance"},
-        done);
+        {StatusCode::UNAVAILABLE, "the server is shutting down; retry on another instance"}, done);
   if (Status s = authorize(ctx); !s.ok()) return WatchStream::refuse(s, done);
   std::shared_ptr<Session> session;
   if (Status s = sessions_.find(id, session); !s.ok()) return WatchStream::refuse(s, done);

@@ -18,7 +18,7 @@ namespace adom::server {
 
 struct ServiceLimits {
   int max_sessions = 64;
-  int max_boxes = 100;  // per pile
+  int max_boxes = 100;       // per pile
   int max_watchers = 16384;  // open WatchSession streams, all sessions together
   std::chrono::seconds idle_expiry{600};
   std::string recordings_dir;  // hardware sessions replay recorded frames from folders in here

@@ -33,8 +33,8 @@ Result<bool> frame_fits(const Camera& camera, long budget) {
   const Intrinsics k = camera.model().intrinsics;
   const double bytes = static_cast<double>(k.width) * k.height * kFrameBytesPerPixel;
   if (bytes <= static_cast<double>(budget)) return true;
-  return Error{"a " + std::to_string(k.width) + " x " + std::to_string(k.height) +
-                   " frame takes " + std::to_string(static_cast<long>(bytes / (1 << 20))) +
+  return Error{"a " + std::to_string(k.width) + " x " + std::to_string(k.height) + " frame takes " +
+                   std::to_string(static_cast<long>(bytes / (1 << 20))) +
                    " MiB; this server holds at most " + std::to_string(budget >> 20) +
                    " MiB of frames per session",
                ErrorCode::kResourceExhausted};
@@ -95,9 +95,9 @@ Result<std::unique_ptr<Pile>> rig_pile(const v1::Rig& rig, std::optional<Scene> 
                    ErrorCode::kNotFound};
     const ArmDriver* arm = drivers.arms.find(m.arm());
     if (!arm)
-      return Error{
-          "no arm driver " + adom::quoted(m.arm()) + " (this server has: " + drivers.arms.names() + ")",
-          ErrorCode::kNotFound};
+      return Error{"no arm driver " + adom::quoted(m.arm()) +
+                       " (this server has: " + drivers.arms.names() + ")",
+                   ErrorCode::kNotFound};
     auto table = io::from_proto(m.table());
     if (!table) return Error{"rig.driver.table: " + table.error()};
     if (table->codes.empty()) return Error{"rig.driver.table lists no markers"};

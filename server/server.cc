@@ -112,8 +112,8 @@ void Server::shutdown(std::chrono::milliseconds grace) {
   // Then the running calls are told to stop, and answer UNAVAILABLE within one engine step; gRPC
   // cancels whatever is left a margin later.
   service_->stop();
-  const auto margin = service_->calls_running() > 0 ? std::chrono::milliseconds(500)
-                                                    : std::chrono::milliseconds(0);
+  const auto margin =
+      service_->calls_running() > 0 ? std::chrono::milliseconds(500) : std::chrono::milliseconds(0);
   grpc_->Shutdown(std::chrono::system_clock::now() + margin);
   grpc_->Wait();
   reaper_.request_stop();

@@ -27,7 +27,8 @@ class WatchStream final : public grpc::ServerWriteReactor<v1::WatchSessionRespon
   /// A stream that writes `first()` and then the session's events. first() is called after the
   /// stream is registered, so that no event is lost between the first one and the rest.
   static WatchStream* start(Session& session,
-                            const std::function<v1::WatchSessionResponse()>& first, DoneCallback done);
+                            const std::function<v1::WatchSessionResponse()>& first,
+                            DoneCallback done);
 
   void push(const v1::WatchSessionResponse& event) override;
 

@@ -257,9 +257,8 @@ TEST_P(Engine, AStopConditionEndsEvenOneLongAdvanceSoonAfterItFires) {
   EXPECT_TRUE(out.stopped);
   EXPECT_FALSE(out.rest);
   EXPECT_GT(out.scene.boxes[0].position.z(), 5.0);
-  const RestCertificate cert = certify_rest(falling, params(), {}, StopCondition({}, [] {
-                                              return true;
-                                            }));
+  const RestCertificate cert =
+      certify_rest(falling, params(), {}, StopCondition({}, [] { return true; }));
   EXPECT_TRUE(cert.stopped);
   EXPECT_FALSE(cert.at_rest);
 }

@@ -53,8 +53,8 @@ void write_lying_png(const fs::path& path, uint32_t width, uint32_t height, bool
   ihdr += depth ? std::string{16, 0, 0, 0, 0} : std::string{8, 2, 0, 0, 0};
   std::string idat = "IDAT" + std::string("\x78\x9c\x62\x00\x00", 5);
   std::ofstream out(path, std::ios::binary);
-  out << "\x89PNG\r\n\x1a\n" << be32(13) << ihdr << be32(crc32(ihdr)) << be32(5) << idat
-      << be32(crc32(idat));
+  out << "\x89PNG\r\n\x1a\n"
+      << be32(13) << ihdr << be32(crc32(ihdr)) << be32(5) << idat << be32(crc32(idat));
 }
 
 struct Recordings {
@@ -104,8 +104,8 @@ struct Binary {
   std::unique_ptr<Stub> stub;
   explicit Binary(const std::vector<std::string>& extra) {
     child = testing::spawn_server(extra);
-    stub = v1::PileService::NewStub(grpc::CreateChannel(
-        "127.0.0.1:" + std::to_string(child.port), grpc::InsecureChannelCredentials()));
+    stub = v1::PileService::NewStub(grpc::CreateChannel("127.0.0.1:" + std::to_string(child.port),
+                                                        grpc::InsecureChannelCredentials()));
   }
   ~Binary() {
     kill(child.pid, SIGKILL);
@@ -135,8 +135,8 @@ TEST(Recordings, HeadersThatPromiseMoreThanTheIntrinsicsAreRefusedBeforeDecoding
   for (const Case& c : cases) {
     v1::CreateSessionResponse res;
     const auto t0 = std::chrono::steady_clock::now();
-    const grpc::Status s = rpc(*server.stub, &Stub::CreateSession, r.request(c.name), res,
-                               std::chrono::seconds(30));
+    const grpc::Status s =
+        rpc(*server.stub, &Stub::CreateSession, r.request(c.name), res, std::chrono::seconds(30));
     EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT) << c.name << ": " << s.error_message();
     EXPECT_NE(s.error_message().find("the camera's intrinsics say 640 x 480"), std::string::npos)
         << s.error_message();

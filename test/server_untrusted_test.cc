@@ -153,9 +153,9 @@ TEST(Untrusted, EveryStringFieldOfEveryRequestIsContainedInStatusAndLog) {
   for (const char* known :
        {"CreateSession rig.driver.camera", "CreateSession rig.driver.settings.key",
         "CreateSession rig.driver.settings.value", "CreateSession rig.recorded.recording",
-        "CreateSession physics.engine", "CreateSession physics.params.key",
-        "SelectObject selector", "SelectObject params.key", "WatchSession session_id",
-        "RemoveObject session_id", "CloseSession session_id"})
+        "CreateSession physics.engine", "CreateSession physics.params.key", "SelectObject selector",
+        "SelectObject params.key", "WatchSession session_id", "RemoveObject session_id",
+        "CloseSession session_id"})
     EXPECT_EQ(walked.count(known), 1u) << known;
   kill(child.pid, SIGTERM);
   double seconds = 0;
@@ -183,7 +183,8 @@ TEST(Untrusted, BytesThatAreNoMessageAreInvalidArgumentWithASentence) {
     for (int m = 0; m < service->method_count(); ++m) {
       const std::string method = service->method(m)->name();
       const grpc::Status s = call_raw(channel, "/adom.v1.PileService/" + method, garbage);
-      EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT) << method << ": " << s.error_message();
+      EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT)
+          << method << ": " << s.error_message();
       EXPECT_NE(s.error_message().find("could not be parsed"), std::string::npos)
           << method << ": " << s.error_message();
     }

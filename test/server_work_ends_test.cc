@@ -100,8 +100,10 @@ TEST(WorkEnds, PhysicsNoEngineCanRunIsRefusedWhenTheSessionIsMade) {
     EXPECT_NE(s.error_message().find(word), std::string::npos) << s.error_message();
   }
   // In range, and accepted before: MuJoCo cannot allocate it (about 60 GiB of contact rows).
-  const std::map<std::string, double> huge = {{"timestep", 1e-5},         {"iterations", 1e4},
-                                              {"contacts_per_box", 1000}, {"noslip_iterations", 1000},
+  const std::map<std::string, double> huge = {{"timestep", 1e-5},
+                                              {"iterations", 1e4},
+                                              {"contacts_per_box", 1000},
+                                              {"noslip_iterations", 1000},
                                               {"tolerance", 0}};
   const grpc::Status s =
       rpc(*server.stub, &Stub::CreateSession, with_physics(pile, huge, "mujoco"), res);

@@ -36,7 +36,8 @@ inline std::string escaped(std::string_view text, size_t max_bytes, char also = 
 
 /// 'text', quoted and escaped, at most `max_bytes` of it: for a name inside a sentence.
 inline std::string quoted(std::string_view text, size_t max_bytes = 64) {
-  std::string out = "'" + escaped(text.substr(0, std::min(text.size(), max_bytes)), max_bytes, '\'') + "'";
+  std::string out =
+      "'" + escaped(text.substr(0, std::min(text.size(), max_bytes)), max_bytes, '\'') + "'";
   if (text.size() > max_bytes) out += "...(" + std::to_string(text.size()) + " bytes)";
   return out;
 }

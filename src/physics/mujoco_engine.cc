@@ -179,9 +179,8 @@ class MujocoSimulation final : public Simulation {
   double time() const override { return data_->time; }
 
   Error too_large(double bytes, Capacity cap) const {
-    return Error{"mujoco would need about " +
-                     std::to_string(static_cast<long>(bytes / (1 << 20))) + " MiB for " +
-                     std::to_string(cap.contacts) + " contacts of " +
+    return Error{"mujoco would need about " + std::to_string(static_cast<long>(bytes / (1 << 20))) +
+                     " MiB for " + std::to_string(cap.contacts) + " contacts of " +
                      std::to_string(scene_.boxes.size()) +
                      " boxes (at most 1024 MiB): lower contacts_per_box, or use fewer boxes",
                  ErrorCode::kInvalidArgument};

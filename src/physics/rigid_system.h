@@ -29,7 +29,7 @@ class RigidSystem {
 
   /// Integrates to `time` (s), or until `stopped` (polled after every step) returns true.
   void advance_to(double time, const std::function<bool()>& stopped);
-  double time() const;           // s
+  double time() const;  // s
   std::vector<BodyState> states() const;
   long force_evaluations() const;
 

@@ -2,6 +2,7 @@
 // Engine-neutral physics: parameters, the engine list, settling to rest and certifying it.
 
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <stdexcept>
 
@@ -65,9 +66,11 @@ std::vector<ParamSpec> rest_criteria_params() {
 std::string RestCriteria::invalid_reason() const {
   for (const RestField& f : kRestFields) {
     const double v = this->*f.field;
-    if (!std::isfinite(v) || v < f.min || v > f.max)
-      return std::string(f.name) + " must be in [" + std::to_string(f.min) + ", " +
-             std::to_string(f.max) + "]";
+    if (!std::isfinite(v) || v < f.min || v > f.max) {
+      char range[96];
+      std::snprintf(range, sizeof range, " must be in [%g, %g], not %g", f.min, f.max, v);
+      return f.name + std::string(range);
+    }
   }
   return {};
 }

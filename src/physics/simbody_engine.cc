@@ -142,9 +142,8 @@ void register_simbody(EngineRegistry& registry) {
         // steps for nothing the 1 mm rest bound can see.
         {"accuracy", "integrator relative accuracy", 1e-3, 1e-6, 0.1},
         {"integrator", "0: Runge-Kutta-Merson, 1: Runge-Kutta 3", 0, 0, 1, ParamType::kInteger},
-        {"fixed_step",
-         "s; 0: error control, else steps of exactly this size (at least 1e-6 s)", 0.0,
-         0.0, 0.01}},
+        {"fixed_step", "s; 0: error control, else steps of exactly this size (at least 1e-6 s)",
+         0.0, 0.0, 0.01}},
        [](const Scene& scene, const ParamValues& config) -> Result<std::unique_ptr<Simulation>> {
          if (auto why = invalid_config(config); !why.empty()) return Error{why};
          return std::unique_ptr<Simulation>(std::make_unique<SimbodySimulation>(scene, config));

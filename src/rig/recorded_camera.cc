@@ -85,9 +85,10 @@ Result<std::unique_ptr<Camera>> open_recorded_camera(const std::string& folder,
   const auto confined = [&](const std::string& name) -> Result<fs::path> {
     const fs::path path = dir / name;
     if (!confine_to.empty() && !inside_folder(path.string(), confine_to))
-      return Error{"a file the recording names is not inside the recordings directory (a "
-                   "symbolic link or an absolute name leads out of it)",
-                   ErrorCode::kNotFound};
+      return Error{
+          "a file the recording names is not inside the recordings directory (a "
+          "symbolic link or an absolute name leads out of it)",
+          ErrorCode::kNotFound};
     return confine_to.empty() ? path : fs::canonical(path, ec);
   };
   for (const char* name : {"camera.json", "associations.txt"})

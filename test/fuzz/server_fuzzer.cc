@@ -12,10 +12,10 @@
 
 #include <chrono>
 #include <cmath>
-#include <vector>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <vector>
 
 #include "adom/io/proto.h"
 #include "adom/physics.h"

@@ -3,9 +3,9 @@
 // The adom-server binary as a child process: started on a free loopback port, measured (threads,
 // CPU, peak memory) through /proc, and stopped.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 

@@ -26,9 +26,9 @@ Result<bool> write_png(const std::string& path, const Image<uint8_t>& image);   
 Result<bool> write_png(const std::string& path, const Image<uint16_t>& image);  // 1 channel
 /// What a decoder accepts, checked on the header before anything is allocated for the pixels.
 struct DecodeLimits {
-  int width = 0, height = 0;     // the size the image must have (a camera's intrinsics); 0: any
+  int width = 0, height = 0;       // the size the image must have (a camera's intrinsics); 0: any
   long max_pixels = 8192L * 8192;  // and at most this many pixels
-  StopCondition stop;            // polled every few rows; a stopped decode fails (kUnavailable)
+  StopCondition stop;              // polled every few rows; a stopped decode fails (kUnavailable)
 };
 
 /// Reads an 8-bit RGB or RGBA PNG (alpha dropped) as 3 channels; fails on anything else.
