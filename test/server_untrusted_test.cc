@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -251,6 +252,7 @@ TEST(Untrusted, TenThousandWatchStreamsCostFewerThanAHundredServerThreads) {
   ASSERT_TRUE(wait_for(watching, kStreams, 60)) << watching << " streams started";
   const long threads = testing::proc_status(child.pid, "Threads");
   EXPECT_LT(threads, 100) << "server threads with " << kStreams << " open streams";
+  std::printf("adom-server threads with %d open watch streams: %ld\n", kStreams, threads);
   EXPECT_EQ(done, 0);
   // Closing the session reaches every stream.
   v1::CloseSessionRequest close;

@@ -164,22 +164,43 @@ TEST(WorkEnds, StiffDbaAndAStiffGenerationStopAtTheirDeadlines) {
   EXPECT_EQ(list.sessions_size(), 1);  // the stiff session; no orphan of the generation
 }
 
+// A stiff removal of box 3 on a session of its own, running on its own connection for half a
+// second before the constructor returns.
+class StiffRemoval {
+ public:
+  explicit StiffRemoval(const Binary& server)
+      : stub_(v1::PileService::NewStub(server.channel)), id_(stiff_session(*server.stub)) {
+    thread_ = std::thread([this] {
+      v1::RemoveObjectResponse res;
+      status_ = rpc(*stub_, &Stub::RemoveObject, removal(id_, 3), res, std::chrono::seconds(60));
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+  ~StiffRemoval() {
+    if (thread_.joinable()) thread_.join();
+  }
+  const std::string& session() const { return id_; }
+  grpc::Status join() {
+    thread_.join();
+    return status_;
+  }
+
+ private:
+  std::unique_ptr<Stub> stub_;
+  std::string id_;
+  grpc::Status status_;
+  std::thread thread_;
+};
+
 TEST(WorkEnds, ClosingTheSessionStopsItsStiffRemoval) {
   Binary server;
-  const std::string id = stiff_session(*server.stub);
-  grpc::Status s;
-  auto stub = v1::PileService::NewStub(server.channel);
-  std::thread call([&] {
-    v1::RemoveObjectResponse res;
-    s = rpc(*stub, &Stub::RemoveObject, removal(id, 3), res, std::chrono::seconds(60));
-  });
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  StiffRemoval running(server);
   v1::CloseSessionRequest close;
-  close.set_session_id(id);
+  close.set_session_id(running.session());
   v1::CloseSessionResponse closed;
   ASSERT_TRUE(rpc(*server.stub, &Stub::CloseSession, close, closed).ok());
   const auto t0 = std::chrono::steady_clock::now();
-  call.join();
+  const grpc::Status s = running.join();
   EXPECT_EQ(s.error_code(), StatusCode::NOT_FOUND) << s.error_message();
   EXPECT_LT(Seconds(std::chrono::steady_clock::now() - t0).count(), 1.0);
   EXPECT_LT(server.cpu_over(1.0), 0.3);
@@ -187,18 +208,11 @@ TEST(WorkEnds, ClosingTheSessionStopsItsStiffRemoval) {
 
 TEST(WorkEnds, SigtermWithStiffWorkRunningExitsWithinTwoSeconds) {
   Binary server({"--grace", "1"});
-  const std::string id = stiff_session(*server.stub);
-  grpc::Status s;
-  auto stub = v1::PileService::NewStub(server.channel);
-  std::thread call([&] {
-    v1::RemoveObjectResponse res;
-    s = rpc(*stub, &Stub::RemoveObject, removal(id, 3), res, std::chrono::seconds(60));
-  });
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  StiffRemoval running(server);
   double seconds = 0;
   EXPECT_EQ(server.terminate(seconds), 0);
   EXPECT_LT(seconds, 2.0);
-  call.join();
+  const grpc::Status s = running.join();
   EXPECT_EQ(s.error_code(), StatusCode::UNAVAILABLE) << s.error_message();
 }
 
