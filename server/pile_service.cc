@@ -99,10 +99,7 @@ Status PileService::call(const char* name, grpc::ServerContext* ctx, const std::
                          const std::function<Status()>& work, bool needs_token) {
   const auto t0 = Clock::now();
   ++calls_running_;
-  Status status = draining_     ? Status(StatusCode::UNAVAILABLE,
-                                         "the server is shutting down; retry on another instance")
-                  : needs_token ? authorize(ctx)
-                                : Status::OK;
+  Status status = admit(ctx, needs_token);
   if (status.ok()) {
     try {
       status = work();
@@ -114,7 +111,20 @@ Status PileService::call(const char* name, grpc::ServerContext* ctx, const std::
     }
   }
   --calls_running_;
-  if (!status.ok()) status = Status(status.error_code(), contained(status.error_message()));
+  return finish(name, session, t0, status);
+}
+
+Status PileService::admit(const grpc::ServerContextBase* ctx, bool needs_token,
+                          bool shutting_down) const {
+  if (draining_ || shutting_down)
+    return {StatusCode::UNAVAILABLE, "the server is shutting down; retry on another instance"};
+  return needs_token ? authorize(ctx) : Status::OK;
+}
+
+Status PileService::finish(const char* name, const std::string& session, Clock::time_point t0,
+                           const Status& given) {
+  const Status status =
+      given.ok() ? given : Status(given.error_code(), contained(given.error_message()));
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   const auto level = status.ok() ? spdlog::level::info : spdlog::level::warn;
   spdlog::log(level, "rpc={} session={} ms={:.2f} status={}{}{}", name,
@@ -302,25 +312,19 @@ grpc::ServerWriteReactor<v1::WatchSessionResponse>* PileService::WatchSession(
     grpc::CallbackServerContext* ctx, const v1::WatchSessionRequest* req) {
   const auto t0 = Clock::now();
   const std::string id = req->session_id();
-  // One log line per stream, when it ends.
-  auto done = [this, t0, id](const Status& given) {
+  // One log line per stream, when it ends, like every other call's.
+  auto done = [this, t0, id](const Status& status) {
     --watchers_;
-    const Status status(given.error_code(), contained(given.error_message()));
-    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    spdlog::log(status.ok() ? spdlog::level::info : spdlog::level::warn,
-                "rpc=WatchSession session={} ms={:.2f} status={}{}{}",
-                id.empty() ? "-" : quoted(id), ms, static_cast<int>(status.error_code()),
-                status.ok() ? "" : " error=", status.error_message());
+    (void)finish("WatchSession", id, t0, status);
   };
   if (++watchers_ > limits_.max_watchers)
     return WatchStream::refuse({StatusCode::RESOURCE_EXHAUSTED,
                                 "the server holds its maximum of " +
                                     std::to_string(limits_.max_watchers) + " watch streams"},
                                done);
-  if (draining_ || watches_ending_)
-    return WatchStream::refuse(
-        {StatusCode::UNAVAILABLE, "the server is shutting down; retry on another instance"}, done);
-  if (Status s = authorize(ctx); !s.ok()) return WatchStream::refuse(s, done);
+  // A stream that starts after the watches were ended would miss their CLOSED.
+  if (Status s = admit(ctx, /*needs_token=*/true, watches_ending_); !s.ok())
+    return WatchStream::refuse(s, done);
   std::shared_ptr<Session> session;
   if (Status s = sessions_.find(id, session); !s.ok()) return WatchStream::refuse(s, done);
   return WatchStream::start(
@@ -396,8 +400,8 @@ Status PileService::GetServerInfo(grpc::ServerContext* ctx, const v1::GetServerI
         for (const auto& s : registry_.list()) res->add_selectors(s.name);
         for (const auto& c : drivers_.cameras.list()) res->add_camera_drivers(c.name);
         for (const auto& a : drivers_.arms.list()) res->add_arm_drivers(a.name);
-        res->set_recordings(!limits_.recordings_dir.empty());
-        res->set_frame_bytes_per_session(limits_.max_frame_bytes);
+        res->set_recordings(!limits_.rig.recordings_dir.empty());
+        res->set_frame_bytes_per_session(limits_.rig.frame_bytes);
         res->set_max_watchers(limits_.max_watchers);
         return Status::OK;
       },

@@ -12,6 +12,7 @@
 #include "adom/rig_drivers.h"
 #include "adom/selector_registry.h"
 #include "adom/v1/pile_service.grpc.pb.h"
+#include "rig_request.h"
 #include "session.h"
 
 namespace adom::server {
@@ -21,8 +22,7 @@ struct ServiceLimits {
   int max_boxes = 100;       // per pile
   int max_watchers = 16384;  // open WatchSession streams, all sessions together
   std::chrono::seconds idle_expiry{600};
-  std::string recordings_dir;  // hardware sessions replay recorded frames from folders in here
-  long max_frame_bytes = 64L << 20;  // a hardware session's current frame (rig_request.h)
+  RigLimits rig;  // recorded frames' folder and a hardware session's frame budget
 };
 
 // WatchSession is on gRPC's callback API (a stream holds no thread while it waits); the other
@@ -69,7 +69,14 @@ class PileService final
   // becomes INTERNAL) and logs one line.
   grpc::Status call(const char* name, grpc::ServerContext* ctx, const std::string& session,
                     const std::function<grpc::Status()>& work, bool needs_token = true);
+  // How every call starts: UNAVAILABLE while draining (or `shutting_down`), then the token
+  // where it is needed.
+  grpc::Status admit(const grpc::ServerContextBase* ctx, bool needs_token,
+                     bool shutting_down = false) const;
   grpc::Status authorize(const grpc::ServerContextBase* ctx) const;
+  // How every call ends: its status contained (adom::contained) and its one log line.
+  static grpc::Status finish(const char* name, const std::string& session, Clock::time_point t0,
+                             const grpc::Status& status);
   grpc::Status with_session(grpc::ServerContext* ctx, const std::string& id,
                             std::shared_ptr<Session>& session,
                             std::unique_lock<std::timed_mutex>& lock);
