@@ -121,9 +121,7 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
     std::unique_ptr<Pile> pile;
     Scene shown;
     if (hardware) {
-      auto made =
-          rig_pile(req->rig(), scene, physics, {limits_.recordings_dir, limits_.max_frame_bytes},
-                   drivers_, stop_condition(ctx));
+      auto made = rig_pile(req->rig(), scene, physics, limits_.rig, drivers_, stop_condition(ctx));
       if (!made) return fail(status_of(made.failure()));
       pile = std::move(made).value();
       if (scene) {

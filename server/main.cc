@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   app.add_option("--token-file", o.token_file,
                  "file holding the bearer token every call must carry");
   app.add_option("--plugin-dir", o.plugin_dir, "load selector plug-ins (*.so) from this directory");
-  app.add_option("--recordings-dir", o.limits.recordings_dir,
+  app.add_option("--recordings-dir", o.limits.rig.recordings_dir,
                  "hardware sessions may replay recorded frames from folders in here")
       ->check(CLI::ExistingDirectory);
   app.add_option("--max-sessions", o.limits.max_sessions, "sessions held at once")
@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-boxes", o.limits.max_boxes, "boxes per pile")->capture_default_str();
   app.add_option("--max-watchers", o.limits.max_watchers, "open WatchSession streams")
       ->capture_default_str();
-  app.add_option("--max-frame-bytes", o.limits.max_frame_bytes,
+  app.add_option("--max-frame-bytes", o.limits.rig.frame_bytes,
                  "bytes of a hardware session's current frame (7 a pixel)")
       ->capture_default_str();
   app.add_option("--max-message-bytes", o.max_message_bytes, "largest request or response")

@@ -23,7 +23,7 @@ Result<std::string> recording_folder(const std::string& root, const std::string&
   for (const auto& part : relative)
     if (part == "..") return Error{"recording must not leave the recordings directory ('..')"};
   const std::string folder = (std::filesystem::path(root) / relative).string();
-  if (!inside_folder(folder, root))
+  if (!resolved_inside(folder, root))
     return Error{"no recording " + adom::quoted(name) + " inside the server's recordings directory",
                  ErrorCode::kNotFound};
   return folder;

@@ -54,7 +54,7 @@ Result<std::unique_ptr<Server>> Server::start(const ServerOptions& o) {
     return Error{"--listen takes HOST:PORT with a port in [0, 65535], not '" + o.listen + "'"};
   if (auto e = o.physics.invalid_reason(); !e.empty()) return Error{e};
   if (o.limits.max_sessions < 1 || o.limits.max_boxes < 1 || o.limits.max_watchers < 1 ||
-      o.limits.max_frame_bytes < 1 || o.max_message_bytes < 1024)
+      o.limits.rig.frame_bytes < 1 || o.max_message_bytes < 1024)
     return Error{"limits must be positive (and messages at least 1 KiB)"};
   RigDrivers drivers = builtin_rig_drivers();
   if (!o.plugin_dir.empty())
@@ -80,10 +80,10 @@ Result<std::unique_ptr<Server>> Server::start(const ServerOptions& o) {
   builder.AddListeningPort(o.listen, *creds, &s->port_);
   builder.RegisterService(s->service_.get());
   builder.SetMaxReceiveMessageSize(o.max_message_bytes);
+  builder.SetMaxSendMessageSize(o.max_message_bytes);
   std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> intercept;
   intercept.push_back(malformed_request_answer());
   builder.experimental().SetInterceptorCreators(std::move(intercept));
-  builder.SetMaxSendMessageSize(o.max_message_bytes);
   s->grpc_ = builder.BuildAndStart();
   if (!s->grpc_ || s->port_ == 0)
     return Error{"cannot listen on " + o.listen + " (address in use or malformed?)"};

@@ -27,7 +27,7 @@ using Stub = v1::PileService::Stub;
 server::ServerOptions mujoco_server(const std::string& recordings = "") {
   server::ServerOptions o;
   o.physics.engine = "mujoco";  // removals settle in a fraction of a second
-  o.limits.recordings_dir = recordings;
+  o.limits.rig.recordings_dir = recordings;
   return o;
 }
 

@@ -6,6 +6,7 @@
 // camera.json (adom.v1.CameraInfo: intrinsics and X_WC).
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "adom/camera.h"
@@ -20,8 +21,9 @@ namespace adom {
 Result<std::unique_ptr<Camera>> open_recorded_camera(const std::string& folder,
                                                      const std::string& confine_to = "");
 
-/// True when `path` exists and, every symbolic link resolved, lies inside `root` (resolved too).
-bool inside_folder(const std::string& path, const std::string& root);
+/// `path` with every symbolic link resolved, when it exists and lies inside `root` (resolved
+/// too); nothing otherwise.
+std::optional<std::string> resolved_inside(const std::string& path, const std::string& root);
 
 /// Appends a frame to a recording folder (created if need be), writing camera.json too.
 Result<bool> record_frame(const std::string& folder, const CameraModel& camera, const Frame& frame);

@@ -65,14 +65,15 @@ class RecordedCamera final : public Camera {
 
 }  // namespace
 
-bool inside_folder(const std::string& path, const std::string& root) {
+std::optional<std::string> resolved_inside(const std::string& path, const std::string& root) {
   std::error_code ec;
   const fs::path real = fs::canonical(path, ec);
-  if (ec) return false;
+  if (ec) return std::nullopt;
   const fs::path real_root = fs::canonical(root, ec);
-  if (ec) return false;
+  if (ec) return std::nullopt;
   const auto [r, p] = std::mismatch(real_root.begin(), real_root.end(), real.begin(), real.end());
-  return r == real_root.end();
+  if (r != real_root.end()) return std::nullopt;
+  return real.string();
 }
 
 Result<std::unique_ptr<Camera>> open_recorded_camera(const std::string& folder,
@@ -81,22 +82,26 @@ Result<std::unique_ptr<Camera>> open_recorded_camera(const std::string& folder,
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     return Error{"no recording folder " + adom::quoted(folder), ErrorCode::kNotFound};
-  // Files are opened by their resolved paths, checked once here.
+  // Files are opened by the paths resolved here, where they were checked.
   const auto confined = [&](const std::string& name) -> Result<fs::path> {
     const fs::path path = dir / name;
-    if (!confine_to.empty() && !inside_folder(path.string(), confine_to))
-      return Error{
-          "a file the recording names is not inside the recordings directory (a "
-          "symbolic link or an absolute name leads out of it)",
-          ErrorCode::kNotFound};
-    return confine_to.empty() ? path : fs::canonical(path, ec);
+    if (confine_to.empty()) return path;
+    if (auto real = resolved_inside(path.string(), confine_to)) return fs::path(*real);
+    return Error{
+        "a file the recording names is not inside the recordings directory (a "
+        "symbolic link or an absolute name leads out of it)",
+        ErrorCode::kNotFound};
   };
-  for (const char* name : {"camera.json", "associations.txt"})
-    if (auto where = confined(name); !where && fs::exists(dir / name, ec))
-      return Error{std::string(name) + ": " + where.error(), where.code()};
-  auto file = io::load_camera_file((dir / "camera.json").string());
+  fs::path camera_json = dir / "camera.json", associations = dir / "associations.txt";
+  for (fs::path* file : {&camera_json, &associations}) {
+    if (!fs::exists(*file, ec)) continue;  // reported as missing below
+    auto where = confined(file->filename().string());
+    if (!where) return Error{file->filename().string() + ": " + where.error(), where.code()};
+    *file = *where;
+  }
+  auto file = io::load_camera_file(camera_json.string());
   if (!file) return file.failure();
-  std::ifstream list(dir / "associations.txt");
+  std::ifstream list(associations);
   if (!list)
     return Error{folder + " has no associations.txt (the TUM RGB-D pairing of colour and depth)",
                  ErrorCode::kNotFound};
