@@ -126,7 +126,8 @@ int main(int argc, char** argv) {
     const auto p = *adom::perceive(f, cam, table);
     perceive.push_back(ms_since(t1));
     auto t2 = Clock::now();
-    const adom::Observation obs = adom::perceived_observation(p, cam, s.walls, s.friction, 0.01);
+    const adom::Observation obs =
+        adom::perceived_observation(p, {&f, cam}, s.walls, s.friction, {});
     contacts.push_back(ms_since(t2));
     auto t3 = Clock::now();
     (void)kba->rank(obs, {});
@@ -135,7 +136,8 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "latency, 640x480 frame of a 25-box pile (seed %d), median of %d runs, ms: grab (render) "
-      "%.1f, segment + pose %.1f, contacts %.1f, KBA %.1f, frame to selection %.1f (without grab "
+      "%.1f, segment + pose %.1f, contacts + unknown space + hidden inference %.1f, KBA %.1f, "
+      "frame to selection %.1f (without grab "
       "%.1f)\n",
       first_seed, latency_runs, quantile(grab, 0.5), quantile(perceive, 0.5),
       quantile(contacts, 0.5), quantile(select, 0.5), quantile(total, 0.5),

@@ -48,6 +48,7 @@ Status read_knowledge(const v1::Knowledge& k, ObserveOptions& options) {
   }
   options.hidden_contacts_known = k.hidden_contacts_known();
   if (k.has_depth_noise()) options.depth_noise = k.depth_noise();
+  if (k.has_unknown_resolution()) options.unknown.resolution = k.unknown_resolution();
   return Status::OK;
 }
 
@@ -185,7 +186,10 @@ Status PileService::Observe(grpc::ServerContext* ctx, const v1::ObserveRequest* 
       *o->mutable_box() = io::to_proto(b.box);
       o->set_visible_vertices(b.visible_vertices);
       for (const Contact& c : b.contacts) *o->add_contacts() = io::to_proto(c);
+      if (observation.unknown) *o->mutable_evidence() = io::evidence_of(b);
     }
+    if (observation.unknown)
+      *res->mutable_unknown() = io::to_proto(*observation.unknown, req->unknown_cells());
     if (const auto truth = session->pile->truth())
       for (const Box& b : truth->boxes)
         if (!observation.find(b.id)) res->add_hidden(b.id);

@@ -36,6 +36,12 @@ target_compile_options(adom_vision PRIVATE -Wall -Wextra)
 
 find_package(PNG REQUIRED)
 
+# OctoMap (the perceived unknown space) and GLPK (the statics LP): plain libraries, found
+# directly; only their one file each includes their headers.
+find_package(octomap REQUIRED)
+find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
+find_library(GLPK_LIBRARY glpk REQUIRED)
+
 add_library(adom
   scene/scene.cc
   geometry/box_collision.cc
@@ -46,6 +52,7 @@ add_library(adom
   physics/removal.cc
   contacts/contacts.cc
   statics/equilibrium.cc
+  statics/unheld_load.cc
   metrics/disturbance.cc
   generator/random.cc
   generator/pile_generator.cc
@@ -54,6 +61,10 @@ add_library(adom
   observe/partial_observer.cc
   observe/perceived_observer.cc
   observe/visibility.cc
+  observe/unknown_space.cc
+  observe/shadow_space.cc
+  observe/occupancy_space.cc
+  observe/hidden_evidence.cc
   rig/camera.cc
   rig/markers.cc
   rig/render.cc
@@ -73,6 +84,7 @@ add_library(adom
   selectors/cha.cc
   selectors/dba.cc
   selectors/kba.cc
+  selectors/sea.cc
   experiment/trials.cc
   experiment/results_csv.cc
   experiment/table1.cc
@@ -89,9 +101,11 @@ add_library(adom
 target_include_directories(adom
   PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/generated
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(adom SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${GLPK_INCLUDE_DIR})
 target_link_libraries(adom
   PUBLIC Eigen3::Eigen adom_proto spdlog::spdlog Threads::Threads
-  PRIVATE ${Simbody_LIBRARIES} fcl ${MUJOCO_LIBRARY} ${OpenCV_LIBS} PNG::PNG TinyGLTF::TinyGLTF ${CMAKE_DL_LIBS})
+  PRIVATE ${Simbody_LIBRARIES} fcl ${MUJOCO_LIBRARY} ${OpenCV_LIBS} PNG::PNG TinyGLTF::TinyGLTF
+          ${OCTOMAP_LIBRARIES} ${GLPK_LIBRARY} ${CMAKE_DL_LIBS})
 target_compile_options(adom PRIVATE -Wall -Wextra)
 set_target_properties(adom PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -15,6 +15,7 @@ add_executable(adom_tests
   rig_cli_test.cc
   rig_conformance_test.cc
   statics_test.cc
+  unknown_space_test.cc
   observer_conformance_test.cc
   gltf_test.cc
   mujoco_box_box_guard_test.cc

@@ -10,6 +10,8 @@
 namespace adom {
 
 inline constexpr double kDefaultContactTolerance = 1e-3;  // m
+/// `other` of a contact with a body the sensor did not see (a hidden support).
+inline constexpr int kUnseenId = -1000000;
 
 /// One contact patch between a box and another body. The points of a face-to-face patch share
 /// its one normal.
@@ -19,6 +21,9 @@ struct Contact {
   Eigen::Vector3d point;   // m, centroid of the patch's points
   double depth = 0.0;      // m, penetration along the normal (negative: a gap within tolerance)
   std::vector<Eigen::Vector3d> points;  // m, the patch's points
+  // Perceived knowledge: the bodies are farther apart than the contact tolerance but within
+  // their poses' uncertainty, so the contact may or may not be there.
+  bool uncertain = false;
 };
 
 struct BoxContacts {

@@ -13,6 +13,7 @@
 #include "adom/perception.h"
 #include "adom/result.h"
 #include "adom/scene.h"
+#include "adom/unknown_space.h"
 
 namespace adom {
 
@@ -24,6 +25,15 @@ enum class Knowledge {
 
 const char* to_string(Knowledge k);
 Result<Knowledge> knowledge_from_string(const std::string& name);
+
+/// How the unknown space is read for hidden supports and hidden loads (docs/unknown-space.md).
+struct HiddenOptions {
+  double reach = 0.15;              // m: the slab beside a face in which an unseen box could rest
+  double min_volume = 0.004;        // m^3: unknown room in that slab that could hold part of a box
+  double balance_tolerance = 0.01;  // of the box's weight: unheld load still called balanced
+  double up_tolerance = 0.05;       // a face normal with z below -this is a bottom face
+  std::string invalid_reason() const;
+};
 
 struct ObserveOptions {
   Knowledge knowledge = Knowledge::kFull;
@@ -40,6 +50,10 @@ struct ObserveOptions {
   double depth_noise = 0.0;  // 1/m, see render.h; 0 renders exact depth
   uint64_t noise_seed = 1;
   PerceptionOptions perception;
+  // Partial and perceived knowledge: the unknown space (docs/unknown-space.md) and what it
+  // says about the observed boxes.
+  UnknownOptions unknown;
+  HiddenOptions hidden;
 };
 
 /// One box as the sensor knows it. `contacts` holds only contacts with the ground and with other
@@ -48,6 +62,18 @@ struct ObservedBox {
   Box box;
   int visible_vertices = 8;  // 0 in perceived knowledge: a marker is seen, not vertices
   std::vector<Contact> contacts;
+  // What the unknown space implies (false and empty in full knowledge):
+  // its seen contacts cannot hold it, so unseen bodies must push at these points (on its faces
+  // that border unknown space; empty if even those cannot hold it).
+  bool supported_by_hidden = false;
+  std::vector<Contact> hidden_supports;
+  // an upper or side face borders unknown room for an unseen box resting against it, of at
+  // most this mass (kg: the unknown volume beside those faces at the box's density).
+  bool may_carry_hidden = false;
+  double carried_mass_bound = 0.0;
+  std::vector<int> hidden_faces;  // those faces (unknown_space.h numbering)
+  // Perceived knowledge: how far (m) the box's true surface may lie from its perceived one.
+  double pose_uncertainty = 0.0;
 };
 
 struct Observation {
@@ -56,6 +82,7 @@ struct Observation {
   double friction = kDefaultFriction;
   std::vector<Plane> walls;  // the fixed environment is known
   std::vector<ObservedBox> boxes;
+  std::shared_ptr<const UnknownSpace> unknown;  // none in full knowledge
 
   const ObservedBox* find(int id) const;
   /// The observed boxes as a scene (for a selector that simulates what it sees).
@@ -79,11 +106,20 @@ Result<Observation> observe(const Scene& truth, const ObserveOptions& options);
 
 /// The contact-inference step: every observed box's contacts with the ground, the walls and the
 /// other observed boxes, from the observed poses alone (what a camera-only robot can know).
+/// Bodies closer than `tolerance` touch; bodies farther apart but within the sum of their
+/// pose_uncertainty more may touch (`uncertain`).
 void infer_contacts(Observation& observation, double tolerance);
 
-/// An observation of perceived boxes (perception.h) in a known environment.
-Observation perceived_observation(const Perception& perception, const CameraModel& camera,
+/// The hidden-support inference: marks every observed box supported_by_hidden and
+/// may_carry_hidden from its contacts and `observation.unknown` (nothing without one).
+void infer_hidden(Observation& observation, const HiddenOptions& options);
+
+/// An observation of perceived boxes (perception.h) in a known environment: their pose
+/// uncertainty, their contacts, the unknown space of the frame (OctoMap) and what it implies.
+Observation perceived_observation(const Perception& perception, const View& view,
                                   const std::vector<Plane>& walls, double friction,
-                                  double contact_tolerance);
+                                  const PerceptionOptions& perception_options,
+                                  const UnknownOptions& unknown = {},
+                                  const HiddenOptions& hidden = {});
 
 }  // namespace adom

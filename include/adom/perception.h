@@ -22,6 +22,10 @@ struct PerceptionOptions {
   int min_pixels = 30;   // a marker seen by fewer pixels is not seen
   double inflate = 1.0;  // perceived sizes are the table's times this (the paper's > 1 option)
   double contact_tolerance = 0.01;  // m: perceived poses are off by millimetres to centimetres
+  // A box seen by n marker pixels may lie up to (3 plane rms + half diagonal * min(1,
+  // uncertainty_pixels / n)) from where it is perceived; contacts within that are kept as
+  // uncertain (docs/unknown-space.md). 0: poses are taken as exact.
+  double uncertainty_pixels = 30.0;
   std::string invalid_reason() const;
 };
 

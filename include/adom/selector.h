@@ -5,6 +5,7 @@
 // SelectorRegistry (selector_registry.h).
 
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -20,6 +21,8 @@ struct Rank {
   int id = 0;
   double rank = 0.0;
   bool exact = true;  // false: a lower bound (DBA stopped a rollout that could no longer win)
+  // Among tied ranks the lowest wins (compared in order), then the lowest id.
+  std::array<double, 2> tie_break{};
 };
 
 struct Selection {
@@ -34,7 +37,7 @@ class Selector {
  public:
   virtual ~Selector() = default;
   virtual std::string name() const = 0;
-  /// Ranks every observed box and chooses one. Ties go to the lowest id.
+  /// Ranks every observed box and chooses one. Ties go to the lowest tie_break, then id.
   virtual Selection rank(const Observation& observation, const StopCondition& stop) const = 0;
 };
 
@@ -43,7 +46,8 @@ class Selector {
 bool ranks_tied(double a, double b, double resolution = 0.0);
 
 /// Picks the best-ranked box: highest rank when `higher_is_better`, else lowest; among the ranks
-/// tied with the best, the lowest id. Ignores inexact ranks (they cannot win).
+/// tied with the best, the lowest tie_break, then the lowest id. Ignores inexact ranks (they
+/// cannot win).
 std::optional<int> best_of(const std::vector<Rank>& ranks, bool higher_is_better,
                            double resolution = 0.0);
 

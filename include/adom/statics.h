@@ -5,6 +5,9 @@
 // contacts come from the geometry and the forces from a non-negative least-squares problem, so
 // the check shares nothing with the engines that settle the pile.
 
+#include <Eigen/Core>
+#include <vector>
+
 #include "adom/scene.h"
 
 namespace adom {
@@ -27,5 +30,38 @@ struct StaticEquilibrium {
 };
 
 StaticEquilibrium static_equilibrium(const Scene& scene, const StaticsOptions& options = {});
+
+/// A rigid body of a statics problem.
+struct StaticBody {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // m
+  double mass = 0.0;                                   // kg
+  double scale = 1.0;  // m: torques count as forces at this lever arm (a box's half diagonal)
+};
+
+/// A point where body `body` is pushed along `push` (unit) within friction `friction`, by body
+/// `other` (which is pushed back) or, for other = -1, by something fixed.
+struct PointContact {
+  int body = 0;
+  int other = -1;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d push = Eigen::Vector3d::UnitZ();
+  double friction = 0.0;
+};
+
+struct UnheldLoad {
+  double load = 0.0;           // N: sum over bodies of |unbalanced force| + |torque| / scale
+  std::vector<double> normal;  // N, per contact: the push of the minimising forces
+};
+
+/// The load that contact forces (pushes inside friction pyramids of `cone_sides` sides,
+/// inscribed in Coulomb's cone) cannot hold against gravity: the least L1 norm of every body's
+/// unbalanced force and torque. 0 when the bodies can stand. A linear program (GLPK).
+UnheldLoad unheld_load(const std::vector<StaticBody>& bodies,
+                       const std::vector<PointContact>& contacts, int cone_sides = 8);
+
+/// The statics problem of a scene at rest: its boxes, and their contacts (each box-box contact
+/// once) from find_contacts within `options.contact_tolerance`.
+void static_problem(const Scene& scene, const StaticsOptions& options,
+                    std::vector<StaticBody>& bodies, std::vector<PointContact>& contacts);
 
 }  // namespace adom

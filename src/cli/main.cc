@@ -64,11 +64,8 @@ std::string select_json(const adom::v1::SelectResult& msg) {
 }
 
 adom::Observation observe_or_throw(const adom::Scene& scene, const std::string& knowledge,
-                                   const std::vector<double>& viewpoint, bool hidden_contacts_known,
-                                   double depth_noise) {
-  adom::ObserveOptions options;
-  options.hidden_contacts_known = hidden_contacts_known;
-  options.depth_noise = depth_noise;
+                                   const std::vector<double>& viewpoint,
+                                   adom::ObserveOptions options) {
   options.knowledge = need(adom::knowledge_from_string(knowledge));
   options.viewpoint = adom::cli::vector_option(viewpoint, "--viewpoint");
   return need(adom::observe(scene, options));
@@ -141,15 +138,18 @@ int main(int argc, char** argv) {
                   "camera position x,y,z (m) for partial and perceived knowledge")
       ->delimiter(',');
   sel->add_option("--param", param_texts, "selector parameter key=value (repeatable)");
-  bool hidden_contacts_known = false;
-  sel->add_flag("--hidden-contacts-known", hidden_contacts_known,
+  adom::ObserveOptions observe_options;
+  sel->add_flag("--hidden-contacts-known", observe_options.hidden_contacts_known,
                 "partial knowledge: observed boxes' contacts with hidden boxes are known "
                 "(docs/selectors.md)");
-
-  double depth_noise = 0.0;
-  sel->add_option("--depth-noise", depth_noise,
+  sel->add_option("--depth-noise", observe_options.depth_noise,
                   "perceived knowledge: depth noise k in sigma = k z^2, 1/m (1.425e-3: Kinect)")
       ->capture_default_str();
+  sel->add_option("--unknown-resolution", observe_options.unknown.resolution,
+                  "partial and perceived knowledge: the unknown space's cell edge, m, in "
+                  "[0.005, 0.1] (default 0.02 partial, 0.03 perceived; docs/unknown-space.md)");
+  bool unknown_cells = false;
+  sel->add_flag("--unknown-cells", unknown_cells, "list the unknown space's cells in the JSON");
   add_physics_options(sel, physics_options);  // DBA's rollouts
 
   auto* list =
@@ -212,10 +212,10 @@ int main(int argc, char** argv) {
       for (const std::string& t : param_texts) need(adom::parse_param(t, values));
       const auto selector = need(adom::default_registry().create(selector_name, values, {physics}));
       const auto scene = need(adom::load_scene(scene_path));
-      const adom::Observation obs =
-          observe_or_throw(scene, knowledge, viewpoint, hidden_contacts_known, depth_noise);
+      const adom::Observation obs = observe_or_throw(scene, knowledge, viewpoint, observe_options);
       const adom::Selection selection = selector->rank(obs, adom::StopCondition{});
-      write_or_print("", select_json(adom::io::to_proto(selector_name, obs, selection)));
+      write_or_print("",
+                     select_json(adom::io::to_proto(selector_name, obs, selection, unknown_cells)));
     } else if (rig.parsed()) {
       return adom::cli::run_rig_command(rig);
     } else if (experiment.run->parsed()) {

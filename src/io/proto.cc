@@ -3,6 +3,8 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include <cmath>
+
 #include "io/read_fields.h"
 
 namespace adom::io {
@@ -81,7 +83,32 @@ v1::Contact to_proto(const Contact& c) {
   *k.mutable_point() = to_proto(c.point);
   k.set_depth(c.depth);
   for (const Eigen::Vector3d& p : c.points) *k.add_points() = to_proto(p);
+  k.set_uncertain(c.uncertain);
   return k;
+}
+
+v1::UnknownSpace to_proto(const UnknownSpace& unknown, bool cells) {
+  v1::UnknownSpace m;
+  m.set_resolution(unknown.resolution());
+  *m.mutable_region_min() = to_proto(unknown.region().min());
+  *m.mutable_region_max() = to_proto(unknown.region().max());
+  const std::vector<Eigen::Vector3d> found = unknown.cells();
+  m.set_volume(static_cast<double>(found.size()) * std::pow(unknown.resolution(), 3));
+  if (cells)
+    for (const Eigen::Vector3d& c : found) *m.add_cells() = to_proto(c);
+  return m;
+}
+
+v1::HiddenEvidence evidence_of(const ObservedBox& b) {
+  v1::HiddenEvidence m;
+  m.set_id(b.box.id);
+  m.set_supported_by_hidden(b.supported_by_hidden);
+  for (const Contact& c : b.hidden_supports) *m.add_hidden_supports() = to_proto(c.point);
+  m.set_may_carry_hidden(b.may_carry_hidden);
+  m.set_carried_mass_bound(b.carried_mass_bound);
+  for (int f : b.hidden_faces) m.add_hidden_faces(f);
+  m.set_pose_uncertainty(b.pose_uncertainty);
+  return m;
 }
 
 v1::Scene to_proto(const Scene& scene) {
@@ -153,8 +180,8 @@ v1::KnowledgeMode to_proto(Knowledge knowledge) {
   return v1::KNOWLEDGE_MODE_UNSPECIFIED;
 }
 
-v1::SelectResult to_proto(const std::string& selector, const Observation& obs,
-                          const Selection& sel) {
+v1::SelectResult to_proto(const std::string& selector, const Observation& obs, const Selection& sel,
+                          bool unknown_cells) {
   v1::SelectResult m;
   m.set_selector(selector);
   if (sel.selected) m.set_selected(*sel.selected);
@@ -170,6 +197,9 @@ v1::SelectResult to_proto(const std::string& selector, const Observation& obs,
   m.set_knowledge(to_proto(obs.knowledge));
   if (obs.knowledge == Knowledge::kPartial) *m.mutable_viewpoint() = to_proto(obs.viewpoint);
   m.set_stopped(sel.stopped);
+  if (obs.unknown) *m.mutable_unknown() = to_proto(*obs.unknown, unknown_cells);
+  if (obs.unknown)
+    for (const ObservedBox& b : obs.boxes) *m.add_evidence() = evidence_of(b);
   return m;
 }
 

@@ -4,6 +4,12 @@
 #include <algorithm>
 
 namespace adom {
+namespace {
+
+// Contacts are looked for no farther than this (m), whatever the poses' uncertainty.
+constexpr double kMaxContactReach = 0.1;
+
+}  // namespace
 
 const char* to_string(Knowledge k) {
   switch (k) {
@@ -49,9 +55,22 @@ Scene Observation::as_scene() const {
 }
 
 void infer_contacts(Observation& observation, double tolerance) {
-  const std::vector<BoxContacts> contacts = find_contacts(observation.as_scene(), tolerance);
-  for (size_t i = 0; i < observation.boxes.size(); ++i)
-    observation.boxes[i].contacts = contacts[i].contacts;
+  double widest = 0.0;
+  for (const ObservedBox& b : observation.boxes) widest = std::max(widest, b.pose_uncertainty);
+  const double reach = std::min(kMaxContactReach, tolerance + 2.0 * widest);
+  const std::vector<BoxContacts> contacts = find_contacts(observation.as_scene(), reach);
+  for (size_t i = 0; i < observation.boxes.size(); ++i) {
+    ObservedBox& box = observation.boxes[i];
+    box.contacts.clear();
+    for (Contact c : contacts[i].contacts) {
+      const ObservedBox* other = c.other > 0 ? observation.find(c.other) : nullptr;
+      const double allowed =
+          tolerance + box.pose_uncertainty + (other ? other->pose_uncertainty : 0.0);
+      if (-c.depth > allowed) continue;
+      c.uncertain = -c.depth > tolerance;
+      box.contacts.push_back(std::move(c));
+    }
+  }
 }
 
 std::string invalid_options_reason(const ObserveOptions& options) {
@@ -61,6 +80,8 @@ std::string invalid_options_reason(const ObserveOptions& options) {
     return "contact tolerance must be in [0, 0.1] m";
   if (!(options.depth_noise >= 0.0 && options.depth_noise <= 0.1))
     return "the depth noise must be in [0, 0.1] 1/m";
+  if (auto e = options.unknown.invalid_reason(); !e.empty()) return e;
+  if (auto e = options.hidden.invalid_reason(); !e.empty()) return e;
   return "";
 }
 

@@ -2,7 +2,10 @@
 // Partial knowledge (the paper's): one viewpoint; a box is observed when at least
 // min_visible_vertices of its vertices are visible. Its contacts with hidden boxes are unknown
 // (camera only), unless hidden_contacts_known (a contact sensor, or the paper's other reading).
+#include <cmath>
+
 #include "adom/observe.h"
+#include "adom/render.h"
 
 namespace adom {
 namespace {
@@ -23,18 +26,37 @@ class PartialObserver final : public Observer {
       if (visible >= options_.min_visible_vertices)
         obs.boxes.push_back({truth.boxes[i], visible, {}});
     }
-    if (!options_.hidden_contacts_known) {
+    if (options_.hidden_contacts_known) {
+      const std::vector<BoxContacts> contacts = find_contacts(truth, options_.contact_tolerance);
+      for (ObservedBox& b : obs.boxes)
+        for (size_t i = 0; i < truth.boxes.size(); ++i)
+          if (truth.boxes[i].id == b.box.id) b.contacts = contacts[i].contacts;
+    } else {
       infer_contacts(obs, options_.contact_tolerance);
-      return obs;
     }
-    const std::vector<BoxContacts> contacts = find_contacts(truth, options_.contact_tolerance);
-    for (ObservedBox& b : obs.boxes)
-      for (size_t i = 0; i < truth.boxes.size(); ++i)
-        if (truth.boxes[i].id == b.box.id) b.contacts = contacts[i].contacts;
+    if (auto e = add_unknown_space(truth, obs); !e.empty()) return Error{e};
+    infer_hidden(obs, options_.hidden);
     return obs;
   }
 
  private:
+  // The shadows of everything the camera sees, from a depth image of the truth just fine
+  // enough for the unknown space's cells.
+  std::string add_unknown_space(const Scene& truth, Observation& obs) const {
+    std::vector<Box> known;
+    for (const ObservedBox& b : obs.boxes) known.push_back(b.box);
+    const Eigen::AlignedBox3d region = unknown_region(known, options_.unknown);
+    if (region.isEmpty()) return "";
+    auto camera = covering_camera(obs.viewpoint, region,
+                                  options_.unknown.resolution.value_or(kDefaultShadowResolution));
+    if (!camera) return camera.error();
+    RenderOptions render;
+    render.max_range = INFINITY;
+    const Frame depth = render_frame(truth, *camera, nullptr, render);
+    obs.unknown = shadow_space(depth, *camera, known, options_.unknown);
+    return "";
+  }
+
   ObserveOptions options_;
 };
 

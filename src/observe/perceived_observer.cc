@@ -2,6 +2,7 @@
 // Perceived knowledge: the simulated camera at the viewpoint renders the truth with its colour
 // markers, perception recovers the boxes it can see (docs/hardware.md), and their contacts are
 // inferred from those boxes alone.
+#include <algorithm>
 #include <cmath>
 
 #include "adom/observe.h"
@@ -29,8 +30,8 @@ class PerceivedObserver final : public Observer {
     const Frame frame = render_frame(truth, *camera, &*table, render);
     auto perception = perceive(frame, *camera, *table, options_.perception);
     if (!perception) return perception.failure();
-    return perceived_observation(*perception, *camera, truth.walls, truth.friction,
-                                 options_.perception.contact_tolerance);
+    return perceived_observation(*perception, {&frame, *camera}, truth.walls, truth.friction,
+                                 options_.perception, options_.unknown, options_.hidden);
   }
 
  private:
@@ -39,16 +40,29 @@ class PerceivedObserver final : public Observer {
 
 }  // namespace
 
-Observation perceived_observation(const Perception& perception, const CameraModel& camera,
+Observation perceived_observation(const Perception& perception, const View& view,
                                   const std::vector<Plane>& walls, double friction,
-                                  double contact_tolerance) {
+                                  const PerceptionOptions& perception_options,
+                                  const UnknownOptions& unknown, const HiddenOptions& hidden) {
   Observation obs;
   obs.knowledge = Knowledge::kPerceived;
-  obs.viewpoint = camera.position();
+  obs.viewpoint = view.camera.position();
   obs.walls = walls;
   obs.friction = friction;
-  for (const PerceivedBox& b : perception.boxes) obs.boxes.push_back({b.box, 0, {}});
-  infer_contacts(obs, contact_tolerance);
+  std::vector<Box> known;
+  for (const PerceivedBox& b : perception.boxes) {
+    ObservedBox& ob = obs.boxes.emplace_back();
+    ob.box = b.box;
+    ob.visible_vertices = 0;
+    const double seen = perception_options.uncertainty_pixels / std::max(1, b.pixels);
+    ob.pose_uncertainty = perception_options.uncertainty_pixels > 0
+                              ? 3.0 * b.plane_rms + b.box.half_size().norm() * std::min(1.0, seen)
+                              : 0.0;
+    known.push_back(b.box);
+  }
+  infer_contacts(obs, perception_options.contact_tolerance);
+  obs.unknown = occupancy_space({view}, known, unknown);
+  infer_hidden(obs, hidden);
   return obs;
 }
 

@@ -122,6 +122,8 @@ std::string PerceptionOptions::invalid_reason() const {
     return "the saturation and value thresholds must be 0-255";
   if (min_pixels < 3) return "a marker needs at least 3 pixels to fit a plane";
   if (!(inflate >= 1.0 && inflate <= 2.0)) return "the inflation factor must be in [1, 2]";
+  if (!(uncertainty_pixels >= 0.0 && uncertainty_pixels <= 1e6))
+    return "uncertainty_pixels must be in [0, 1e6]";
   if (!(contact_tolerance >= 0.0 && contact_tolerance <= 0.1))
     return "the perceived contact tolerance must be in [0, 0.1] m";
   return "";

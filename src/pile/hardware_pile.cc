@@ -28,8 +28,8 @@ class HardwarePile final : public Pile {
         parts_.world ? parts_.world->scene.walls : std::vector<Plane>{};
     const double friction = parts_.world ? parts_.world->scene.friction : kDefaultFriction;
     frame_ = std::move(frame).value();
-    seen_ = perceived_observation(*perception, camera, walls, friction,
-                                  parts_.perception.contact_tolerance);
+    seen_ =
+        perceived_observation(*perception, {&frame_, camera}, walls, friction, parts_.perception);
     return true;
   }
 

@@ -9,11 +9,13 @@ namespace adom {
 void register_cha(SelectorRegistry& registry);
 void register_dba(SelectorRegistry& registry);
 void register_kba(SelectorRegistry& registry);
+void register_sea(SelectorRegistry& registry);
 
 void register_builtin_selectors(SelectorRegistry& registry) {
   register_cha(registry);
   register_dba(registry);
   register_kba(registry);
+  register_sea(registry);
 }
 
 }  // namespace adom

@@ -1,7 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 // Kinematics-Based Algorithm (paper III-C): rank a box by the area of its spherical polygon of
 // free translation directions; a box with a contact normal pointing up carries something and
-// ranks 0; refuse when every rank is 0.
+// ranks 0; refuse when every rank is 0. Its occlusion-aware variant `okba` reads the unknown
+// space too: a box held by hidden supports gets their normals instead of the assumed one below,
+// and among boxes with (nearly) the same area the one that could carry the least unseen mass
+// wins (docs/selectors.md).
+
+#include <cmath>
 
 #include "adom/selector_registry.h"
 #include "selectors/spherical_polygon.h"
@@ -9,32 +14,30 @@
 namespace adom {
 namespace {
 
+struct KbaOptions {
+  double up_tolerance = 0.05;
+  bool assume_support = true;
+  bool occlusion = false;  // okba
+  double tie_sr = 0.0;     // okba: areas closer than this (sr) are tied
+};
+
 class Kba final : public Selector {
  public:
-  Kba(double up_tolerance, bool assume_support)
-      : up_tolerance_(up_tolerance), assume_support_(assume_support) {}
-  std::string name() const override { return "kba"; }
+  explicit Kba(KbaOptions options) : o_(options) {}
+  std::string name() const override { return o_.occlusion ? "okba" : "kba"; }
 
   Selection rank(const Observation& obs, const StopCondition&) const override {
     Selection s;
     std::vector<std::optional<Eigen::Vector3d>> directions;
-    std::vector<Eigen::Vector3d> normals;
     for (const ObservedBox& b : obs.boxes) {
-      normals.clear();
-      bool carries = false, supported = false;
-      for (const Contact& c : b.contacts) {
-        normals.push_back(c.normal);
-        carries |= c.normal.z() > up_tolerance_;
-        supported |= c.normal.z() < -up_tolerance_;
-      }
-      // A box at rest rests on something: with every support hidden, assume one below it.
-      if (assume_support_ && !supported) normals.push_back(-Eigen::Vector3d::UnitZ());
       const kba::FreeDirections free =
-          carries ? kba::FreeDirections{} : kba::free_directions(normals);
-      s.ranks.push_back({b.box.id, free.area, true});
+          kba::box_free_directions(b, o_.up_tolerance, o_.assume_support, o_.occlusion);
+      Rank r{b.box.id, free.area, true};
+      if (o_.occlusion) r.tie_break = {b.carried_mass_bound, 0.0};
+      s.ranks.push_back(r);
       directions.push_back(free.centroid);
     }
-    const std::optional<int> best = best_of(s.ranks, /*higher_is_better=*/true);
+    const std::optional<int> best = best_of(s.ranks, /*higher_is_better=*/true, o_.tie_sr);
     for (size_t i = 0; i < s.ranks.size(); ++i)
       if (best && s.ranks[i].id == *best && s.ranks[i].rank > 0.0) {
         s.selected = best;
@@ -44,29 +47,74 @@ class Kba final : public Selector {
   }
 
  private:
-  double up_tolerance_;
-  bool assume_support_;
+  KbaOptions o_;
 };
 
+std::vector<ParamSpec> kba_params(bool occlusion) {
+  std::vector<ParamSpec> params{
+      {"up_tolerance",
+       "a contact normal with z above this means the box carries something (rank 0)", 0.05, 0.0,
+       1.0},
+      {"assume_support",
+       "1: a box with no known downward contact (its support hidden) is taken to rest on one "
+       "below; 0: no",
+       1, 0, 1, ParamType::kBoolean}};
+  if (occlusion)
+    params.push_back({"tie_sr",
+                      "areas closer than this (sr) are tied; the tie goes to the box that could "
+                      "carry the least unseen mass",
+                      0.1, 0.0, 4 * M_PI});
+  return params;
+}
+
+std::unique_ptr<Selector> make_kba(const ParamValues& p, bool occlusion) {
+  KbaOptions o;
+  o.up_tolerance = p.at("up_tolerance");
+  o.assume_support = p.at("assume_support") != 0.0;
+  o.occlusion = occlusion;
+  if (occlusion) o.tie_sr = p.at("tie_sr");
+  return std::make_unique<Kba>(o);
+}
+
 }  // namespace
+
+namespace kba {
+
+FreeDirections box_free_directions(const ObservedBox& b, double up_tolerance, bool assume_support,
+                                   bool hidden_supports) {
+  std::vector<Eigen::Vector3d> normals;
+  bool carries = false, supported = false;
+  auto add = [&](const Contact& c) {
+    normals.push_back(c.normal);
+    carries |= c.normal.z() > up_tolerance;
+    supported |= c.normal.z() < -up_tolerance;
+  };
+  for (const Contact& c : b.contacts) add(c);
+  if (hidden_supports)
+    for (const Contact& c : b.hidden_supports) add(c);
+  // A box at rest rests on something: with every support hidden, assume one below it.
+  if (assume_support && !supported) normals.push_back(-Eigen::Vector3d::UnitZ());
+  return carries ? FreeDirections{} : free_directions(normals);
+}
+
+double tie_area(double area) { return std::round(area * 1e6) * 1e-6; }
+
+}  // namespace kba
 
 void register_kba(SelectorRegistry& registry) {
   (void)registry.add(
       {"kba",
        "Kinematics-Based: the box with the largest spherical polygon of free translation "
        "directions (rank: sr in [0, 2 pi]); refuses when every rank is 0",
-       {{"up_tolerance",
-         "a contact normal with z above this means the box carries something (rank 0)", 0.05, 0.0,
-         1.0},
-        {"assume_support",
-         "1: a box with no known downward contact (its support hidden) is taken to rest on one "
-         "below; 0: no",
-         1, 0, 1, ParamType::kBoolean}},
-       [](const ParamValues& p, const SelectorContext&) {
-         return std::make_unique<Kba>(p.at("up_tolerance"), p.at("assume_support") != 0.0);
-       },
-       true,
+       kba_params(false),
+       [](const ParamValues& p, const SelectorContext&) { return make_kba(p, false); }, true,
        "sr"});
+  (void)registry.add(
+      {"okba",
+       "occlusion-aware KBA: hidden supports inferred from the unknown space give their "
+       "normals; near-ties go to the box that could carry the least unseen mass",
+       kba_params(true),
+       [](const ParamValues& p, const SelectorContext&) { return make_kba(p, true); }, true, "sr"});
 }
 
 }  // namespace adom

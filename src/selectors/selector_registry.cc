@@ -15,16 +15,19 @@ bool ranks_tied(double a, double b, double resolution) {
 
 std::optional<int> best_of(const std::vector<Rank>& ranks, bool higher_is_better,
                            double resolution) {
-  // Best value first, then the lowest id among the ranks tied with it: a rule that does not
-  // depend on the order of the ranks.
+  // Best value first, then the lowest tie_break (lexicographically) and id among the ranks
+  // tied with it: a rule that does not depend on the order of the ranks.
   const Rank* top = nullptr;
   for (const Rank& r : ranks)
     if (r.exact && (!top || (higher_is_better ? r.rank > top->rank : r.rank < top->rank))) top = &r;
   if (!top) return std::nullopt;
-  int id = top->id;
+  const Rank* pick = nullptr;
   for (const Rank& r : ranks)
-    if (r.exact && r.id < id && ranks_tied(r.rank, top->rank, resolution)) id = r.id;
-  return id;
+    if (r.exact && ranks_tied(r.rank, top->rank, resolution) &&
+        (!pick || r.tie_break < pick->tie_break ||
+         (r.tie_break == pick->tie_break && r.id < pick->id)))
+      pick = &r;
+  return pick->id;
 }
 
 namespace {

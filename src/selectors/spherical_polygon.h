@@ -7,6 +7,8 @@
 #include <optional>
 #include <vector>
 
+#include "adom/observation.h"
+
 namespace adom::kba {
 
 struct FreeDirections {
@@ -17,5 +19,16 @@ struct FreeDirections {
 /// Exact area (2 pi minus the perimeter of the normals' spherical convex hull, by polar duality)
 /// and centroid (from the boundary arcs) of F. `normals` need not be unit or distinct.
 FreeDirections free_directions(const std::vector<Eigen::Vector3d>& normals);
+
+/// KBA's reading of one observed box (docs/selectors.md): its contacts' normals (and, with
+/// `hidden_supports`, those of its inferred hidden supports); none when a normal's z exceeds
+/// `up_tolerance` (it carries something); with `assume_support`, a support below when no
+/// normal points down.
+FreeDirections box_free_directions(const ObservedBox& box, double up_tolerance, bool assume_support,
+                                   bool hidden_supports);
+
+/// `area` rounded to 1e-6 sr: equal areas computed from different normals differ in their last
+/// bits, and a tie-break must see them as equal.
+double tie_area(double area);
 
 }  // namespace adom::kba

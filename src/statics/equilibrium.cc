@@ -8,8 +8,8 @@
 #include <cmath>
 #include <vector>
 
-#include "adom/contacts.h"
 #include "adom/statics.h"
+#include "statics/pyramid.h"
 
 namespace adom {
 namespace {
@@ -58,47 +58,25 @@ StaticEquilibrium static_equilibrium(const Scene& scene, const StaticsOptions& o
   StaticEquilibrium out;
   const size_t nb = scene.boxes.size();
   if (nb == 0) return out;
-  auto index = [&](int id) {
-    for (size_t i = 0; i < nb; ++i)
-      if (scene.boxes[i].id == id) return static_cast<int>(i);
-    return -1;
-  };
-  const std::vector<BoxContacts> contacts = find_contacts(scene, options.contact_tolerance);
-  const std::vector<Plane> supports = scene.supports();
-  std::vector<double> scale(nb);  // a box's half diagonal: torques in force units
-  for (size_t i = 0; i < nb; ++i) scale[i] = scene.boxes[i].half_size().norm();
+  std::vector<StaticBody> bodies;
+  std::vector<PointContact> contacts;
+  static_problem(scene, options, bodies, contacts);
 
-  // Columns: one per (contact point, pyramid edge); a box-box contact is taken once, from the
-  // box with the lower index, and acts on both.
+  // Columns: one per (contact point, pyramid edge), in each box's units of weight.
   std::vector<Eigen::VectorXd> columns;
   const int sides = std::max(3, options.cone_sides);
-  for (size_t i = 0; i < nb; ++i)
-    for (const Contact& c : contacts[i].contacts) {
-      const int j = c.other > 0 ? index(c.other) : -1;
-      if (c.other > 0 && (j < 0 || static_cast<size_t>(j) < i)) continue;
-      double mu = scene.friction;
-      if (c.other < 0) mu = supports[static_cast<size_t>(-c.other)].friction.value_or(mu);
-      if (c.other == kGroundId) mu = supports[0].friction.value_or(mu);
-      const double inscribed = mu * std::cos(M_PI / sides);
-      const Eigen::Vector3d push = -c.normal;  // on box i, away from the other body
-      const Eigen::Vector3d u = push.unitOrthogonal(), v = push.cross(u);
-      for (const Eigen::Vector3d& p : c.points)
-        for (int k = 0; k < sides; ++k) {
-          const double a = 2 * M_PI * k / sides;
-          const Eigen::Vector3d f = push + inscribed * (std::cos(a) * u + std::sin(a) * v);
-          Eigen::VectorXd col = Eigen::VectorXd::Zero(6 * static_cast<int>(nb));
-          const Box& bi = scene.boxes[i];
-          col.segment<3>(6 * i) = f / (bi.mass() * kGravity);
-          col.segment<3>(6 * i + 3) =
-              (p - bi.position).cross(f) / (bi.mass() * kGravity * scale[i]);
-          if (j >= 0) {
-            const Box& bj = scene.boxes[static_cast<size_t>(j)];
-            col.segment<3>(6 * j) = -f / (bj.mass() * kGravity);
-            col.segment<3>(6 * j + 3) = (p - bj.position).cross(-f) /
-                                        (bj.mass() * kGravity * scale[static_cast<size_t>(j)]);
-          }
-          columns.push_back(std::move(col));
-        }
+  auto add = [&](Eigen::VectorXd& col, int body, const Eigen::Vector3d& p,
+                 const Eigen::Vector3d& f) {
+    const StaticBody& b = bodies[static_cast<size_t>(body)];
+    col.segment<3>(6 * body) = f / (b.mass * kGravity);
+    col.segment<3>(6 * body + 3) = (p - b.centroid).cross(f) / (b.mass * kGravity * b.scale);
+  };
+  for (const PointContact& c : contacts)
+    for (const Eigen::Vector3d& f : statics::pyramid_edges(c, sides)) {
+      Eigen::VectorXd col = Eigen::VectorXd::Zero(6 * static_cast<int>(nb));
+      add(col, c.body, c.point, f);
+      if (c.other >= 0) add(col, c.other, c.point, -f);
+      columns.push_back(std::move(col));
     }
   // Rows are each box's balance in units of its own weight: the contact forces must cancel
   // gravity, (0, 0, +1) in those units, and exert no net torque about the centroid.

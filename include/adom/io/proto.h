@@ -36,8 +36,13 @@ v1::RemoveResult to_proto(int removed, const Disturbance& disturbance);
 v1::SettleResult to_proto(const SettleOutcome& outcome, const RestCertificate& certificate);
 v1::EngineList to_proto(const EngineRegistry& engines);
 v1::ContactsResult to_proto(const std::vector<BoxContacts>& contacts);
-v1::SelectResult to_proto(const std::string& selector, const Observation& obs,
-                          const Selection& sel);
+/// With the observation's unknown space (its cells when `unknown_cells`) and hidden evidence.
+v1::SelectResult to_proto(const std::string& selector, const Observation& obs, const Selection& sel,
+                          bool unknown_cells = false);
+/// The unknown space's region and volume, and its cells when `cells`.
+v1::UnknownSpace to_proto(const UnknownSpace& unknown, bool cells);
+/// What the unknown space implies for the box.
+v1::HiddenEvidence evidence_of(const ObservedBox& box);
 v1::SelectorList to_proto(const std::vector<SelectorInfo>& selectors);
 
 /// Protobuf JSON, indented, with zero-valued fields printed so scripts always find their keys.

@@ -1,0 +1,143 @@
+// SPDX-License-Identifier: Apache-2.0
+// Static-Equilibrium Algorithm: for each candidate, can every other observed box stand without
+// it? Rank: the load (N) the remaining boxes' contacts cannot hold that they could hold with the
+// candidate (a linear program, statics.h), the lowest wins. Its occlusion-aware variant `osea`
+// also gives the boxes supported_by_hidden their inferred hidden supports, and breaks its
+// ties as okba does (docs/selectors.md).
+#include <cmath>
+#include <optional>
+
+#include "adom/selector_registry.h"
+#include "adom/statics.h"
+#include "selectors/spherical_polygon.h"
+
+namespace adom {
+namespace {
+
+// KBA's default: a contact normal with z above this means the box carries something.
+constexpr double kUpTolerance = 0.05;
+
+struct SeaOptions {
+  bool occlusion = false;   // osea
+  double resolution = 1.0;  // N: ranks closer than this are tied
+};
+
+// The statics problem of the observed boxes without box `skip` (-1: none): their contacts with
+// each other (once each), with the ground and walls, and (osea) with hidden supports, which are
+// fixed. A contact with a box that is not in the problem is dropped.
+void observed_problem(const Observation& obs, int skip, bool hidden,
+                      std::vector<StaticBody>& bodies, std::vector<PointContact>& contacts) {
+  bodies.clear();
+  contacts.clear();
+  std::vector<int> index(obs.boxes.size(), -1);
+  for (size_t i = 0; i < obs.boxes.size(); ++i) {
+    if (static_cast<int>(i) == skip) continue;
+    const Box& b = obs.boxes[i].box;
+    index[i] = static_cast<int>(bodies.size());
+    bodies.push_back({b.position, b.mass(), b.half_size().norm()});
+  }
+  auto observed_index = [&](int id) {
+    for (size_t i = 0; i < obs.boxes.size(); ++i)
+      if (obs.boxes[i].box.id == id) return static_cast<int>(i);
+    return -1;
+  };
+  auto friction = [&](int other) {
+    if (other < 0 && other != kUnseenId) {
+      const size_t wall = static_cast<size_t>(-other - 1);
+      if (wall < obs.walls.size()) return obs.walls[wall].friction.value_or(obs.friction);
+    }
+    return obs.friction;
+  };
+  for (size_t i = 0; i < obs.boxes.size(); ++i) {
+    if (index[i] < 0) continue;
+    const ObservedBox& ob = obs.boxes[i];
+    auto add = [&](const Contact& c, int other) {
+      for (const Eigen::Vector3d& p : c.points)
+        contacts.push_back({index[i], other, p, -c.normal, friction(c.other)});
+    };
+    for (const Contact& c : ob.contacts) {
+      if (c.other <= 0) {
+        add(c, -1);
+        continue;
+      }
+      const int j = observed_index(c.other);
+      // A box the sensor knows touches but does not see (hidden contacts known) is fixed.
+      if (j < 0)
+        add(c, -1);
+      else if (static_cast<size_t>(j) > i && index[static_cast<size_t>(j)] >= 0)
+        add(c, index[static_cast<size_t>(j)]);
+    }
+    if (hidden)
+      for (const Contact& c : ob.hidden_supports) add(c, -1);
+  }
+}
+
+class Sea final : public Selector {
+ public:
+  explicit Sea(SeaOptions options) : o_(options) {}
+  std::string name() const override { return o_.occlusion ? "osea" : "sea"; }
+
+  Selection rank(const Observation& obs, const StopCondition& stop) const override {
+    Selection s;
+    std::vector<StaticBody> bodies;
+    std::vector<PointContact> contacts;
+    observed_problem(obs, -1, o_.occlusion, bodies, contacts);
+    const double before = unheld_load(bodies, contacts).load;
+    std::vector<std::optional<Eigen::Vector3d>> directions;
+    for (size_t i = 0; i < obs.boxes.size(); ++i) {
+      if (stop.should_stop()) {
+        s.stopped = true;
+        return s;
+      }
+      const ObservedBox& b = obs.boxes[i];
+      observed_problem(obs, static_cast<int>(i), o_.occlusion, bodies, contacts);
+      const double rank = std::max(0.0, unheld_load(bodies, contacts).load - before);
+      // Among boxes whose removal leaves the same load unheld: KBA's (okba's) choice, the
+      // most free directions, then (osea) the least unseen mass it could carry.
+      const kba::FreeDirections free =
+          kba::box_free_directions(b, kUpTolerance, true, o_.occlusion);
+      Rank r{b.box.id, rank, true};
+      r.tie_break = {-kba::tie_area(free.area), o_.occlusion ? b.carried_mass_bound : 0.0};
+      s.ranks.push_back(r);
+      directions.push_back(free.centroid);
+    }
+    s.selected = best_of(s.ranks, /*higher_is_better=*/false, o_.resolution);
+    for (size_t i = 0; i < s.ranks.size(); ++i)
+      if (s.selected && s.ranks[i].id == *s.selected) s.direction = directions[i];
+    return s;
+  }
+
+ private:
+  SeaOptions o_;
+};
+
+std::vector<ParamSpec> sea_params() {
+  return {{"resolution",
+           "ranks closer than this (N) are tied; ties go to the most free directions (KBA's "
+           "area)",
+           1.0, 0.0, 1e6}};
+}
+
+std::unique_ptr<Selector> make_sea(const ParamValues& p, bool occlusion) {
+  return std::make_unique<Sea>(SeaOptions{occlusion, p.at("resolution")});
+}
+
+}  // namespace
+
+void register_sea(SelectorRegistry& registry) {
+  (void)registry.add(
+      {"sea",
+       "Static-Equilibrium: the box whose removal leaves the least load the other observed "
+       "boxes' contacts cannot hold (rank: N, a linear program)",
+       sea_params(),
+       [](const ParamValues& p, const SelectorContext&) { return make_sea(p, false); }, false,
+       "N"});
+  (void)registry.add(
+      {"osea",
+       "occlusion-aware SEA: boxes held by unseen bodies keep their inferred hidden supports; "
+       "ties go to okba's choice (free directions, then the least unseen mass it could carry)",
+       sea_params(), [](const ParamValues& p, const SelectorContext&) { return make_sea(p, true); },
+       false, "N"});
+}
+
+}  // namespace adom

@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: Apache-2.0
+// The unknown space of partial (shadows) and perceived (OctoMap) knowledge on hand-built scenes
+// whose visibility is plain geometry: a box hidden behind another lies wholly in it, the seen
+// ground is free, nothing below the ground or inside a known box is unknown.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "adom/observation.h"
+#include "test_utilities/scenes.h"
+
+namespace adom {
+namespace {
+
+using testing::aligned_box;
+
+Observation seen(const Scene& s, Knowledge k, const Eigen::Vector3d& eye) {
+  ObserveOptions o;
+  o.knowledge = k;
+  o.viewpoint = eye;
+  auto obs = observe(s, o);
+  EXPECT_TRUE(obs) << obs.error();
+  return *obs;
+}
+
+// Points spread through a box's inside, shrunk by `inset` from its faces.
+std::vector<Eigen::Vector3d> inside(const Box& b, double inset) {
+  std::vector<Eigen::Vector3d> out;
+  const Eigen::Vector3d h = b.half_size() - Eigen::Vector3d::Constant(inset);
+  for (int i = -2; i <= 2; ++i)
+    for (int j = -2; j <= 2; ++j)
+      for (int k = -2; k <= 2; ++k)
+        out.push_back(b.position + b.rotation() * h.cwiseProduct(Eigen::Vector3d(i, j, k) / 2.0));
+  return out;
+}
+
+class UnknownSpaceTest : public ::testing::TestWithParam<Knowledge> {};
+
+TEST_P(UnknownSpaceTest, ABoxHiddenBehindAnotherLiesWhollyInIt) {
+  const Scene s = testing::hidden_behind();  // 2 behind 1, from (5, 0, 1)
+  const Observation obs = seen(s, GetParam(), testing::kHiddenBehindCamera);
+  ASSERT_EQ(obs.boxes.size(), 1u);
+  ASSERT_TRUE(obs.unknown);
+  for (const Eigen::Vector3d& p : inside(s.boxes[1], 0.02))
+    EXPECT_TRUE(obs.unknown->unknown(p)) << p.transpose();
+  // The space right behind the seen box, which the hidden box fills, borders its back face
+  // (all but the first of four sample layers, inside the box's known skin at 3 cm cells).
+  const double slab = 0.4 * 0.4 * 0.1;
+  EXPECT_GT(unknown_beside(*obs.unknown, obs.boxes[0].box, 1, 0.1), 0.7 * slab);
+}
+
+TEST_P(UnknownSpaceTest, TheSeenGroundAndFacesAreFreeAndNothingBelowIsUnknown) {
+  Scene s;
+  s.boxes.push_back(aligned_box(1, Eigen::Vector3d::Constant(0.4), 0, 0, 0));
+  const Eigen::Vector3d eye(3, 0, 1.5);
+  const Observation obs = seen(s, GetParam(), eye);
+  ASSERT_TRUE(obs.unknown);
+  const UnknownSpace& u = *obs.unknown;
+  // Between the camera and the box, and beside it: seen (the ray meets the ground beyond).
+  for (double x : {0.3, 0.4, 0.45})
+    for (double y : {-0.3, 0.0, 0.3}) EXPECT_FALSE(u.unknown({x, y, 0.05})) << x << " " << y;
+  for (const Eigen::Vector3d& p : inside(s.boxes[0], 0.01)) EXPECT_FALSE(u.unknown(p));
+  EXPECT_FALSE(u.unknown({-0.3, 0, -0.05}));  // below the ground
+  // The faces the camera sees (+x, top) have (nearly: rays are cast one per cell they end in,
+  // and can miss a cell between them) nothing unknown beside them, the back (-x) does: the ray
+  // over its top back edge falls 1.1 m in 3 m, so 10 cm behind it only the top 4 cm are seen.
+  const Box& b = obs.boxes[0].box;
+  const double slab = 0.4 * 0.4 * 0.1;
+  EXPECT_LT(unknown_beside(u, b, 0, 0.1), 0.03 * slab);
+  EXPECT_LT(unknown_beside(u, b, 4, 0.1), 0.03 * slab);
+  EXPECT_GT(unknown_beside(u, b, 1, 0.1), 0.65 * slab);
+  EXPECT_FALSE(obs.boxes[0].supported_by_hidden);  // it stands on the seen ground
+  EXPECT_TRUE(obs.boxes[0].may_carry_hidden);      // something could lean on its back
+  const std::vector<int>& faces = obs.boxes[0].hidden_faces;
+  EXPECT_NE(std::find(faces.begin(), faces.end(), 1), faces.end());
+  EXPECT_EQ(std::find(faces.begin(), faces.end(), 0), faces.end());
+  EXPECT_EQ(std::find(faces.begin(), faces.end(), 4), faces.end());
+  // Every unknown cell is in the region, above the ground, and reads unknown.
+  const std::vector<Eigen::Vector3d> cells = u.cells();
+  ASSERT_FALSE(cells.empty());
+  for (const Eigen::Vector3d& c : cells) {
+    EXPECT_GT(c.z(), 0.0);
+    EXPECT_TRUE(u.region().contains(c));
+  }
+  EXPECT_NEAR(u.volume(), cells.size() * std::pow(u.resolution(), 3), 1e-12);
+}
+
+INSTANTIATE_TEST_SUITE_P(PartialAndPerceived, UnknownSpaceTest,
+                         ::testing::Values(Knowledge::kPartial, Knowledge::kPerceived),
+                         [](const auto& i) { return std::string(to_string(i.param)); });
+
+TEST(UnknownSpace, FullKnowledgeHasNone) {
+  const Observation obs = *observe(testing::hidden_behind(), {});
+  EXPECT_FALSE(obs.unknown);
+  for (const ObservedBox& b : obs.boxes) EXPECT_FALSE(b.may_carry_hidden || b.supported_by_hidden);
+}
+
+TEST(UnknownSpace, RefusesResolutionsOutsideItsRange) {
+  for (double r : {0.0, -0.02, 1e-4, 0.5}) {
+    ObserveOptions o;
+    o.knowledge = Knowledge::kPartial;
+    o.unknown.resolution = r;
+    auto obs = observe(testing::hidden_behind(), o);
+    ASSERT_FALSE(obs) << r;
+    EXPECT_NE(obs.error().find("resolution"), std::string::npos) << obs.error();
+  }
+}
+
+}  // namespace
+}  // namespace adom
