@@ -16,6 +16,7 @@ add_executable(adom_tests
   rig_conformance_test.cc
   statics_test.cc
   unknown_space_test.cc
+  hidden_support_test.cc
   observer_conformance_test.cc
   gltf_test.cc
   mujoco_box_box_guard_test.cc

@@ -59,6 +59,30 @@ struct UnheldLoad {
 UnheldLoad unheld_load(const std::vector<StaticBody>& bodies,
                        const std::vector<PointContact>& contacts, int cone_sides = 8);
 
+/// One unheld-load problem, solved whole and then with one body taken out at a time (its
+/// balance no longer asked for, its contacts gone). Each `without` starts from the whole
+/// problem's optimal basis (a warm start; `warm = false` starts from scratch): the optimum is the
+/// same, the pivots far fewer. solve() must come first for the warm start to help.
+class UnheldLoadProblem {
+ public:
+  UnheldLoadProblem(const std::vector<StaticBody>& bodies,
+                    const std::vector<PointContact>& contacts, int cone_sides = 8);
+  ~UnheldLoadProblem();
+  UnheldLoadProblem(const UnheldLoadProblem&) = delete;
+  UnheldLoadProblem& operator=(const UnheldLoadProblem&) = delete;
+
+  UnheldLoad solve();
+  /// The load the other bodies' contacts cannot hold without body `body` (an index).
+  double without(int body, bool warm = true);
+
+ private:
+  double optimise();
+  int bodies_, sides_;
+  std::vector<PointContact> contacts_;
+  std::vector<double> weights_;  // each row's right-hand side
+  void* lp_;                     // glp_prob; GLPK's header stays in the one file that uses it
+};
+
 /// The statics problem of a scene at rest: its boxes, and their contacts (each box-box contact
 /// once) from find_contacts within `options.contact_tolerance`.
 void static_problem(const Scene& scene, const StaticsOptions& options,

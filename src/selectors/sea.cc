@@ -20,22 +20,15 @@ constexpr double kUpTolerance = 0.05;
 struct SeaOptions {
   bool occlusion = false;   // osea
   double resolution = 1.0;  // N: ranks closer than this are tied
+  bool warm_start = true;   // each candidate's LP starts from the whole pile's optimal basis
 };
 
-// The statics problem of the observed boxes without box `skip` (-1: none): their contacts with
-// each other (once each), with the ground and walls, and (osea) with hidden supports, which are
-// fixed. A contact with a box that is not in the problem is dropped.
-void observed_problem(const Observation& obs, int skip, bool hidden,
-                      std::vector<StaticBody>& bodies, std::vector<PointContact>& contacts) {
-  bodies.clear();
-  contacts.clear();
-  std::vector<int> index(obs.boxes.size(), -1);
-  for (size_t i = 0; i < obs.boxes.size(); ++i) {
-    if (static_cast<int>(i) == skip) continue;
-    const Box& b = obs.boxes[i].box;
-    index[i] = static_cast<int>(bodies.size());
-    bodies.push_back({b.position, b.mass(), b.half_size().norm()});
-  }
+// The statics problem of the observed boxes (body i is observed box i): their contacts with each
+// other (once each), with the ground and walls, and (osea) with hidden supports, which are fixed.
+void observed_problem(const Observation& obs, bool hidden, std::vector<StaticBody>& bodies,
+                      std::vector<PointContact>& contacts) {
+  for (const ObservedBox& ob : obs.boxes)
+    bodies.push_back({ob.box.position, ob.box.mass(), ob.box.half_size().norm()});
   auto observed_index = [&](int id) {
     for (size_t i = 0; i < obs.boxes.size(); ++i)
       if (obs.boxes[i].box.id == id) return static_cast<int>(i);
@@ -49,23 +42,18 @@ void observed_problem(const Observation& obs, int skip, bool hidden,
     return obs.friction;
   };
   for (size_t i = 0; i < obs.boxes.size(); ++i) {
-    if (index[i] < 0) continue;
     const ObservedBox& ob = obs.boxes[i];
     auto add = [&](const Contact& c, int other) {
       for (const Eigen::Vector3d& p : c.points)
-        contacts.push_back({index[i], other, p, -c.normal, friction(c.other)});
+        contacts.push_back({static_cast<int>(i), other, p, -c.normal, friction(c.other)});
     };
     for (const Contact& c : ob.contacts) {
-      if (c.other <= 0) {
-        add(c, -1);
-        continue;
-      }
-      const int j = observed_index(c.other);
+      const int j = c.other > 0 ? observed_index(c.other) : -1;
       // A box the sensor knows touches but does not see (hidden contacts known) is fixed.
       if (j < 0)
         add(c, -1);
-      else if (static_cast<size_t>(j) > i && index[static_cast<size_t>(j)] >= 0)
-        add(c, index[static_cast<size_t>(j)]);
+      else if (static_cast<size_t>(j) > i)
+        add(c, j);
     }
     if (hidden)
       for (const Contact& c : ob.hidden_supports) add(c, -1);
@@ -81,8 +69,9 @@ class Sea final : public Selector {
     Selection s;
     std::vector<StaticBody> bodies;
     std::vector<PointContact> contacts;
-    observed_problem(obs, -1, o_.occlusion, bodies, contacts);
-    const double before = unheld_load(bodies, contacts).load;
+    observed_problem(obs, o_.occlusion, bodies, contacts);
+    UnheldLoadProblem problem(bodies, contacts);
+    const double before = problem.solve().load;
     std::vector<std::optional<Eigen::Vector3d>> directions;
     for (size_t i = 0; i < obs.boxes.size(); ++i) {
       if (stop.should_stop()) {
@@ -90,8 +79,8 @@ class Sea final : public Selector {
         return s;
       }
       const ObservedBox& b = obs.boxes[i];
-      observed_problem(obs, static_cast<int>(i), o_.occlusion, bodies, contacts);
-      const double rank = std::max(0.0, unheld_load(bodies, contacts).load - before);
+      const double rank =
+          std::max(0.0, problem.without(static_cast<int>(i), o_.warm_start) - before);
       // Among boxes whose removal leaves the same load unheld: KBA's (okba's) choice, the
       // most free directions, then (osea) the least unseen mass it could carry.
       const kba::FreeDirections free =
@@ -115,11 +104,16 @@ std::vector<ParamSpec> sea_params() {
   return {{"resolution",
            "ranks closer than this (N) are tied; ties go to the most free directions (KBA's "
            "area)",
-           1.0, 0.0, 1e6}};
+           1.0, 0.0, 1e6},
+          {"warm_start",
+           "1: each candidate's LP starts from the whole pile's optimal basis (same ranks, "
+           "fewer pivots); 0: from scratch",
+           1, 0, 1, ParamType::kBoolean}};
 }
 
 std::unique_ptr<Selector> make_sea(const ParamValues& p, bool occlusion) {
-  return std::make_unique<Sea>(SeaOptions{occlusion, p.at("resolution")});
+  return std::make_unique<Sea>(
+      SeaOptions{occlusion, p.at("resolution"), p.at("warm_start") != 0.0});
 }
 
 }  // namespace

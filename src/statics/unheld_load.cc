@@ -2,11 +2,11 @@
 // The load a set of contacts cannot hold, as a linear program:
 //   minimise sum (s+ + s-)  subject to  A lambda + s+ - s- = g,  lambda, s+, s- >= 0,
 // where lambda are the forces along the friction pyramids' edges, A maps them to every body's
-// force and torque (scaled to force), and g is each body's weight. GLPK's simplex solves it.
+// force and torque (scaled to force), and g is each body's weight. GLPK's simplex solves it
+// (Debian's GLPK keeps its state thread-local, so problems may be solved in parallel).
 #include <glpk.h>
 
 #include <cmath>
-#include <mutex>
 
 #include "adom/contacts.h"
 #include "adom/statics.h"
@@ -14,10 +14,6 @@
 
 namespace adom {
 namespace {
-
-// GLPK keeps its environment in thread-local storage only when built for it; one problem at a
-// time is cheap (a 25-box problem solves in about a millisecond) and safe either way.
-std::mutex glpk_mutex;
 
 struct Column {
   std::vector<int> rows;  // 1-based
@@ -52,14 +48,12 @@ void static_problem(const Scene& scene, const StaticsOptions& options,
     }
 }
 
-UnheldLoad unheld_load(const std::vector<StaticBody>& bodies,
-                       const std::vector<PointContact>& contacts, int cone_sides) {
-  UnheldLoad out;
-  out.normal.assign(contacts.size(), 0.0);
-  const int nb = static_cast<int>(bodies.size());
-  if (nb == 0) return out;
-  const int sides = std::max(3, cone_sides);
-  std::vector<Column> columns;
+UnheldLoadProblem::UnheldLoadProblem(const std::vector<StaticBody>& bodies,
+                                     const std::vector<PointContact>& contacts, int cone_sides)
+    : bodies_(static_cast<int>(bodies.size())),
+      sides_(std::max(3, cone_sides)),
+      contacts_(contacts),
+      lp_(glp_create_prob()) {
   auto add = [](Column& col, int body, const StaticBody& b, const Eigen::Vector3d& p,
                 const Eigen::Vector3d& f) {
     const Eigen::Vector3d t = (p - b.centroid).cross(f) / b.scale;
@@ -68,23 +62,27 @@ UnheldLoad unheld_load(const std::vector<StaticBody>& bodies,
       col.rows.push_back(6 * body + 3 + k + 1), col.values.push_back(t[k]);
     }
   };
+  std::vector<Column> columns;
   for (const PointContact& c : contacts)
-    for (const Eigen::Vector3d& f : statics::pyramid_edges(c, sides)) {
+    for (const Eigen::Vector3d& f : statics::pyramid_edges(c, sides_)) {
       Column col;
       add(col, c.body, bodies[static_cast<size_t>(c.body)], c.point, f);
       if (c.other >= 0) add(col, c.other, bodies[static_cast<size_t>(c.other)], c.point, -f);
       columns.push_back(std::move(col));
     }
-  const int rows = 6 * nb, forces = static_cast<int>(columns.size());
-  std::lock_guard<std::mutex> lock(glpk_mutex);
-  glp_prob* lp = glp_create_prob();
+  const int rows = 6 * bodies_, forces = static_cast<int>(columns.size());
+  glp_prob* lp = static_cast<glp_prob*>(lp_);
   glp_set_obj_dir(lp, GLP_MIN);
+  if (rows == 0) return;
   glp_add_rows(lp, rows);
-  for (int i = 0; i < nb; ++i)
+  weights_.assign(static_cast<size_t>(rows), 0.0);
+  for (int i = 0; i < bodies_; ++i) {
+    weights_[static_cast<size_t>(6 * i + 2)] = bodies[static_cast<size_t>(i)].mass * kGravity;
     for (int k = 0; k < 6; ++k) {
-      const double weight = k == 2 ? bodies[static_cast<size_t>(i)].mass * kGravity : 0.0;
-      glp_set_row_bnds(lp, 6 * i + k + 1, GLP_FX, weight, weight);
+      const double w = weights_[static_cast<size_t>(6 * i + k)];
+      glp_set_row_bnds(lp, 6 * i + k + 1, GLP_FX, w, w);
     }
+  }
   glp_add_cols(lp, forces + 2 * rows);
   std::vector<int> ia{0}, ja{0};
   std::vector<double> ar{0.0};
@@ -103,23 +101,70 @@ UnheldLoad unheld_load(const std::vector<StaticBody>& bodies,
       ia.push_back(r + 1), ja.push_back(j), ar.push_back(sign == 0 ? 1.0 : -1.0);
     }
   glp_load_matrix(lp, static_cast<int>(ia.size()) - 1, ia.data(), ja.data(), ar.data());
+}
+
+UnheldLoadProblem::~UnheldLoadProblem() { glp_delete_prob(static_cast<glp_prob*>(lp_)); }
+
+double UnheldLoadProblem::optimise() {
+  glp_prob* lp = static_cast<glp_prob*>(lp_);
   glp_smcp parm;
   glp_init_smcp(&parm);
   parm.msg_lev = GLP_MSG_OFF;
-  parm.presolve = GLP_OFF;
-  if (glp_simplex(lp, &parm) == 0 && glp_get_status(lp) == GLP_OPT) {
-    out.load = std::max(0.0, glp_get_obj_val(lp));
-    for (size_t c = 0; c < contacts.size(); ++c)
-      for (int k = 0; k < sides; ++k)
-        out.normal[c] += glp_get_col_prim(lp, static_cast<int>(c) * sides + k + 1);
-  } else {
-    // The slacks make every problem feasible and bounded; failing to solve is numerical.
-    double weight = 0.0;
-    for (const StaticBody& b : bodies) weight += b.mass * kGravity;
-    out.load = weight;
+  // From the current basis, and if it will not do (singular), from the standard one.
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    if (glp_simplex(lp, &parm) == 0 && glp_get_status(lp) == GLP_OPT)
+      return std::max(0.0, glp_get_obj_val(lp));
+    glp_std_basis(lp);
   }
-  glp_delete_prob(lp);
+  // The slacks make every problem feasible and bounded: failing is numerical. Count every
+  // body's weight as unheld, the verdict that cannot call a pile safe.
+  double weight = 0.0;
+  for (double w : weights_) weight += w;
+  return weight;
+}
+
+UnheldLoad UnheldLoadProblem::solve() {
+  UnheldLoad out;
+  out.normal.assign(contacts_.size(), 0.0);
+  if (bodies_ == 0) return out;
+  out.load = optimise();
+  glp_prob* lp = static_cast<glp_prob*>(lp_);
+  for (size_t c = 0; c < contacts_.size(); ++c)
+    for (int k = 0; k < sides_; ++k)
+      out.normal[c] += glp_get_col_prim(lp, static_cast<int>(c) * sides_ + k + 1);
   return out;
+}
+
+double UnheldLoadProblem::without(int body, bool warm) {
+  if (bodies_ <= 1) return 0.0;
+  glp_prob* lp = static_cast<glp_prob*>(lp_);
+  const int rows = glp_get_num_rows(lp), cols = glp_get_num_cols(lp);
+  std::vector<int> row_stat(static_cast<size_t>(rows) + 1), col_stat(static_cast<size_t>(cols) + 1);
+  for (int r = 1; r <= rows; ++r) row_stat[static_cast<size_t>(r)] = glp_get_row_stat(lp, r);
+  for (int j = 1; j <= cols; ++j) col_stat[static_cast<size_t>(j)] = glp_get_col_stat(lp, j);
+  // The body's balance is no longer asked for, and its contacts can push no more.
+  for (int k = 0; k < 6; ++k) glp_set_row_bnds(lp, 6 * body + k + 1, GLP_FR, 0.0, 0.0);
+  std::vector<int> cut;
+  for (size_t c = 0; c < contacts_.size(); ++c)
+    if (contacts_[c].body == body || contacts_[c].other == body)
+      for (int k = 0; k < sides_; ++k) cut.push_back(static_cast<int>(c) * sides_ + k + 1);
+  for (int j : cut) glp_set_col_bnds(lp, j, GLP_FX, 0.0, 0.0);
+  if (!warm) glp_std_basis(lp);
+  const double load = optimise();
+  // Back to the whole problem and its optimal basis, from which the next body starts.
+  for (int k = 0; k < 6; ++k) {
+    const double w = weights_[static_cast<size_t>(6 * body + k)];
+    glp_set_row_bnds(lp, 6 * body + k + 1, GLP_FX, w, w);
+  }
+  for (int j : cut) glp_set_col_bnds(lp, j, GLP_LO, 0.0, 0.0);
+  for (int r = 1; r <= rows; ++r) glp_set_row_stat(lp, r, row_stat[static_cast<size_t>(r)]);
+  for (int j = 1; j <= cols; ++j) glp_set_col_stat(lp, j, col_stat[static_cast<size_t>(j)]);
+  return load;
+}
+
+UnheldLoad unheld_load(const std::vector<StaticBody>& bodies,
+                       const std::vector<PointContact>& contacts, int cone_sides) {
+  return UnheldLoadProblem(bodies, contacts, cone_sides).solve();
 }
 
 }  // namespace adom

@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: Apache-2.0
+// The statics LP against hand-solvable cases and the NNLS check, hidden-support inference on
+// scenes where a camera cannot see a support, and the selectors that use them on the paper's
+// hand-built figures (expected picks worked out by hand in each comment).
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "adom/observation.h"
+#include "adom/selector_registry.h"
+#include "adom/statics.h"
+#include "test_utilities/scenes.h"
+
+namespace adom {
+namespace {
+
+using testing::aligned_box;
+using testing::deg;
+
+double lp_load(const Scene& s) {
+  std::vector<StaticBody> bodies;
+  std::vector<PointContact> contacts;
+  static_problem(s, {}, bodies, contacts);
+  return unheld_load(bodies, contacts).load;
+}
+
+double weight(const Scene& s) {
+  double w = 0.0;
+  for (const Box& b : s.boxes) w += b.mass() * kGravity;
+  return w;
+}
+
+TEST(UnheldLoad, IsZeroForBoxesAtRestAndTheWholeWeightOfAFloatingBox) {
+  Scene s;
+  s.boxes.push_back(aligned_box(1, {0.4, 0.3, 0.2}, 0, 0, 0));
+  EXPECT_LT(lp_load(s), 1e-9 * weight(s));
+  EXPECT_LT(lp_load(testing::support_and_lone_box()), 1e-9 * weight(s));
+  Scene floating;
+  floating.boxes.push_back(aligned_box(1, {0.4, 0.3, 0.2}, 0, 0, 0.5));
+  EXPECT_NEAR(lp_load(floating), weight(floating), 1e-9 * weight(floating));
+}
+
+// The LP and the NNLS check share the problem (static_problem) and nothing else: on every
+// hand-built case they must agree on whether the boxes can stand.
+TEST(UnheldLoad, AgreesWithTheNnlsCheckOnEveryHandBuiltCase) {
+  std::vector<std::pair<std::string, Scene>> cases{
+      {"fig2", testing::fig2_scene()},
+      {"fig10b", testing::fig10b_scene()},
+      {"leaning plank", testing::leaning_plank().scene},
+      {"incline 25", testing::incline(deg(25)).scene},
+      {"incline 35", testing::incline(deg(35)).scene},
+      {"three boxes", testing::support_and_lone_box()}};
+  for (int id : {1, 2, 3}) {
+    cases.push_back({"fig2 without " + std::to_string(id), without_box(testing::fig2_scene(), id)});
+    cases.push_back(
+        {"fig10b without " + std::to_string(id), without_box(testing::fig10b_scene(), id)});
+  }
+  cases.push_back(
+      {"leaning plank without support", without_box(testing::leaning_plank().scene, 1)});
+  for (const auto& [shift, name] : {std::pair{0.15, "overhang 0.15"}, {0.25, "overhang 0.25"}}) {
+    Scene s;
+    s.boxes.push_back(aligned_box(1, {0.4, 0.4, 0.4}, 0, 0, 0));
+    s.boxes.push_back(aligned_box(2, {0.4, 0.4, 0.2}, shift, 0, 0.4));
+    cases.push_back({name, s});
+  }
+  int unbalanced = 0;
+  for (const auto& [name, s] : cases) {
+    const bool nnls = static_equilibrium(s).balanced();
+    const bool lp = lp_load(s) <= 1e-3 * weight(s);
+    EXPECT_EQ(nnls, lp) << name << ": LP load " << lp_load(s) << " N of " << weight(s);
+    unbalanced += !nnls;
+  }
+  EXPECT_GE(unbalanced, 4);  // the cases are not all of one kind
+}
+
+// The paper's Fig. 8a, built by hand: a plank B (2, 1.0 x 0.4 x 0.2 m) bridges two 0.4 m cubes,
+// A (1) in front and C (3) behind it. From a camera low in front (5, 0, 0.45), C is hidden
+// behind A and under B; A shows 4 vertices (its back top edge is under B).
+Scene fig8a() {
+  Scene s;
+  s.boxes.push_back(aligned_box(1, Eigen::Vector3d::Constant(0.4), 0.3, 0, 0));
+  s.boxes.push_back(aligned_box(2, {1.0, 0.4, 0.2}, 0, 0, 0.4));
+  s.boxes.push_back(aligned_box(3, Eigen::Vector3d::Constant(0.4), -0.3, 0, 0));
+  return s;
+}
+const Eigen::Vector3d kFig8aCamera(5, 0, 0.45);
+
+Observation partial(const Scene& s, const Eigen::Vector3d& eye, int min_vertices = 5) {
+  ObserveOptions o;
+  o.knowledge = Knowledge::kPartial;
+  o.viewpoint = eye;
+  o.min_visible_vertices = min_vertices;
+  auto obs = observe(s, o);
+  EXPECT_TRUE(obs) << obs.error();
+  return *obs;
+}
+
+TEST(HiddenSupport, Fig8aThePlankIsHeldWhereTheHiddenCubeIs) {
+  const Observation obs = partial(fig8a(), kFig8aCamera, 4);
+  ASSERT_EQ(obs.boxes.size(), 2u);
+  const ObservedBox* a = obs.find(1);
+  const ObservedBox* b = obs.find(2);
+  ASSERT_TRUE(a && b);
+  EXPECT_FALSE(obs.find(3));
+  EXPECT_FALSE(a->supported_by_hidden);  // on the seen ground
+  // B rests on A's top (x in [0.1, 0.5]) with its centroid at x = 0: it would tip over A's back
+  // edge. Unseen pushes must hold its bottom behind that edge (C is at x in [-0.5, -0.1]).
+  ASSERT_TRUE(b->supported_by_hidden);
+  ASSERT_FALSE(b->hidden_supports.empty());
+  for (const Contact& c : b->hidden_supports) {
+    EXPECT_LT(c.point.x(), 0.1) << c.point.transpose();
+    EXPECT_NEAR(c.point.z(), 0.4, 1e-9);  // on B's bottom face
+    EXPECT_NEAR(c.normal.z(), -1.0, 1e-9);
+  }
+}
+
+// A box standing on a hidden one: T (2, 0.3 x 0.3 x 0.5 m) stands on S (3, 0.3 m cube) behind a
+// wall W (1, 0.2 x 0.8 x 0.6 m) that hides S and T's lower part from (5, 0, 1). T shows only
+// its top face's 4 vertices; the camera sees nothing T stands on.
+TEST(HiddenSupport, ABoxOnAHiddenBoxIsSupportedByHiddenFromBelow) {
+  Scene s;
+  s.boxes.push_back(aligned_box(1, {0.2, 0.8, 0.6}, 0.3, 0, 0));
+  s.boxes.push_back(aligned_box(2, {0.3, 0.3, 0.5}, -0.1, 0, 0.3));
+  s.boxes.push_back(aligned_box(3, Eigen::Vector3d::Constant(0.3), -0.1, 0, 0));
+  const Observation obs = partial(s, {5, 0, 1}, 4);
+  const ObservedBox* t = obs.find(2);
+  ASSERT_TRUE(t);
+  EXPECT_FALSE(obs.find(3));
+  EXPECT_TRUE(t->contacts.empty());
+  ASSERT_TRUE(t->supported_by_hidden);
+  ASSERT_FALSE(t->hidden_supports.empty());
+  double below = 0;  // the pushes that hold its weight come from under its bottom face
+  for (const Contact& c : t->hidden_supports) below += c.normal.z() < -0.99;
+  EXPECT_GE(below, 3);
+  // okba reads them as its support, as KBA's assumed one: 2 pi, and it is the pick (the wall
+  // carries nothing but has room behind it for an unseen box, T's top is seen).
+  const Selection k = (*default_registry().create("okba"))->rank(obs, {});
+  ASSERT_TRUE(k.selected);
+}
+
+Selection pick(const std::string& selector, const Observation& obs) {
+  auto s = default_registry().create(selector);
+  EXPECT_TRUE(s) << s.error();
+  return (*s)->rank(obs, StopCondition{});
+}
+
+// Fig. 2: only the plank (3) can go; the box (2) holds it, the support (1) carries the box.
+TEST(NewSelectors, Fig2PickThePlank) {
+  const Observation obs = *observe(testing::fig2_scene(), {});
+  for (const char* name : {"sea", "osea", "okba"}) EXPECT_EQ(pick(name, obs).selected, 3) << name;
+  const Selection sea = pick("sea", obs);
+  for (const Rank& r : sea.ranks)
+    if (r.id != 3) EXPECT_GT(r.rank, 1.0) << r.id;  // newtons left unheld
+}
+
+// Fig. 5b: a ladder B (2, 0.8 x 0.3 x 0.05 m) leans at 60 deg from the ground against the side
+// of a tall box A (1, 0.3 x 0.4 x 1.0 m). A carries nothing from above (its contact normal is
+// horizontal), so KBA ranks both pi and takes the lower id, A, and B falls: the paper's stated
+// drawback. Without A the ladder cannot stand; without B, A can: SEA takes B.
+Scene fig5b() {
+  Scene s;
+  s.boxes.push_back(aligned_box(1, {0.3, 0.4, 1.0}, 0, 0, 0));
+  const double L = 0.8, t = 0.05, lean = deg(60);
+  const Eigen::Vector3d d(-std::cos(lean), 0, std::sin(lean)), n(std::sin(lean), 0, std::cos(lean));
+  const Eigen::Vector3d foot(0.15 + L * std::cos(lean), 0, 0);
+  Box b;
+  b.id = 2;
+  b.size = {L, 0.3, t};
+  b.orientation = testing::about_y(deg(-120));  // box x along d, box z along -n
+  b.position = foot + 0.5 * L * d + 0.5 * t * n;
+  s.boxes.push_back(b);
+  return s;
+}
+
+TEST(NewSelectors, Fig5bSeaTakesTheLadderWhereKbaTakesItsWall) {
+  const Scene s = fig5b();
+  ASSERT_TRUE(static_equilibrium(s).balanced());
+  ASSERT_FALSE(static_equilibrium(without_box(s, 1)).balanced());
+  const Observation obs = *observe(s, {});
+  EXPECT_EQ(pick("kba", obs).selected, 1);
+  EXPECT_EQ(pick("sea", obs).selected, 2);
+  EXPECT_EQ(pick("osea", obs).selected, 2);
+}
+
+// Fig. 8a in partial knowledge: A carries B (KBA's gravity rule) and holds it; B is the pick.
+TEST(NewSelectors, Fig8aPickThePlankOnTop) {
+  const Observation obs = partial(fig8a(), kFig8aCamera, 4);
+  for (const char* name : {"sea", "osea", "okba"}) EXPECT_EQ(pick(name, obs).selected, 2) << name;
+}
+
+// Fig. 8b (the paper's Fig. 10b/11 pile): the tall box 1 stands on the block 4 that box 3
+// hides, and holds the plank 2. The plank and box 3 can go, box 1 cannot, in full and partial
+// knowledge.
+TEST(NewSelectors, Fig8bNeverTakeTheBoxThatHoldsThePlank) {
+  ObserveOptions o;
+  o.knowledge = Knowledge::kPartial;
+  o.viewpoint = testing::kFig10bCamera;
+  const Observation seen = *observe(testing::fig10b_scene(), o);
+  ASSERT_FALSE(seen.find(4));
+  const Observation full = *observe(testing::fig10b_scene(), {});
+  for (const Observation* obs : {&full, &seen})
+    for (const char* name : {"sea", "osea", "okba"}) {
+      const Selection s = pick(name, *obs);
+      ASSERT_TRUE(s.selected) << name;
+      EXPECT_TRUE(*s.selected == 2 || *s.selected == 3) << name << " took " << *s.selected;
+    }
+}
+
+// The warm start is a shortcut: the ranks must be those of LPs solved from scratch.
+TEST(NewSelectors, WarmStartedRanksEqualColdOnes) {
+  for (const Scene& s : {testing::fig2_scene(), testing::fig10b_scene(), fig5b(), fig8a()})
+    for (const char* name : {"sea", "osea"}) {
+      ParamValues cold{{"warm_start", 0.0}};
+      const Observation obs = partial(s, testing::kFig10bCamera, 0);
+      const Selection a = pick(name, obs);
+      const Selection b = (*default_registry().create(name, cold))->rank(obs, {});
+      ASSERT_EQ(a.ranks.size(), b.ranks.size());
+      EXPECT_EQ(a.selected, b.selected);
+      for (size_t i = 0; i < a.ranks.size(); ++i)
+        EXPECT_NEAR(a.ranks[i].rank, b.ranks[i].rank, 1e-6 * std::max(1.0, b.ranks[i].rank));
+    }
+}
+
+}  // namespace
+}  // namespace adom
