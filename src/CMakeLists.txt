@@ -65,6 +65,7 @@ add_library(adom
   observe/shadow_space.cc
   observe/occupancy_space.cc
   observe/hidden_evidence.cc
+  observe/second_look.cc
   rig/camera.cc
   rig/markers.cc
   rig/render.cc

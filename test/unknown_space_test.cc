@@ -91,6 +91,36 @@ INSTANTIATE_TEST_SUITE_P(PartialAndPerceived, UnknownSpaceTest,
                          ::testing::Values(Knowledge::kPartial, Knowledge::kPerceived),
                          [](const auto& i) { return std::string(to_string(i.param)); });
 
+// Two views of hidden_behind, front and back: each box appears once, the one only the second
+// view sees appears, and the second view sees what the first could not.
+TEST_P(UnknownSpaceTest, ViewsFuseIntoOneObservation) {
+  const Scene s = testing::hidden_behind();
+  const Eigen::Vector3d back(-5, 0, 1);
+  const Observation one = seen(s, GetParam(), testing::kHiddenBehindCamera);
+  ObserveOptions o;
+  o.knowledge = GetParam();
+  o.viewpoint = testing::kHiddenBehindCamera;
+  o.more_viewpoints = {back};
+  const Observation both = *observe(s, o);
+  ASSERT_EQ(both.boxes.size(), 2u);
+  EXPECT_EQ(both.boxes[0].box.id, 1);
+  EXPECT_EQ(both.boxes[1].box.id, 2);
+  ASSERT_EQ(both.more_viewpoints.size(), 1u);
+  EXPECT_EQ(both.more_viewpoints[0], back);
+  // Box 1, seen from both sides, has one pose: the one of a view that saw it.
+  o.viewpoint = back;
+  o.more_viewpoints.clear();
+  const Observation from_back = *observe(s, o);
+  const Box& fused = both.boxes[0].box;
+  const bool as_front = fused.position == one.find(1)->box.position;
+  const bool as_back = from_back.find(1) && fused.position == from_back.find(1)->box.position;
+  EXPECT_TRUE(as_front || as_back);
+  ASSERT_TRUE(both.unknown && one.unknown);
+  // The back of box 1, unknown from the front, is seen from behind (box 2 fills a quarter).
+  EXPECT_LT(unknown_beside(*both.unknown, both.boxes[0].box, 1, 0.1),
+            0.5 * unknown_beside(*one.unknown, one.boxes[0].box, 1, 0.1));
+}
+
 TEST(UnknownSpace, FullKnowledgeHasNone) {
   const Observation obs = *observe(testing::hidden_behind(), {});
   EXPECT_FALSE(obs.unknown);

@@ -38,7 +38,10 @@ struct HiddenOptions {
 struct ObserveOptions {
   Knowledge knowledge = Knowledge::kFull;
   std::optional<Eigen::Vector3d> viewpoint;  // camera position, m; default_viewpoint() if empty
-  int min_visible_vertices = 5;              // of 8; the paper's observability rule
+  // Partial and perceived knowledge: further views of the same pile, fused into one observation
+  // (a box seen in several appears once; unknown is what no view has seen).
+  std::vector<Eigen::Vector3d> more_viewpoints;
+  int min_visible_vertices = 5;                         // of 8; the paper's observability rule
   double contact_tolerance = kDefaultContactTolerance;  // m
   // Partial knowledge: whether an observed box's contacts with hidden boxes are known (a contact
   // sensor or the simulator supplying them, one reading of the paper) or unknown (camera only, the
@@ -78,7 +81,8 @@ struct ObservedBox {
 
 struct Observation {
   Knowledge knowledge = Knowledge::kFull;
-  Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero();  // m (meaningful in partial knowledge)
+  Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero();  // m, the first view's camera
+  std::vector<Eigen::Vector3d> more_viewpoints;         // the other views fused into it
   double friction = kDefaultFriction;
   std::vector<Plane> walls;  // the fixed environment is known
   std::vector<ObservedBox> boxes;
@@ -97,6 +101,10 @@ Eigen::Vector3d default_viewpoint(const Scene& scene);
 /// when it can.
 std::string invalid_viewpoint_reason(const Scene& scene, const Eigen::Vector3d& eye);
 
+/// Whether the segment from `eye` to `target` crosses the interior of one of `boxes`.
+bool sight_blocked(const std::vector<Box>& boxes, const Eigen::Vector3d& eye,
+                   const Eigen::Vector3d& target);
+
 /// How many of the box's 8 vertices the camera at `eye` sees: the segment from the eye to the
 /// vertex crosses no box's interior (the box's own included).
 int visible_vertices(const Scene& scene, size_t box_index, const Eigen::Vector3d& eye);
@@ -110,13 +118,18 @@ Result<Observation> observe(const Scene& truth, const ObserveOptions& options);
 /// pose_uncertainty more may touch (`uncertain`).
 void infer_contacts(Observation& observation, double tolerance);
 
+/// Several views' perceptions as one: a box seen in several keeps the pose of the view whose
+/// marker showed it by the most pixels; `unseen` is what no view saw.
+Perception fuse_perceptions(const std::vector<Perception>& perceptions);
+
 /// The hidden-support inference: marks every observed box supported_by_hidden and
 /// may_carry_hidden from its contacts and `observation.unknown` (nothing without one).
 void infer_hidden(Observation& observation, const HiddenOptions& options);
 
-/// An observation of perceived boxes (perception.h) in a known environment: their pose
-/// uncertainty, their contacts, the unknown space of the frame (OctoMap) and what it implies.
-Observation perceived_observation(const Perception& perception, const View& view,
+/// An observation of perceived boxes (perception.h, one per box: fused from several views by
+/// fuse_perceptions) in a known environment: their pose uncertainty, their contacts, the unknown
+/// space of the frames (OctoMap) and what it implies.
+Observation perceived_observation(const Perception& perception, const std::vector<View>& views,
                                   const std::vector<Plane>& walls, double friction,
                                   const PerceptionOptions& perception_options,
                                   const UnknownOptions& unknown = {},

@@ -36,6 +36,9 @@ const ObserverRegistry& observer_registry();
 /// options checked with the viewpoint a camera looks from (default_viewpoint when none).
 std::string invalid_options_reason(const ObserveOptions& options);
 Result<Eigen::Vector3d> checked_viewpoint(const Scene& truth, const ObserveOptions& options);
+/// The first viewpoint and the more_viewpoints, each checked.
+Result<std::vector<Eigen::Vector3d>> checked_viewpoints(const Scene& truth,
+                                                        const ObserveOptions& options);
 
 void register_full_observer(ObserverRegistry& registry);
 void register_partial_observer(ObserverRegistry& registry);

@@ -47,6 +47,14 @@ Eigen::Vector3d face_normal(const Box& box, int face);
 /// The unknown volume (m^3) of the slab of thickness `depth` just outside face `face`: how much
 /// room an unseen body has to rest against that face.
 double unknown_beside(const UnknownSpace& unknown, const Box& box, int face, double depth);
+/// The unknown ones of the points that volume is sampled at.
+std::vector<Eigen::Vector3d> unknown_points_beside(const UnknownSpace& unknown, const Box& box,
+                                                   int face, double depth);
+
+/// Several views of one pile: unknown only where every view is unknown (their resolution and
+/// region are the first's).
+std::shared_ptr<const UnknownSpace> seen_by_none(
+    std::vector<std::shared_ptr<const UnknownSpace>> views);
 
 struct UnknownOptions {
   std::optional<double> resolution;  // m; empty: the knowledge mode's default (above)

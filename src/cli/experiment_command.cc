@@ -46,6 +46,7 @@ ExperimentSpec spec_from(const ExperimentCommand& c) {
   spec.threads = c.threads;
   spec.timing = !c.no_timing;
   spec.hidden_contacts_known = c.hidden_contacts_known;
+  spec.views = c.views;
   spec.piles_from = c.piles_from;
   spec.physics = physics_from(c.physics);
   if (auto e = spec.invalid_reason(); !e.empty()) throw BadInput{e};
@@ -107,6 +108,11 @@ void add_experiment_command(CLI::App& app, ExperimentCommand& c) {
       ->capture_default_str();
   c.run->add_option("--piles-from", c.piles_from,
                     "reuse the piles saved in this experiment directory");
+  c.run
+      ->add_option("--views", c.views,
+                   "partial and perceived knowledge: views at most, a second look while the "
+                   "pick could carry unseen mass (docs/unknown-space.md)")
+      ->capture_default_str();
   c.run->add_flag("--hidden-contacts-known", c.hidden_contacts_known,
                   "partial knowledge: observed boxes' contacts with hidden boxes are known "
                   "(docs/selectors.md)");

@@ -15,6 +15,7 @@
 #include "adom/plugin_loader.h"
 #include "adom/removal.h"
 #include "adom/scene_io.h"
+#include "adom/second_look.h"
 #include "adom/selector_registry.h"
 #include "adom/statics.h"
 #include "adom/version.h"
@@ -63,12 +64,17 @@ std::string select_json(const adom::v1::SelectResult& msg) {
   return j.dump(1);
 }
 
-adom::Observation observe_or_throw(const adom::Scene& scene, const std::string& knowledge,
-                                   const std::vector<double>& viewpoint,
-                                   adom::ObserveOptions options) {
-  options.knowledge = need(adom::knowledge_from_string(knowledge));
-  options.viewpoint = adom::cli::vector_option(viewpoint, "--viewpoint");
-  return need(adom::observe(scene, options));
+// `--viewpoint x,y,z`, repeatable: the first view and the more_viewpoints.
+void set_viewpoints(const std::vector<double>& values, adom::ObserveOptions& options) {
+  if (values.size() % 3 != 0)
+    throw BadInput{"--viewpoint takes x,y,z (each view its own --viewpoint)"};
+  for (size_t k = 0; k < values.size(); k += 3) {
+    const Eigen::Vector3d v(values[k], values[k + 1], values[k + 2]);
+    if (k == 0)
+      options.viewpoint = v;
+    else
+      options.more_viewpoints.push_back(v);
+  }
 }
 
 }  // namespace
@@ -135,8 +141,14 @@ int main(int argc, char** argv) {
   sel->add_option("--selector", selector_name, "a name from `adom selectors`")->required();
   sel->add_option("--knowledge", knowledge, "full|partial|perceived")->capture_default_str();
   sel->add_option("--viewpoint", viewpoint,
-                  "camera position x,y,z (m) for partial and perceived knowledge")
+                  "camera position x,y,z (m) for partial and perceived knowledge; repeat for "
+                  "more views of the pile")
       ->delimiter(',');
+  int views = 1;
+  sel->add_option("--views", views,
+                  "views in all: while the pick could carry unseen mass, look again from the "
+                  "ring viewpoint that sees most beside it (docs/unknown-space.md)")
+      ->capture_default_str();
   sel->add_option("--param", param_texts, "selector parameter key=value (repeatable)");
   adom::ObserveOptions observe_options;
   sel->add_flag("--hidden-contacts-known", observe_options.hidden_contacts_known,
@@ -212,10 +224,13 @@ int main(int argc, char** argv) {
       for (const std::string& t : param_texts) need(adom::parse_param(t, values));
       const auto selector = need(adom::default_registry().create(selector_name, values, {physics}));
       const auto scene = need(adom::load_scene(scene_path));
-      const adom::Observation obs = observe_or_throw(scene, knowledge, viewpoint, observe_options);
-      const adom::Selection selection = selector->rank(obs, adom::StopCondition{});
-      write_or_print("",
-                     select_json(adom::io::to_proto(selector_name, obs, selection, unknown_cells)));
+      if (views < 1 || views > 64) throw BadInput{"--views must be in [1, 64]"};
+      observe_options.knowledge = need(adom::knowledge_from_string(knowledge));
+      set_viewpoints(viewpoint, observe_options);
+      const auto looked = need(adom::select_with_views(scene, observe_options, *selector, views, {},
+                                                       adom::StopCondition{}));
+      write_or_print("", select_json(adom::io::to_proto(selector_name, looked.observation,
+                                                        looked.selection, unknown_cells)));
     } else if (rig.parsed()) {
       return adom::cli::run_rig_command(rig);
     } else if (experiment.run->parsed()) {

@@ -3,6 +3,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
@@ -57,6 +58,7 @@ v1::ExperimentManifest manifest_of(const ExperimentSpec& spec) {
   m.set_max_objects(spec.max_objects);
   m.set_timing(spec.timing);
   m.set_hidden_contacts_known(spec.hidden_contacts_known);
+  if (spec.views != 1) m.set_views(spec.views);
   m.set_shard(spec.shard);
   m.set_shards(spec.shards);
   m.set_engine(spec.physics.engine);
@@ -87,6 +89,7 @@ ExperimentSpec spec_of(const v1::ExperimentManifest& m) {
   spec.max_objects = m.max_objects();
   spec.timing = m.timing();
   spec.hidden_contacts_known = m.hidden_contacts_known();
+  spec.views = std::max(1, m.views());
   spec.physics.engine = m.engine();
   return spec;
 }

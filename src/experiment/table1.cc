@@ -119,6 +119,9 @@ std::string table1_markdown(const std::vector<ResultRow>& rows, const Experiment
          (spec.timing ? "" : " (not recorded: --no-timing)") + ". Partial knowledge: " +
          (spec.hidden_contacts_known ? "observed boxes' contacts with hidden boxes are known"
                                      : "contacts with hidden boxes are unknown") +
+         (spec.views > 1 ? "; up to " + std::to_string(spec.views) +
+                               " views (a second look while the pick could carry unseen mass)"
+                         : std::string()) +
          ". Physics: the " + spec.physics.engine +
          " engine (experiment.json lists every parameter). % increase is N/A where the "
          "full-knowledge mean is below 1e-6 (J or m: integration noise).\n\n";

@@ -7,6 +7,7 @@
 #include "adom/experiment.h"
 #include "adom/random.h"
 #include "adom/removal.h"
+#include "adom/second_look.h"
 #include "adom/selector_registry.h"
 
 namespace adom {
@@ -41,6 +42,7 @@ std::string ExperimentSpec::invalid_reason() const {
     return "object counts must satisfy 2 <= min <= max <= 200";
   if (shards < 1 || shard < 0 || shard >= shards) return "a shard is K/N with 0 <= K < N";
   if (threads < 0 || threads > 256) return "threads must be in [0, 256]";
+  if (views < 1 || views > 64) return "views must be in [1, 64]";
   return physics.invalid_reason();
 }
 
@@ -54,10 +56,10 @@ Result<std::vector<ResultRow>> run_trials(const Scene& pile, int pile_index,
       ObserveOptions options;
       options.knowledge = mode;
       options.hidden_contacts_known = spec.hidden_contacts_known;
-      const auto observation = observe(pile, options);
-      if (!observation)
-        return Error{"pile " + std::to_string(pile_index) + ": " + observation.error()};
-      const Selection selection = (*selector)->rank(*observation, StopCondition{});
+      const auto looked =
+          select_with_views(pile, options, **selector, spec.views, {}, StopCondition{});
+      if (!looked) return Error{"pile " + std::to_string(pile_index) + ": " + looked.error()};
+      const Selection& selection = looked->selection;
       ResultRow base;
       base.pile = pile_index;
       base.seed = pile.seed.value_or(0);

@@ -195,11 +195,12 @@ v1::SelectResult to_proto(const std::string& selector, const Observation& obs, c
   if (sel.direction) *m.mutable_direction() = to_proto(*sel.direction);
   m.set_seconds(sel.seconds);
   m.set_knowledge(to_proto(obs.knowledge));
-  if (obs.knowledge == Knowledge::kPartial) *m.mutable_viewpoint() = to_proto(obs.viewpoint);
+  if (obs.knowledge != Knowledge::kFull) *m.mutable_viewpoint() = to_proto(obs.viewpoint);
   m.set_stopped(sel.stopped);
   if (obs.unknown) *m.mutable_unknown() = to_proto(*obs.unknown, unknown_cells);
   if (obs.unknown)
     for (const ObservedBox& b : obs.boxes) *m.add_evidence() = evidence_of(b);
+  for (const Eigen::Vector3d& v : obs.more_viewpoints) *m.add_more_viewpoints() = to_proto(v);
   return m;
 }
 

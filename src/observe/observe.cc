@@ -82,6 +82,7 @@ std::string invalid_options_reason(const ObserveOptions& options) {
     return "the depth noise must be in [0, 0.1] 1/m";
   if (auto e = options.unknown.invalid_reason(); !e.empty()) return e;
   if (auto e = options.hidden.invalid_reason(); !e.empty()) return e;
+  if (options.more_viewpoints.size() > 63) return "at most 64 views";
   return "";
 }
 
@@ -90,6 +91,19 @@ Result<Eigen::Vector3d> checked_viewpoint(const Scene& truth, const ObserveOptio
   const Eigen::Vector3d eye = options.viewpoint.value_or(default_viewpoint(truth));
   if (auto e = invalid_viewpoint_reason(truth, eye); !e.empty()) return Error{e};
   return eye;
+}
+
+Result<std::vector<Eigen::Vector3d>> checked_viewpoints(const Scene& truth,
+                                                        const ObserveOptions& options) {
+  auto first = checked_viewpoint(truth, options);
+  if (!first) return first.failure();
+  std::vector<Eigen::Vector3d> eyes{*first};
+  for (const Eigen::Vector3d& eye : options.more_viewpoints) {
+    if (auto e = invalid_viewpoint_reason(truth, eye); !e.empty())
+      return Error{"view " + std::to_string(eyes.size() + 1) + ": " + e};
+    eyes.push_back(eye);
+  }
+  return eyes;
 }
 
 Result<Observation> observe(const Scene& truth, const ObserveOptions& options) {

@@ -2,6 +2,7 @@
 // Partial knowledge (the paper's): one viewpoint; a box is observed when at least
 // min_visible_vertices of its vertices are visible. Its contacts with hidden boxes are unknown
 // (camera only), unless hidden_contacts_known (a contact sensor, or the paper's other reading).
+#include <algorithm>
 #include <cmath>
 
 #include "adom/observe.h"
@@ -14,15 +15,19 @@ class PartialObserver final : public Observer {
  public:
   explicit PartialObserver(ObserveOptions options) : options_(std::move(options)) {}
   Result<Observation> observe(const Scene& truth) const override {
-    auto eye = checked_viewpoint(truth, options_);
-    if (!eye) return eye.failure();
+    auto eyes = checked_viewpoints(truth, options_);
+    if (!eyes) return eyes.failure();
     Observation obs;
     obs.knowledge = Knowledge::kPartial;
     obs.friction = truth.friction;
     obs.walls = truth.walls;
-    obs.viewpoint = *eye;
+    obs.viewpoint = eyes->front();
+    obs.more_viewpoints.assign(eyes->begin() + 1, eyes->end());
     for (size_t i = 0; i < truth.boxes.size(); ++i) {
-      const int visible = visible_vertices(truth, i, *eye);
+      // Seen in several views, a box is the one box with the most vertices seen in one.
+      int visible = 0;
+      for (const Eigen::Vector3d& eye : *eyes)
+        visible = std::max(visible, visible_vertices(truth, i, eye));
       if (visible >= options_.min_visible_vertices)
         obs.boxes.push_back({truth.boxes[i], visible, {}});
     }
@@ -34,26 +39,31 @@ class PartialObserver final : public Observer {
     } else {
       infer_contacts(obs, options_.contact_tolerance);
     }
-    if (auto e = add_unknown_space(truth, obs); !e.empty()) return Error{e};
+    if (auto e = add_unknown_space(truth, *eyes, obs); !e.empty()) return Error{e};
     infer_hidden(obs, options_.hidden);
     return obs;
   }
 
  private:
-  // The shadows of everything the camera sees, from a depth image of the truth just fine
-  // enough for the unknown space's cells.
-  std::string add_unknown_space(const Scene& truth, Observation& obs) const {
+  // The shadows of everything each camera sees, from a depth image of the truth just fine
+  // enough for the unknown space's cells; unknown is what no view saw.
+  std::string add_unknown_space(const Scene& truth, const std::vector<Eigen::Vector3d>& eyes,
+                                Observation& obs) const {
     std::vector<Box> known;
     for (const ObservedBox& b : obs.boxes) known.push_back(b.box);
     const Eigen::AlignedBox3d region = unknown_region(known, options_.unknown);
     if (region.isEmpty()) return "";
-    auto camera = covering_camera(obs.viewpoint, region,
-                                  options_.unknown.resolution.value_or(kDefaultShadowResolution));
-    if (!camera) return camera.error();
-    RenderOptions render;
-    render.max_range = INFINITY;
-    const Frame depth = render_frame(truth, *camera, nullptr, render);
-    obs.unknown = shadow_space(depth, *camera, known, options_.unknown);
+    std::vector<std::shared_ptr<const UnknownSpace>> views;
+    for (const Eigen::Vector3d& eye : eyes) {
+      auto camera = covering_camera(eye, region,
+                                    options_.unknown.resolution.value_or(kDefaultShadowResolution));
+      if (!camera) return camera.error();
+      RenderOptions render;
+      render.max_range = INFINITY;
+      const Frame depth = render_frame(truth, *camera, nullptr, render);
+      views.push_back(shadow_space(depth, *camera, known, options_.unknown));
+    }
+    obs.unknown = seen_by_none(std::move(views));
     return "";
   }
 

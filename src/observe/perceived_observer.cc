@@ -15,22 +15,35 @@ class PerceivedObserver final : public Observer {
  public:
   explicit PerceivedObserver(ObserveOptions options) : options_(std::move(options)) {}
   Result<Observation> observe(const Scene& truth) const override {
-    auto eye = checked_viewpoint(truth, options_);
-    if (!eye) return eye.failure();
-    auto camera = scene_camera(truth, *eye, options_.intrinsics);
-    if (!camera) return camera.failure();
-    auto table = marker_table_for(truth, *eye);
-    if (!table) return table.failure();
+    auto eyes = checked_viewpoints(truth, options_);
+    if (!eyes) return eyes.failure();
     RenderOptions render;
     render.depth_noise = options_.depth_noise;
-    render.noise_seed = options_.noise_seed;
     // This camera has no range limit: a pile spread wider than a Kinect's 10 m must not become
     // an empty frame (which perception rightly refuses from a real sensor).
     render.max_range = INFINITY;
-    const Frame frame = render_frame(truth, *camera, &*table, render);
-    auto perception = perceive(frame, *camera, *table, options_.perception);
-    if (!perception) return perception.failure();
-    return perceived_observation(*perception, {&frame, *camera}, truth.walls, truth.friction,
+    std::vector<Frame> frames;
+    std::vector<CameraModel> cameras;
+    std::vector<Perception> perceptions;
+    frames.reserve(eyes->size());
+    for (size_t k = 0; k < eyes->size(); ++k) {
+      auto camera = scene_camera(truth, (*eyes)[k], options_.intrinsics);
+      if (!camera) return camera.failure();
+      // Each box's colour code is the same in every view; its marker is on the face most turned
+      // to this view's camera, as if every face carried one (a recogniser that knows a box
+      // from any side).
+      auto table = marker_table_for(truth, (*eyes)[k]);
+      if (!table) return table.failure();
+      render.noise_seed = options_.noise_seed + k;
+      frames.push_back(render_frame(truth, *camera, &*table, render));
+      auto perception = perceive(frames.back(), *camera, *table, options_.perception);
+      if (!perception) return perception.failure();
+      cameras.push_back(*camera);
+      perceptions.push_back(std::move(perception).value());
+    }
+    std::vector<View> views;
+    for (size_t k = 0; k < frames.size(); ++k) views.push_back({&frames[k], cameras[k]});
+    return perceived_observation(fuse_perceptions(perceptions), views, truth.walls, truth.friction,
                                  options_.perception, options_.unknown, options_.hidden);
   }
 
@@ -40,13 +53,36 @@ class PerceivedObserver final : public Observer {
 
 }  // namespace
 
-Observation perceived_observation(const Perception& perception, const View& view,
+Perception fuse_perceptions(const std::vector<Perception>& perceptions) {
+  if (perceptions.size() == 1) return perceptions.front();
+  Perception out;
+  for (const Perception& p : perceptions)
+    for (const PerceivedBox& b : p.boxes) {
+      auto same = std::find_if(out.boxes.begin(), out.boxes.end(),
+                               [&](const PerceivedBox& o) { return o.box.id == b.box.id; });
+      if (same == out.boxes.end())
+        out.boxes.push_back(b);
+      else if (b.pixels > same->pixels)
+        *same = b;
+    }
+  std::sort(out.boxes.begin(), out.boxes.end(),
+            [](const PerceivedBox& a, const PerceivedBox& b) { return a.box.id < b.box.id; });
+  for (int id : perceptions.front().unseen)
+    if (std::none_of(out.boxes.begin(), out.boxes.end(),
+                     [&](const PerceivedBox& b) { return b.box.id == id; }))
+      out.unseen.push_back(id);
+  return out;
+}
+
+Observation perceived_observation(const Perception& perception, const std::vector<View>& views,
                                   const std::vector<Plane>& walls, double friction,
                                   const PerceptionOptions& perception_options,
                                   const UnknownOptions& unknown, const HiddenOptions& hidden) {
   Observation obs;
   obs.knowledge = Knowledge::kPerceived;
-  obs.viewpoint = view.camera.position();
+  obs.viewpoint = views.front().camera.position();
+  for (size_t k = 1; k < views.size(); ++k)
+    obs.more_viewpoints.push_back(views[k].camera.position());
   obs.walls = walls;
   obs.friction = friction;
   std::vector<Box> known;
@@ -61,7 +97,7 @@ Observation perceived_observation(const Perception& perception, const View& view
     known.push_back(b.box);
   }
   infer_contacts(obs, perception_options.contact_tolerance);
-  obs.unknown = occupancy_space({view}, known, unknown);
+  obs.unknown = occupancy_space(views, known, unknown);
   infer_hidden(obs, hidden);
   return obs;
 }

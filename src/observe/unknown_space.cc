@@ -34,9 +34,14 @@ Eigen::Vector3d face_normal(const Box& box, int face) {
   return sign * box.rotation().col(face / 2);
 }
 
-double unknown_beside(const UnknownSpace& unknown, const Box& box, int face, double depth) {
-  // Samples on a grid over the face (cells no finer than the map's, at most 8 per edge) and
-  // through the slab (at most 4 layers): enough to tell a sliver from room for a box.
+namespace {
+
+// The sample points of unknown_beside: a grid over the face (cells no finer than the map's, at
+// most 8 per edge) and through the slab (at most 4 layers), enough to tell a sliver from room
+// for a box. Calls `visit` with each point; returns how many there are.
+template <typename Visit>
+int sample_beside(const UnknownSpace& unknown, const Box& box, int face, double depth,
+                  Visit visit) {
   const int axis = face / 2, a = (axis + 1) % 3, b = (axis + 2) % 3;
   const Eigen::Matrix3d R = box.rotation();
   const Eigen::Vector3d h = box.half_size(), n = face_normal(box, face);
@@ -45,16 +50,55 @@ double unknown_beside(const UnknownSpace& unknown, const Box& box, int face, dou
     return std::clamp(static_cast<int>(std::ceil(length / r)), 1, 8);
   };
   const int na = count(2 * h[a]), nb = count(2 * h[b]), nd = std::clamp(count(depth), 1, 4);
-  int hits = 0;
   for (int i = 0; i < na; ++i)
     for (int j = 0; j < nb; ++j)
       for (int k = 0; k < nd; ++k) {
         const double sa = -h[a] + 2 * h[a] * (i + 0.5) / na;
         const double sb = -h[b] + 2 * h[b] * (j + 0.5) / nb;
         const Eigen::Vector3d on_face = box.position + h[axis] * n + sa * R.col(a) + sb * R.col(b);
-        hits += unknown.unknown(on_face + depth * (k + 0.5) / nd * n);
+        visit(on_face + depth * (k + 0.5) / nd * n);
       }
-  return 4 * h[a] * h[b] * depth * hits / (na * nb * nd);
+  return na * nb * nd;
+}
+
+class SeenByNone final : public UnknownSpace {
+ public:
+  explicit SeenByNone(std::vector<std::shared_ptr<const UnknownSpace>> views)
+      : views_(std::move(views)) {}
+  bool unknown(const Eigen::Vector3d& p) const override {
+    return std::all_of(views_.begin(), views_.end(), [&](const auto& v) { return v->unknown(p); });
+  }
+  double resolution() const override { return views_.front()->resolution(); }
+  Eigen::AlignedBox3d region() const override { return views_.front()->region(); }
+
+ private:
+  std::vector<std::shared_ptr<const UnknownSpace>> views_;
+};
+
+}  // namespace
+
+double unknown_beside(const UnknownSpace& unknown, const Box& box, int face, double depth) {
+  int hits = 0;
+  const int samples = sample_beside(unknown, box, face, depth,
+                                    [&](const Eigen::Vector3d& p) { hits += unknown.unknown(p); });
+  const int axis = face / 2;
+  const Eigen::Vector3d h = box.half_size();
+  return 4 * h[(axis + 1) % 3] * h[(axis + 2) % 3] * depth * hits / samples;
+}
+
+std::vector<Eigen::Vector3d> unknown_points_beside(const UnknownSpace& unknown, const Box& box,
+                                                   int face, double depth) {
+  std::vector<Eigen::Vector3d> out;
+  sample_beside(unknown, box, face, depth, [&](const Eigen::Vector3d& p) {
+    if (unknown.unknown(p)) out.push_back(p);
+  });
+  return out;
+}
+
+std::shared_ptr<const UnknownSpace> seen_by_none(
+    std::vector<std::shared_ptr<const UnknownSpace>> views) {
+  if (views.size() == 1) return views.front();
+  return std::make_shared<SeenByNone>(std::move(views));
 }
 
 std::string UnknownOptions::invalid_reason() const {

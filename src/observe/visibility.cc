@@ -33,12 +33,16 @@ bool segment_enters(const Box& box, const Eigen::Vector3d& eye, const Eigen::Vec
 
 }  // namespace
 
+bool sight_blocked(const std::vector<Box>& boxes, const Eigen::Vector3d& eye,
+                   const Eigen::Vector3d& target) {
+  return std::any_of(boxes.begin(), boxes.end(),
+                     [&](const Box& b) { return segment_enters(b, eye, target); });
+}
+
 int visible_vertices(const Scene& scene, size_t box_index, const Eigen::Vector3d& eye) {
   int seen = 0;
   for (const Eigen::Vector3d& v : scene.boxes[box_index].corners()) {
-    const bool blocked = std::any_of(scene.boxes.begin(), scene.boxes.end(),
-                                     [&](const Box& b) { return segment_enters(b, eye, v); });
-    seen += !blocked;
+    seen += !sight_blocked(scene.boxes, eye, v);
   }
   return seen;
 }

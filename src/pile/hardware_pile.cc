@@ -29,7 +29,7 @@ class HardwarePile final : public Pile {
     const double friction = parts_.world ? parts_.world->scene.friction : kDefaultFriction;
     frame_ = std::move(frame).value();
     seen_ =
-        perceived_observation(*perception, {&frame_, camera}, walls, friction, parts_.perception);
+        perceived_observation(*perception, {{&frame_, camera}}, walls, friction, parts_.perception);
     return true;
   }
 
