@@ -66,6 +66,50 @@ TEST(Cli, SelectShowsZeroAndFalseValuesAndTheKnowledgeEnum) {
   EXPECT_NE(c.out.find("\"depth\": 0,"), std::string::npos) << c.out;
 }
 
+// The hidden box of hidden_behind, seen in partial knowledge: the JSON reports the unknown space
+// (its cells on request) and each observed box's hidden evidence; a second view finds box 2.
+TEST(Cli, SelectReportsTheUnknownSpaceAndTakesMoreViews) {
+  const std::string scene = write("hidden.json", scene_to_json(testing::hidden_behind()));
+  const std::string base = "select --scene " + scene + " --selector osea --knowledge partial ";
+  const CliRun r = adom(base + "--viewpoint 5,0,1 --unknown-cells");
+  ASSERT_EQ(r.code, 0) << r.err;
+  v1::SelectResult one;
+  ASSERT_TRUE(io::parse_json(r.out, one));
+  ASSERT_EQ(one.observed_size(), 1);
+  EXPECT_GT(one.unknown().volume(), 0.008);  // box 2 (0.2 m cube) lies wholly in it
+  EXPECT_NEAR(one.unknown().volume(), one.unknown().cells_size() * 8e-6, 1e-12);
+  ASSERT_EQ(one.evidence_size(), 1);
+  EXPECT_TRUE(one.evidence(0).may_carry_hidden());
+  const CliRun two = adom(base + "--viewpoint 5,0,1 --viewpoint -5,0,1");
+  ASSERT_EQ(two.code, 0) << two.err;
+  v1::SelectResult both;
+  ASSERT_TRUE(io::parse_json(two.out, both));
+  EXPECT_EQ(both.observed_size(), 2);
+  EXPECT_EQ(both.more_viewpoints_size(), 1);
+  // --views 2: box 1 could carry unseen mass behind it, so the camera looks again.
+  const CliRun looked = adom(base + "--viewpoint 5,0,1 --views 2");
+  ASSERT_EQ(looked.code, 0) << looked.err;
+  v1::SelectResult again;
+  ASSERT_TRUE(io::parse_json(looked.out, again));
+  EXPECT_EQ(again.more_viewpoints_size(), 1);
+  EXPECT_LT(again.unknown().volume(), one.unknown().volume());
+}
+
+TEST(Cli, RefusesBadViewsAndResolutionsWithASentence) {
+  const std::string base = "select --scene " + support_scene() + " --selector kba ";
+  for (const std::string& bad :
+       {"--knowledge partial --views 0", "--knowledge partial --views 65",
+        "--knowledge partial --unknown-resolution 0", "--knowledge partial --unknown-resolution -1",
+        "--knowledge partial --unknown-resolution 1e-4", "--knowledge partial --viewpoint 1,2",
+        "--knowledge partial --viewpoint 0,0,0.1",  // inside box 1
+        "--knowledge perceived --viewpoint 3,0,1 --viewpoint 0,0,0.2"}) {
+    const CliRun r = adom(base + bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << bad;
+    EXPECT_NE(r.err.find("adom: "), std::string::npos) << bad;
+  }
+}
+
 TEST(Cli, PluginSelectorsWorkOnTheCommandLine) {
   const std::string plugins = std::string("--plugin-dir ") + ADOM_PLUGIN_DIR + " ";
   const CliRun list = adom(plugins + "selectors");

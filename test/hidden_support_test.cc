@@ -225,3 +225,32 @@ TEST(NewSelectors, WarmStartedRanksEqualColdOnes) {
 
 }  // namespace
 }  // namespace adom
+
+namespace adom {
+namespace {
+
+// Perceived knowledge: box 2 is perceived 3 cm above box 1, farther than the 1 cm contact
+// tolerance. Seen by 40 marker pixels, box 1's pose is known only to its half diagonal times
+// 30/40, and the contact is kept as uncertain; seen by 40,000, it is dropped.
+TEST(PoseUncertainty, KeepsAContactPossibleWithinItAsUncertain) {
+  for (const auto& [pixels, kept] : {std::pair{40, true}, std::pair{40000, false}}) {
+    Perception p;
+    p.boxes.push_back({aligned_box(1, Eigen::Vector3d::Constant(0.4), 0, 0, 0), pixels, 0.0});
+    p.boxes.push_back({aligned_box(2, Eigen::Vector3d::Constant(0.3), 0, 0, 0.43), 40000, 0.0});
+    const Frame none;
+    const Observation obs =
+        perceived_observation(p, {{&none, CameraModel{}}}, {}, kDefaultFriction, {});
+    const double expected = 0.5 * std::sqrt(3 * 0.16) * std::min(1.0, 30.0 / pixels);
+    EXPECT_NEAR(obs.boxes[0].pose_uncertainty, expected, 1e-12);
+    const auto& contacts = obs.boxes[1].contacts;
+    const auto on_1 = std::find_if(contacts.begin(), contacts.end(),
+                                   [](const Contact& c) { return c.other == 1; });
+    EXPECT_EQ(on_1 != contacts.end(), kept) << pixels;
+    if (on_1 != contacts.end()) EXPECT_TRUE(on_1->uncertain);
+    for (const Contact& c : obs.boxes[0].contacts)
+      if (c.other == kGroundId) EXPECT_FALSE(c.uncertain);  // resting on it: certain
+  }
+}
+
+}  // namespace
+}  // namespace adom

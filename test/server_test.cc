@@ -206,6 +206,23 @@ TEST(Server, CreatesAGeneratedPileAndObservesItPartially) {
     }
   }
   EXPECT_GT(contacts[1], contacts[0]);
+
+  // The unknown space and each box's hidden evidence are the library's, cells on request.
+  oreq.mutable_knowledge()->set_hidden_contacts_known(false);
+  oreq.set_unknown_cells(true);
+  ASSERT_TRUE(rpc(*t.stub, &Stub::Observe, oreq, obs).ok());
+  ObserveOptions options;
+  options.knowledge = Knowledge::kPartial;
+  const auto expected = observe(pile->pile, options);
+  ASSERT_TRUE(expected && expected->unknown);
+  EXPECT_EQ(obs.unknown().cells_size(), static_cast<int>(expected->unknown->cells().size()));
+  EXPECT_DOUBLE_EQ(obs.unknown().volume(), expected->unknown->volume());
+  EXPECT_DOUBLE_EQ(obs.unknown().resolution(), 0.02);
+  for (int i = 0; i < obs.objects_size(); ++i) {
+    EXPECT_EQ(obs.objects(i).evidence().may_carry_hidden(), expected->boxes[i].may_carry_hidden);
+    EXPECT_EQ(obs.objects(i).evidence().supported_by_hidden(),
+              expected->boxes[i].supported_by_hidden);
+  }
 }
 
 // Every class of bad scene the file parser rejects is INVALID_ARGUMENT over the wire too.
@@ -288,6 +305,14 @@ TEST(Server, AnswersBadRequestsWithTheirStatusCodes) {
   v->clear_z();
   EXPECT_EQ(rpc(*t.stub, &Stub::SelectObject, inside, sel).error_code(),
             StatusCode::INVALID_ARGUMENT);
+  for (const double resolution : {0.0, -0.02, 1e-5, 0.5}) {
+    auto coarse = select_request(id, "osea");
+    coarse.mutable_knowledge()->set_mode(v1::KNOWLEDGE_MODE_PARTIAL);
+    coarse.mutable_knowledge()->set_unknown_resolution(resolution);
+    const grpc::Status s = rpc(*t.stub, &Stub::SelectObject, coarse, sel);
+    EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT) << resolution;
+    EXPECT_NE(s.error_message().find("resolution"), std::string::npos) << s.error_message();
+  }
 
   v1::RemoveObjectRequest rreq;
   rreq.set_session_id(id);
