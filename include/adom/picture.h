@@ -23,6 +23,12 @@ std::vector<uint8_t> annotated_picture(const Frame& frame, const std::vector<int
                                        const CameraModel& camera, const Scene& scene,
                                        const std::optional<PictureArrow>& arrow);
 
+/// Tints `rgb` (the picture of `camera`, RGB) where unknown cells (centres, edge `resolution`)
+/// lie along a pixel's ray, seen through the boxes: violet, more opaque (up to 60%) the more
+/// cells the ray crosses.
+void draw_unknown(std::vector<uint8_t>& rgb, const CameraModel& camera,
+                  const std::vector<Eigen::Vector3d>& cells, double resolution);
+
 /// `camera` with its focal lengths scaled so that the scene's boxes fill about `fill` of the
 /// image (the principal point kept).
 CameraModel framing(const CameraModel& camera, const Scene& scene, double fill = 0.8);

@@ -8,6 +8,7 @@
 #include "adom/io/png.h"
 #include "adom/io/proto.h"
 #include "adom/io/rig_files.h"
+#include "adom/observation.h"
 #include "adom/perception.h"
 #include "adom/picture.h"
 #include "adom/render.h"
@@ -44,8 +45,19 @@ int render(const RigCommands& c, const Scene& scene) {
   options.illustration = true;
   options.highlight = c.highlight;
   const Frame frame = render_frame(scene, camera, nullptr, options);
-  write_rgb(c.out, frame,
-            annotated_picture(frame, render_ids(scene, camera), camera, scene, arrow));
+  std::vector<uint8_t> picture =
+      annotated_picture(frame, render_ids(scene, camera), camera, scene, arrow);
+  if (!c.unknown.empty()) {
+    // What a camera at the default viewpoint has not seen, drawn over this picture.
+    ObserveOptions observing;
+    observing.knowledge = need(knowledge_from_string(c.unknown));
+    if (observing.knowledge == Knowledge::kFull)
+      throw BadInput{"--unknown: full knowledge has no unknown space (partial or perceived)"};
+    const Observation seen = need(observe(scene, observing));
+    if (seen.unknown)
+      draw_unknown(picture, camera, seen.unknown->cells(), seen.unknown->resolution());
+  }
+  write_rgb(c.out, frame, std::move(picture));
   return 0;
 }
 
@@ -109,6 +121,9 @@ void add_rig_commands(CLI::App& app, RigCommands& c) {
       ->delimiter(',');
   c.render->add_option("--width", c.width, "picture width in pixels (height 3/4 of it)")
       ->capture_default_str();
+  c.render->add_option("--unknown", c.unknown,
+                       "partial|perceived: draw, translucent, what a camera at the default "
+                       "viewpoint has not seen (docs/unknown-space.md)");
 
   c.exporter = app.add_subcommand(
       "export", "write a pile as a 3-D model for glTF viewers (each box a node named by its id)");

@@ -22,6 +22,7 @@ struct RigCommands {
   int noise = 0;
   uint64_t noise_seed = 1;
   double inflate = 1.0;
+  std::string unknown;  // render: draw the unknown space of this knowledge mode
 
   bool parsed() const { return render->parsed() || perceive->parsed() || exporter->parsed(); }
 };

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "adom/picture.h"
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -72,6 +74,35 @@ CameraModel framing(const CameraModel& camera, const Scene& scene, double fill) 
   CameraModel out = camera;
   if (reach > 0) out.intrinsics.fx *= fill / reach, out.intrinsics.fy *= fill / reach;
   return out;
+}
+
+void draw_unknown(std::vector<uint8_t>& rgb, const CameraModel& camera,
+                  const std::vector<Eigen::Vector3d>& cells, double resolution) {
+  const int w = camera.intrinsics.width, h = camera.intrinsics.height;
+  std::vector<uint16_t> count(static_cast<size_t>(w) * h, 0);
+  const Eigen::Isometry3d X_CW = camera.X_WC.inverse();
+  for (const Eigen::Vector3d& p : cells) {
+    const Eigen::Vector3d c = X_CW * p;
+    if (c.z() <= 1e-6) continue;
+    const double u = camera.intrinsics.fx * c.x() / c.z() + camera.intrinsics.cx;
+    const double v = camera.intrinsics.fy * c.y() / c.z() + camera.intrinsics.cy;
+    const double half = 0.5 * camera.intrinsics.fx * resolution / c.z();
+    for (int y = std::max(0, static_cast<int>(v - half));
+         y <= std::min(h - 1, static_cast<int>(v + half)); ++y)
+      for (int x = std::max(0, static_cast<int>(u - half));
+           x <= std::min(w - 1, static_cast<int>(u + half)); ++x) {
+        uint16_t& n = count[static_cast<size_t>(y) * w + x];
+        if (n < 1000) ++n;
+      }
+  }
+  constexpr double kViolet[3] = {140, 40, 220};
+  for (size_t i = 0; i < count.size(); ++i) {
+    if (count[i] == 0) continue;
+    const double alpha = 0.6 * (1.0 - std::pow(0.97, count[i]));
+    for (int k = 0; k < 3; ++k)
+      rgb[3 * i + k] =
+          static_cast<uint8_t>(std::lround((1 - alpha) * rgb[3 * i + k] + alpha * kViolet[k]));
+  }
 }
 
 }  // namespace adom
