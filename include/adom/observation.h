@@ -28,7 +28,7 @@ Result<Knowledge> knowledge_from_string(const std::string& name);
 
 /// How the unknown space is read for hidden supports and hidden loads (docs/unknown-space.md).
 struct HiddenOptions {
-  double reach = 0.15;              // m: the slab beside a face in which an unseen box could rest
+  double reach = 0.3;               // m: the slab beside a face in which an unseen box could rest
   double min_volume = 0.004;        // m^3: unknown room in that slab that could hold part of a box
   double balance_tolerance = 0.01;  // of the box's weight: unheld load still called balanced
   double up_tolerance = 0.05;       // a face normal with z below -this is a bottom face

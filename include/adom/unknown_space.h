@@ -58,7 +58,7 @@ std::shared_ptr<const UnknownSpace> seen_by_none(
 
 struct UnknownOptions {
   std::optional<double> resolution;  // m; empty: the knowledge mode's default (above)
-  double margin = 0.2;  // m: the unknown space is clipped to this far around observed boxes
+  double margin = 0.3;  // m: the unknown space is clipped to this far around observed boxes
   // Perceived: every stride-th pixel of a frame's rows and columns is a ray (then bundled: one
   // per cell the rays leave the region by).
   int stride = 1;
