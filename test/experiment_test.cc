@@ -113,7 +113,8 @@ TEST_F(Experiment, CsvHasOneRowPerRemainingBoxOrRefusal) {
 
 TEST_F(Experiment, TableMeansEqualMeansRecomputedFromTheCsv) {
   const auto rows = csv_fields(read(fixture() + "/results.csv"));
-  std::map<std::string, std::pair<double, int>> du;  // "KBA partial" -> sum, count
+  std::map<std::string, std::pair<double, int>> du;        // "KBA partial" -> sum, count
+  std::map<std::string, std::set<std::string>> disturbed;  // piles with a box moved > 1 J
   for (size_t i = 1; i < rows.size(); ++i) {
     if (rows[i][6] == "1") continue;
     std::string name = rows[i][3];
@@ -121,17 +122,20 @@ TEST_F(Experiment, TableMeansEqualMeansRecomputedFromTheCsv) {
     auto& acc = du[name + " " + rows[i][4]];
     acc.first += std::stod(rows[i][10]);
     acc.second += 1;
+    if (std::stod(rows[i][10]) > 1.0) disturbed[name + " " + rows[i][4]].insert(rows[i][0]);
   }
   const std::string table = read(fixture() + "/table1.md");
   std::istringstream in(table);
-  std::vector<std::string> head, means;
+  std::vector<std::string> head, means, moved;
   for (std::string line; std::getline(in, line);) {
     std::vector<std::string> cells;
     std::stringstream ls(line);
     for (std::string cell; std::getline(ls, cell, '|');) cells.push_back(cell);
     if (line.rfind("| |", 0) == 0 && head.empty()) head = cells;
     if (line.rfind("| Mean dU (J)", 0) == 0 && means.empty()) means = cells;
+    if (line.rfind("| Piles with a box moved > 1 J", 0) == 0) moved = cells;
   }
+  ASSERT_EQ(moved.size(), 8u);
   ASSERT_EQ(head.size(), 8u);
   ASSERT_EQ(means.size(), 8u);
   for (size_t c = 2; c < 8; ++c) {
@@ -140,6 +144,7 @@ TEST_F(Experiment, TableMeansEqualMeansRecomputedFromTheCsv) {
     const double mean = du[name].first / du[name].second;
     EXPECT_NEAR(std::stod(means[c]), mean, 0.006 * mean + 1e-300)
         << name;  // the table prints 3 digits
+    EXPECT_EQ(std::stoi(moved[c]), static_cast<int>(disturbed[name].size())) << name;
   }
 }
 

@@ -22,9 +22,13 @@ struct Stats {
   }
 };
 
+// A pile is disturbed when its removal moved some remaining box by more than this (J).
+constexpr double kDisturbed = 1.0;
+
 struct Column {
   Stats seconds, dU, dS;
   int piles = 0, refused = 0, unsettled = 0;
+  std::set<int> disturbed;  // piles with a box moved by more than kDisturbed
 };
 
 std::string num(double x) {
@@ -84,6 +88,7 @@ std::string table1_markdown(const std::vector<ResultRow>& rows, const Experiment
       c.unsettled += !r.refused() && !r.rest;
     }
     if (r.object) c.dU.add(r.dU), c.dS.add(r.dS);
+    if (r.object && r.dU > kDisturbed) c.disturbed.insert(r.pile);
   }
 
   std::vector<Key> keys;
@@ -138,6 +143,8 @@ std::string table1_markdown(const std::vector<ResultRow>& rows, const Experiment
   out += line("% increase", increase(ds));
   out += line("Sum dS (m)", [&](const Key&, const Column& c) { return num(ds(c).sum); });
   out += line("Piles", [&](const Key&, const Column& c) { return std::to_string(c.piles); });
+  out += line("Piles with a box moved > 1 J",
+              [&](const Key&, const Column& c) { return std::to_string(c.disturbed.size()); });
   out += line("Refused (no safe option)",
               [&](const Key&, const Column& c) { return std::to_string(c.refused); });
   out += line("Not at rest after removal",
