@@ -15,6 +15,11 @@
 namespace adom {
 namespace {
 
+// GLPK keeps an environment per thread (thread-local in Debian's build) and frees it only when
+// asked, which frees every problem of the thread: it is asked when the thread's last problem goes
+// (server threads come and go; their environments must not leak).
+thread_local int live_problems = 0;
+
 struct Column {
   std::vector<int> rows;  // 1-based
   std::vector<double> values;
@@ -53,7 +58,7 @@ UnheldLoadProblem::UnheldLoadProblem(const std::vector<StaticBody>& bodies,
     : bodies_(static_cast<int>(bodies.size())),
       sides_(std::max(3, cone_sides)),
       contacts_(contacts),
-      lp_(glp_create_prob()) {
+      lp_((++live_problems, glp_create_prob())) {
   auto add = [](Column& col, int body, const StaticBody& b, const Eigen::Vector3d& p,
                 const Eigen::Vector3d& f) {
     const Eigen::Vector3d t = (p - b.centroid).cross(f) / b.scale;
@@ -103,7 +108,10 @@ UnheldLoadProblem::UnheldLoadProblem(const std::vector<StaticBody>& bodies,
   glp_load_matrix(lp, static_cast<int>(ia.size()) - 1, ia.data(), ja.data(), ar.data());
 }
 
-UnheldLoadProblem::~UnheldLoadProblem() { glp_delete_prob(static_cast<glp_prob*>(lp_)); }
+UnheldLoadProblem::~UnheldLoadProblem() {
+  glp_delete_prob(static_cast<glp_prob*>(lp_));
+  if (--live_problems == 0) glp_free_env();
+}
 
 double UnheldLoadProblem::optimise() {
   glp_prob* lp = static_cast<glp_prob*>(lp_);
