@@ -21,7 +21,7 @@ RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=
 FROM ${RUNTIME_BASE}
 RUN apt-get update \
  && apt-get install -y --no-install-recommends libgrpc++1.51 libprotobuf32 libsimbody3.7 libfcl0.7 \
-      libspdlog1.10 libfmt9 \
+      libspdlog1.10 libfmt9 liboctomap1.9 libglpk40 \
  && apt-get clean && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --home-dir /var/lib/adom --create-home adom
 COPY --from=build /out/ /usr/local/
