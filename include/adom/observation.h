@@ -89,6 +89,9 @@ struct Observation {
   std::shared_ptr<const UnknownSpace> unknown;  // none in full knowledge
 
   const ObservedBox* find(int id) const;
+  /// The friction of a contact with body `other` (contacts.h ids): a wall's own when it has one,
+  /// else the observation's.
+  double friction_with(int other) const;
   /// The observed boxes as a scene (for a selector that simulates what it sees).
   Scene as_scene() const;
 };

@@ -15,7 +15,7 @@ class FullObserver final : public Observer {
     obs.friction = truth.friction;
     obs.walls = truth.walls;
     obs.viewpoint = options_.viewpoint.value_or(default_viewpoint(truth));
-    for (const Box& b : truth.boxes) obs.boxes.push_back({b, 8, {}});
+    for (const Box& b : truth.boxes) obs.boxes.emplace_back().box = b;
     infer_contacts(obs, options_.contact_tolerance);
     return obs;
   }

@@ -13,14 +13,6 @@
 namespace adom {
 namespace {
 
-double support_friction(const Observation& obs, int other) {
-  if (other < 0) {
-    const size_t wall = static_cast<size_t>(-other - 1);
-    if (wall < obs.walls.size()) return obs.walls[wall].friction.value_or(obs.friction);
-  }
-  return obs.friction;
-}
-
 // Points spread over face `face` (3 x 3, inset from its edges) that border unknown space.
 std::vector<Eigen::Vector3d> points_bordering_unknown(const UnknownSpace& unknown, const Box& box,
                                                       int face) {
@@ -43,8 +35,7 @@ void infer_support(const Observation& obs, ObservedBox& ob, const HiddenOptions&
   std::vector<PointContact> seen;
   for (const Contact& c : ob.contacts)
     for (const Eigen::Vector3d& p : c.points)
-      seen.push_back(
-          {0, -1, p, -c.normal, c.other > 0 ? obs.friction : support_friction(obs, c.other)});
+      seen.push_back({0, -1, p, -c.normal, obs.friction_with(c.other)});
   const double weight = box.mass() * kGravity;
   if (unheld_load(body, seen).load <= options.balance_tolerance * weight) return;
   ob.supported_by_hidden = true;

@@ -46,6 +46,12 @@ const ObservedBox* Observation::find(int id) const {
   return it == boxes.end() ? nullptr : &*it;
 }
 
+double Observation::friction_with(int other) const {
+  const size_t wall =
+      other < 0 && other != kUnseenId ? static_cast<size_t>(-other - 1) : walls.size();
+  return wall < walls.size() ? walls[wall].friction.value_or(friction) : friction;
+}
+
 Scene Observation::as_scene() const {
   Scene s;
   s.friction = friction;

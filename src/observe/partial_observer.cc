@@ -28,8 +28,11 @@ class PartialObserver final : public Observer {
       int visible = 0;
       for (const Eigen::Vector3d& eye : *eyes)
         visible = std::max(visible, visible_vertices(truth, i, eye));
-      if (visible >= options_.min_visible_vertices)
-        obs.boxes.push_back({truth.boxes[i], visible, {}});
+      if (visible >= options_.min_visible_vertices) {
+        ObservedBox& seen = obs.boxes.emplace_back();
+        seen.box = truth.boxes[i];
+        seen.visible_vertices = visible;
+      }
     }
     if (options_.hidden_contacts_known) {
       const std::vector<BoxContacts> contacts = find_contacts(truth, options_.contact_tolerance);

@@ -34,18 +34,11 @@ void observed_problem(const Observation& obs, bool hidden, std::vector<StaticBod
       if (obs.boxes[i].box.id == id) return static_cast<int>(i);
     return -1;
   };
-  auto friction = [&](int other) {
-    if (other < 0 && other != kUnseenId) {
-      const size_t wall = static_cast<size_t>(-other - 1);
-      if (wall < obs.walls.size()) return obs.walls[wall].friction.value_or(obs.friction);
-    }
-    return obs.friction;
-  };
   for (size_t i = 0; i < obs.boxes.size(); ++i) {
     const ObservedBox& ob = obs.boxes[i];
     auto add = [&](const Contact& c, int other) {
       for (const Eigen::Vector3d& p : c.points)
-        contacts.push_back({static_cast<int>(i), other, p, -c.normal, friction(c.other)});
+        contacts.push_back({static_cast<int>(i), other, p, -c.normal, obs.friction_with(c.other)});
     };
     for (const Contact& c : ob.contacts) {
       const int j = c.other > 0 ? observed_index(c.other) : -1;
