@@ -60,6 +60,7 @@ add_library(adom
   observe/full_observer.cc
   observe/partial_observer.cc
   observe/perceived_observer.cc
+  observe/pose_refinement.cc
   observe/visibility.cc
   observe/unknown_space.cc
   observe/shadow_space.cc

@@ -17,6 +17,7 @@ add_executable(adom_tests
   statics_test.cc
   unknown_space_test.cc
   hidden_support_test.cc
+  pose_refinement_test.cc
   observer_conformance_test.cc
   gltf_test.cc
   mujoco_box_box_guard_test.cc

@@ -95,6 +95,27 @@ TEST(Cli, SelectReportsTheUnknownSpaceAndTakesMoreViews) {
   EXPECT_LT(again.unknown().volume(), one.unknown().volume());
 }
 
+// --refine-poses reaches the perceived observer: Fig. 2 through Kinect-like noise perceives the
+// plank 5 cm too low, inside what it leans on, and DBA simulates the motion of that overlap in
+// every rollout. Refined, the same three boxes are observed and DBA's rank of every box falls
+// (in truth removing the plank moves the others by 0.16 J; perceived: 2.6 J raw, 0.95 refined).
+TEST(Cli, SelectRefinesPerceivedPosesOnRequest) {
+  const std::string scene = write("fig2.json", scene_to_json(testing::fig2_scene()));
+  const std::string base = "select --scene " + scene +
+                           " --selector dba --engine mujoco --knowledge perceived --depth-noise "
+                           "1.425e-3";
+  const CliRun raw = adom(base);
+  const CliRun refined = adom(base + " --refine-poses");
+  ASSERT_EQ(raw.code, 0) << raw.err;
+  ASSERT_EQ(refined.code, 0) << refined.err;
+  v1::SelectResult a, b;
+  ASSERT_TRUE(io::parse_json(raw.out, a));
+  ASSERT_TRUE(io::parse_json(refined.out, b));
+  ASSERT_EQ(a.ranks_size(), 3);
+  ASSERT_EQ(b.ranks_size(), 3);
+  for (int i = 0; i < 3; ++i) EXPECT_LT(b.ranks(i).rank(), a.ranks(i).rank()) << i;
+}
+
 TEST(Cli, RefusesBadViewsAndResolutionsWithASentence) {
   const std::string base = "select --scene " + support_scene() + " --selector kba ";
   for (const std::string& bad :

@@ -32,9 +32,10 @@ struct ExperimentSpec {
   int shard = 0, shards = 1;           // this run does piles k with (k - 1) % shards == shard
   int threads = 0;                     // piles in parallel; 0: one per core
   bool hidden_contacts_known = false;  // partial knowledge's reading (ObserveOptions)
-  int views = 1;           // partial and perceived knowledge: views at most (select_with_views)
-  bool timing = true;      // false: runtimes recorded as 0, so outputs compare byte for byte
-  std::string piles_from;  // a directory of saved piles (DIR/piles/); empty: generate
+  int views = 1;              // partial and perceived knowledge: views at most (select_with_views)
+  bool refine_poses = false;  // perceived knowledge: PerceptionOptions::refine_poses
+  bool timing = true;         // false: runtimes recorded as 0, so outputs compare byte for byte
+  std::string piles_from;     // a directory of saved piles (DIR/piles/); empty: generate
   PhysicsParams physics;
 
   /// Why this spec cannot run (unknown selector, bad parameter, bad shard...), or "".

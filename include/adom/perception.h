@@ -10,6 +10,7 @@
 
 #include "adom/camera.h"
 #include "adom/markers.h"
+#include "adom/pose_refinement.h"
 #include "adom/result.h"
 #include "adom/scene.h"
 
@@ -26,6 +27,10 @@ struct PerceptionOptions {
   // uncertainty_pixels / n)) from where it is perceived; contacts within that are kept as
   // uncertain (docs/unknown-space.md). 0: poses are taken as exact.
   double uncertainty_pixels = 30.0;
+  // Perceived poses pushed out of each other and lowered onto what lies just below them before
+  // contacts are inferred (pose_refinement.h).
+  bool refine_poses = false;
+  RefineOptions refine;
   std::string invalid_reason() const;
 };
 

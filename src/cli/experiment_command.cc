@@ -47,6 +47,7 @@ ExperimentSpec spec_from(const ExperimentCommand& c) {
   spec.timing = !c.no_timing;
   spec.hidden_contacts_known = c.hidden_contacts_known;
   spec.views = c.views;
+  spec.refine_poses = c.refine_poses;
   spec.piles_from = c.piles_from;
   spec.physics = physics_from(c.physics);
   if (auto e = spec.invalid_reason(); !e.empty()) throw BadInput{e};
@@ -116,6 +117,9 @@ void add_experiment_command(CLI::App& app, ExperimentCommand& c) {
   c.run->add_flag("--hidden-contacts-known", c.hidden_contacts_known,
                   "partial knowledge: observed boxes' contacts with hidden boxes are known "
                   "(docs/selectors.md)");
+  c.run->add_flag("--refine-poses", c.refine_poses,
+                  "perceived knowledge: push perceived boxes out of each other and lower them onto "
+                  "what lies just below before reasoning (docs/unknown-space.md)");
   c.run->add_flag("--no-timing", c.no_timing,
                   "record runtimes as 0 so that outputs compare byte for byte");
   c.run->add_option("--out", c.out, "output directory (rerun with the same flags to resume)");

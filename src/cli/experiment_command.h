@@ -21,6 +21,7 @@ struct ExperimentCommand {
   std::string out, piles_from;
   bool no_timing = false;
   bool hidden_contacts_known = false;
+  bool refine_poses = false;
   int views = 1;
   std::vector<std::string> merge_dirs;
   PhysicsOptions physics;

@@ -157,6 +157,9 @@ int main(int argc, char** argv) {
   sel->add_option("--depth-noise", observe_options.depth_noise,
                   "perceived knowledge: depth noise k in sigma = k z^2, 1/m (1.425e-3: Kinect)")
       ->capture_default_str();
+  sel->add_flag("--refine-poses", observe_options.perception.refine_poses,
+                "perceived knowledge: push perceived boxes out of each other and lower them onto "
+                "what lies just below before reasoning (docs/unknown-space.md)");
   sel->add_option("--unknown-resolution", observe_options.unknown.resolution,
                   "partial and perceived knowledge: the unknown space's cell edge, m, in "
                   "[0.005, 0.1] (default 0.02 partial, 0.03 perceived; docs/unknown-space.md)");

@@ -59,6 +59,7 @@ v1::ExperimentManifest manifest_of(const ExperimentSpec& spec) {
   m.set_timing(spec.timing);
   m.set_hidden_contacts_known(spec.hidden_contacts_known);
   if (spec.views != 1) m.set_views(spec.views);
+  m.set_refine_poses(spec.refine_poses);
   m.set_shard(spec.shard);
   m.set_shards(spec.shards);
   m.set_engine(spec.physics.engine);
@@ -90,6 +91,7 @@ ExperimentSpec spec_of(const v1::ExperimentManifest& m) {
   spec.timing = m.timing();
   spec.hidden_contacts_known = m.hidden_contacts_known();
   spec.views = std::max(1, m.views());
+  spec.refine_poses = m.refine_poses();
   spec.physics.engine = m.engine();
   return spec;
 }

@@ -127,6 +127,8 @@ std::string table1_markdown(const std::vector<ResultRow>& rows, const Experiment
          (spec.views > 1 ? "; up to " + std::to_string(spec.views) +
                                " views (a second look while the pick could carry unseen mass)"
                          : std::string()) +
+         (spec.refine_poses ? "; perceived poses refined (pushed apart, lowered onto supports)"
+                            : std::string()) +
          ". Physics: the " + spec.physics.engine +
          " engine (experiment.json lists every parameter). % increase is N/A where the "
          "full-knowledge mean is below 1e-6 (J or m: integration noise).\n\n";

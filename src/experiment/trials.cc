@@ -56,6 +56,7 @@ Result<std::vector<ResultRow>> run_trials(const Scene& pile, int pile_index,
       ObserveOptions options;
       options.knowledge = mode;
       options.hidden_contacts_known = spec.hidden_contacts_known;
+      options.perception.refine_poses = spec.refine_poses;
       const auto looked =
           select_with_views(pile, options, **selector, spec.views, {}, StopCondition{});
       if (!looked) return Error{"pile " + std::to_string(pile_index) + ": " + looked.error()};

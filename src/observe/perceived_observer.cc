@@ -94,8 +94,18 @@ Observation perceived_observation(const Perception& perception, const std::vecto
     ob.pose_uncertainty = perception_options.uncertainty_pixels > 0
                               ? 3.0 * b.plane_rms + b.box.half_size().norm() * std::min(1.0, seen)
                               : 0.0;
-    known.push_back(b.box);
   }
+  if (perception_options.refine_poses) {
+    std::vector<Box> boxes;
+    std::vector<double> uncertainty;
+    for (const ObservedBox& ob : obs.boxes) {
+      boxes.push_back(ob.box);
+      uncertainty.push_back(ob.pose_uncertainty);
+    }
+    refine_poses(boxes, uncertainty, walls, perception_options.refine);
+    for (size_t i = 0; i < boxes.size(); ++i) obs.boxes[i].box = boxes[i];
+  }
+  for (const ObservedBox& ob : obs.boxes) known.push_back(ob.box);
   infer_contacts(obs, perception_options.contact_tolerance);
   obs.unknown = occupancy_space(views, known, unknown);
   infer_hidden(obs, hidden);

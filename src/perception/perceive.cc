@@ -126,7 +126,7 @@ std::string PerceptionOptions::invalid_reason() const {
     return "uncertainty_pixels must be in [0, 1e6]";
   if (!(contact_tolerance >= 0.0 && contact_tolerance <= 0.1))
     return "the perceived contact tolerance must be in [0, 0.1] m";
-  return "";
+  return refine.invalid_reason();
 }
 
 Result<Perception> perceive(const Frame& frame, const CameraModel& camera,
