@@ -134,10 +134,34 @@ TEST(HiddenSupport, ABoxOnAHiddenBoxIsSupportedByHiddenFromBelow) {
   double below = 0;  // the pushes that hold its weight come from under its bottom face
   for (const Contact& c : t->hidden_supports) below += c.normal.z() < -0.99;
   EXPECT_GE(below, 3);
-  // okba reads them as its support, as KBA's assumed one: 2 pi, and it is the pick (the wall
-  // carries nothing but has room behind it for an unseen box, T's top is seen).
+  // okba reads them as its support, as KBA's assumed one: 2 pi. But what holds T is unseen
+  // (it may lean on T too): T is an occlusion risk, tier 1, and the wall W, on the seen ground
+  // with only side room behind it (its top is seen), is tier 0 and the pick.
+  EXPECT_TRUE(occlusion_risk(*t));
+  EXPECT_FALSE(occlusion_risk(*obs.find(1)));
   const Selection k = (*default_registry().create("okba"))->rank(obs, {});
-  ASSERT_TRUE(k.selected);
+  ASSERT_EQ(k.ranks.size(), 2u);
+  for (const Rank& r : k.ranks) {
+    EXPECT_EQ(r.tier, r.id == 2 ? 1 : 0) << r.id;
+    if (r.id == 2) EXPECT_NEAR(r.rank, 2 * M_PI, 1e-9);
+  }
+  EXPECT_EQ(k.selected, 1);
+}
+
+TEST(BestOf, TheLowestTierWinsWhateverTheRanksThenTheRankThenTheTieBreak) {
+  std::vector<Rank> ranks{{1, 6.0, true}, {2, 1.0, true}, {3, 1.05, true}, {4, 9.0, false}};
+  ranks[0].tier = 1;
+  ranks[1].tie_break = {0.0, 2.0, 0.0};
+  ranks[2].tie_break = {0.0, 1.0, 0.0};
+  // Box 1 ranks best but is tier 1; box 4 is inexact; 2 and 3 tie within 0.1: the lower
+  // tie_break (3) wins, and without the resolution the better rank (3) does too.
+  EXPECT_EQ(best_of(ranks, true, 0.1), 3);
+  ranks[1].tie_break = {0.0, 0.5, 0.0};
+  EXPECT_EQ(best_of(ranks, true, 0.1), 2);
+  EXPECT_EQ(best_of(ranks, true, 0.0), 3);
+  for (Rank& r : ranks) r.tier = 1;
+  EXPECT_EQ(best_of(ranks, true, 0.0), 1);
+  EXPECT_EQ(best_of(ranks, false, 0.0), 2);
 }
 
 Selection pick(const std::string& selector, const Observation& obs) {

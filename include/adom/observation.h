@@ -129,6 +129,12 @@ Perception fuse_perceptions(const std::vector<Perception>& perceptions);
 /// may_carry_hidden from its contacts and `observation.unknown` (nothing without one).
 void infer_hidden(Observation& observation, const HiddenOptions& options);
 
+/// Whether removing the box could matter to bodies its sensor has not seen: it is
+/// supported_by_hidden (what holds it may lean on it too), or one of its hidden faces is an
+/// upper one (normal within 60 deg of up: something unseen may rest on it). False in full
+/// knowledge. docs/selectors.md measures what it is worth.
+bool occlusion_risk(const ObservedBox& box);
+
 /// An observation of perceived boxes (perception.h, one per box: fused from several views by
 /// fuse_perceptions) in a known environment: their pose uncertainty, their contacts, the unknown
 /// space of the frames (OctoMap) and what it implies.

@@ -21,8 +21,11 @@ struct Rank {
   int id = 0;
   double rank = 0.0;
   bool exact = true;  // false: a lower bound (DBA stopped a rollout that could no longer win)
+  // A class compared before the rank: only boxes of the lowest tier present can win (okba's
+  // occlusion risk, docs/selectors.md). 0 for every box of the paper's selectors.
+  int tier = 0;
   // Among tied ranks the lowest wins (compared in order), then the lowest id.
-  std::array<double, 2> tie_break{};
+  std::array<double, 3> tie_break{};
 };
 
 struct Selection {
@@ -45,9 +48,9 @@ class Selector {
 /// ranks of mirror-image boxes differ in their last bits.
 bool ranks_tied(double a, double b, double resolution = 0.0);
 
-/// Picks the best-ranked box: highest rank when `higher_is_better`, else lowest; among the ranks
-/// tied with the best, the lowest tie_break, then the lowest id. Ignores inexact ranks (they
-/// cannot win).
+/// Picks the best-ranked box of the lowest tier: highest rank when `higher_is_better`, else
+/// lowest; among the ranks tied with the best, the lowest tie_break, then the lowest id. Ignores
+/// inexact ranks (they cannot win).
 std::optional<int> best_of(const std::vector<Rank>& ranks, bool higher_is_better,
                            double resolution = 0.0);
 

@@ -191,6 +191,7 @@ v1::SelectResult to_proto(const std::string& selector, const Observation& obs, c
     o->set_id(r.id);
     o->set_rank(r.rank);
     o->set_exact(r.exact);
+    o->set_tier(r.tier);
   }
   if (sel.direction) *m.mutable_direction() = to_proto(*sel.direction);
   m.set_seconds(sel.seconds);

@@ -71,6 +71,13 @@ void infer_load(const Observation& obs, ObservedBox& ob, const HiddenOptions& op
 
 }  // namespace
 
+bool occlusion_risk(const ObservedBox& box) {
+  constexpr double kUpperFace = 0.5;  // cos 60 deg
+  return box.supported_by_hidden ||
+         std::any_of(box.hidden_faces.begin(), box.hidden_faces.end(),
+                     [&](int face) { return face_normal(box.box, face).z() > kUpperFace; });
+}
+
 std::string HiddenOptions::invalid_reason() const {
   if (!(reach > 0.0 && reach <= 1.0)) return "the hidden reach must be in (0, 1] m";
   if (!(min_volume >= 0.0 && min_volume <= 1.0))

@@ -33,7 +33,10 @@ class Kba final : public Selector {
       const kba::FreeDirections free =
           kba::box_free_directions(b, o_.up_tolerance, o_.assume_support, o_.occlusion);
       Rank r{b.box.id, free.area, true};
-      if (o_.occlusion) r.tie_break = {b.carried_mass_bound, 0.0};
+      if (o_.occlusion) {
+        r.tier = kba::occlusion_tier(b, free.area);
+        r.tie_break = {b.carried_mass_bound, 0.0, 0.0};
+      }
       s.ranks.push_back(r);
       directions.push_back(free.centroid);
     }
@@ -98,6 +101,11 @@ FreeDirections box_free_directions(const ObservedBox& b, double up_tolerance, bo
 }
 
 double tie_area(double area) { return std::round(area * 1e6) * 1e-6; }
+
+int occlusion_tier(const ObservedBox& box, double area) {
+  if (area <= 0.0) return 2;
+  return occlusion_risk(box) ? 1 : 0;
+}
 
 }  // namespace kba
 

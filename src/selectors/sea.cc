@@ -79,7 +79,8 @@ class Sea final : public Selector {
       const kba::FreeDirections free =
           kba::box_free_directions(b, kUpTolerance, true, o_.occlusion);
       Rank r{b.box.id, rank, true};
-      r.tie_break = {-kba::tie_area(free.area), o_.occlusion ? b.carried_mass_bound : 0.0};
+      r.tie_break = {o_.occlusion ? static_cast<double>(kba::occlusion_tier(b, free.area)) : 0.0,
+                     -kba::tie_area(free.area), o_.occlusion ? b.carried_mass_bound : 0.0};
       s.ranks.push_back(r);
       directions.push_back(free.centroid);
     }

@@ -19,11 +19,14 @@ std::optional<int> best_of(const std::vector<Rank>& ranks, bool higher_is_better
   // tied with it: a rule that does not depend on the order of the ranks.
   const Rank* top = nullptr;
   for (const Rank& r : ranks)
-    if (r.exact && (!top || (higher_is_better ? r.rank > top->rank : r.rank < top->rank))) top = &r;
+    if (r.exact &&
+        (!top || r.tier < top->tier ||
+         (r.tier == top->tier && (higher_is_better ? r.rank > top->rank : r.rank < top->rank))))
+      top = &r;
   if (!top) return std::nullopt;
   const Rank* pick = nullptr;
   for (const Rank& r : ranks)
-    if (r.exact && ranks_tied(r.rank, top->rank, resolution) &&
+    if (r.exact && r.tier == top->tier && ranks_tied(r.rank, top->rank, resolution) &&
         (!pick || r.tie_break < pick->tie_break ||
          (r.tie_break == pick->tie_break && r.id < pick->id)))
       pick = &r;

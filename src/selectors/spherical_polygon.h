@@ -31,4 +31,8 @@ FreeDirections box_free_directions(const ObservedBox& box, double up_tolerance, 
 /// bits, and a tie-break must see them as equal.
 double tie_area(double area);
 
+/// okba's and osea's class of a box, compared before its rank (docs/selectors.md): 0 free to
+/// move (area > 0) and no occlusion_risk, 1 free with a risk, 2 not free (area 0).
+int occlusion_tier(const ObservedBox& box, double area);
+
 }  // namespace adom::kba
