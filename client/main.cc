@@ -29,6 +29,8 @@ struct Options {
   std::string session, selector = "kba", scene_path;
   std::string knowledge;  // empty: the session's default (full; perceived for hardware)
   std::vector<double> viewpoint;
+  std::vector<std::vector<double>> more_cameras;  // the simulated rig's further cameras
+  bool refine_poses = false;
   bool hidden_contacts_known = false;
   std::string backend = "simulated", recording, table_path, frames_dir, gltf_path;
   double depth_noise = 0.0;
@@ -151,7 +153,10 @@ void set_rig(adom::v1::CreateSessionRequest& req, const Options& o) {
   }
   adom::v1::SimulatedRig* rig = req.mutable_rig()->mutable_simulated();
   if (!o.viewpoint.empty()) *rig->mutable_viewpoint() = vec3_of(o.viewpoint, "--viewpoint");
+  for (const std::vector<double>& v : o.more_cameras)
+    *rig->add_more_viewpoints() = vec3_of(v, "--more-camera");
   rig->set_depth_noise(o.depth_noise);
+  req.mutable_rig()->set_refine_poses(o.refine_poses);
 }
 
 std::string create(Client& c, const Options& o) {
@@ -376,6 +381,13 @@ int main(int argc, char** argv) {
     cmd->add_option("--depth-noise", o.depth_noise,
                     "hardware, simulated rig: depth noise k, 1/m (1.425e-3: Kinect)")
         ->capture_default_str();
+    cmd->add_option("--more-camera", o.more_cameras,
+                    "hardware, simulated rig: a further camera at x,y,z (m), repeatable (at most "
+                    "7); every look fuses what all cameras perceive")
+        ->delimiter(',')
+        ->allow_extra_args(false);
+    cmd->add_flag("--refine-poses", o.refine_poses,
+                  "hardware: refine perceived poses before reasoning (docs/unknown-space.md)");
     cmd->add_option("--recording", o.recording,
                     "hardware: replay this folder of the server's --recordings-dir");
     cmd->add_option("--table", o.table_path, "hardware, recorded: the dimension table (JSON)");

@@ -127,7 +127,9 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
       if (scene) {
         shown = *scene;
       } else {
-        auto seen = pile->observe({.knowledge = Knowledge::kPerceived});
+        ObserveOptions perceived;
+        perceived.knowledge = Knowledge::kPerceived;
+        auto seen = pile->observe(perceived);
         if (!seen) return fail(status_of(seen.failure()));
         shown = seen->as_scene();
       }

@@ -49,6 +49,7 @@ Status read_knowledge(const v1::Knowledge& k, ObserveOptions& options) {
   options.hidden_contacts_known = k.hidden_contacts_known();
   if (k.has_depth_noise()) options.depth_noise = k.depth_noise();
   if (k.has_unknown_resolution()) options.unknown.resolution = k.unknown_resolution();
+  options.perception.refine_poses = k.refine_poses();
   return Status::OK;
 }
 
@@ -181,6 +182,8 @@ Status PileService::Observe(grpc::ServerContext* ctx, const v1::ObserveRequest* 
       return s;
     res->set_mode(io::to_proto(observation.knowledge));
     *res->mutable_viewpoint() = io::to_proto(observation.viewpoint);
+    for (const Eigen::Vector3d& v : observation.more_viewpoints)
+      *res->add_more_viewpoints() = io::to_proto(v);
     for (const ObservedBox& b : observation.boxes) {
       v1::ObservedObject* o = res->add_objects();
       *o->mutable_box() = io::to_proto(b.box);
@@ -285,7 +288,9 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
     if (truth) {
       shown = *truth;
     } else {
-      auto seen = session->pile->observe({.knowledge = Knowledge::kPerceived});
+      ObserveOptions perceived;
+      perceived.knowledge = Knowledge::kPerceived;
+      auto seen = session->pile->observe(perceived);
       if (seen) shown = seen->as_scene();
     }
     {

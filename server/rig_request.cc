@@ -29,15 +29,30 @@ Result<std::string> recording_folder(const std::string& root, const std::string&
   return folder;
 }
 
-Result<bool> frame_fits(const Camera& camera, long budget) {
-  const Intrinsics k = camera.model().intrinsics;
-  const double bytes = static_cast<double>(k.width) * k.height * kFrameBytesPerPixel;
+// The frames of every camera on the rig, held at once, against the session's budget.
+Result<bool> frames_fit(const RigParts& parts, long budget) {
+  const auto bytes_of = [](const Camera& camera) {
+    const Intrinsics k = camera.model().intrinsics;
+    return static_cast<double>(k.width) * k.height * kFrameBytesPerPixel;
+  };
+  double bytes = bytes_of(*parts.camera);
+  for (const RigCamera& c : parts.more_cameras) bytes += bytes_of(*c.camera);
   if (bytes <= static_cast<double>(budget)) return true;
-  return Error{"a " + std::to_string(k.width) + " x " + std::to_string(k.height) + " frame takes " +
+  const Intrinsics k = parts.camera->model().intrinsics;
+  return Error{std::to_string(1 + parts.more_cameras.size()) + " frame(s) of " +
+                   std::to_string(k.width) + " x " + std::to_string(k.height) + " take " +
                    std::to_string(static_cast<long>(bytes / (1 << 20))) +
                    " MiB; this server holds at most " + std::to_string(budget >> 20) +
                    " MiB of frames per session",
                ErrorCode::kResourceExhausted};
+}
+
+// A simulated rig's cameras after the first: each look renders and perceives every one.
+constexpr int kMaxMoreCameras = 7;
+
+Result<Eigen::Vector3d> viewpoint_of(const v1::Vec3& v, const std::string& where) {
+  if (!v.has_x() || !v.has_y() || !v.has_z()) return Error{where + " needs x, y and z"};
+  return Eigen::Vector3d(v.x(), v.y(), v.z());
 }
 
 }  // namespace
@@ -49,28 +64,48 @@ Result<std::unique_ptr<Pile>> rig_pile(const v1::Rig& rig, std::optional<Scene> 
   parts.physics = physics;
   if (rig.has_inflate()) parts.perception.inflate = rig.inflate();
   if (rig.has_contact_tolerance()) parts.perception.contact_tolerance = rig.contact_tolerance();
+  parts.perception.refine_poses = rig.refine_poses();
   if (auto e = parts.perception.invalid_reason(); !e.empty()) return Error{"rig: " + e};
   if (rig.has_simulated()) {
     if (!truth) return Error{"a simulated rig needs a pile: give a generator spec or a scene"};
     const v1::SimulatedRig& m = rig.simulated();
+    if (m.more_viewpoints_size() > kMaxMoreCameras)
+      return Error{"rig.simulated: at most " + std::to_string(kMaxMoreCameras) +
+                   " more viewpoints"};
     SimulatedCameraOptions camera;
     if (m.has_viewpoint()) {
-      const v1::Vec3& v = m.viewpoint();
-      if (!v.has_x() || !v.has_y() || !v.has_z())
-        return Error{"rig.simulated.viewpoint needs x, y and z"};
-      camera.viewpoint = Eigen::Vector3d(v.x(), v.y(), v.z());
+      auto eye = viewpoint_of(m.viewpoint(), "rig.simulated.viewpoint");
+      if (!eye) return eye.failure();
+      camera.viewpoint = *eye;
     }
     if (m.has_depth_noise()) camera.depth_noise = m.depth_noise();
     if (m.has_noise_seed()) camera.noise_seed = m.noise_seed();
     auto world = std::make_shared<SimulatedWorld>(SimulatedWorld{*truth, physics, std::nullopt});
-    auto model = scene_camera(world->scene, camera.viewpoint, camera.intrinsics);
-    if (!model) return Error{"rig: " + model.error()};
-    auto table = marker_table_for(world->scene, model->position());
-    if (!table) return Error{"rig: " + table.error()};
-    parts.table = *table;
-    auto cam = simulated_camera(world, parts.table, camera);
-    if (!cam) return Error{"rig: " + cam.error()};
-    parts.camera = std::move(cam).value();
+    // Each camera's markers are on the faces most turned to it (the perceived observer's rule).
+    auto simulated = [&](const SimulatedCameraOptions& options) -> Result<RigCamera> {
+      auto model = scene_camera(world->scene, options.viewpoint, options.intrinsics);
+      if (!model) return Error{model.error()};
+      auto table = marker_table_for(world->scene, model->position());
+      if (!table) return Error{table.error()};
+      auto cam = simulated_camera(world, *table, options);
+      if (!cam) return Error{cam.error()};
+      return RigCamera{std::move(cam).value(), *table};
+    };
+    auto first = simulated(camera);
+    if (!first) return Error{"rig: " + first.error()};
+    parts.camera = std::move(first->camera);
+    parts.table = first->table;
+    for (int k = 0; k < m.more_viewpoints_size(); ++k) {
+      const std::string where = "rig.simulated.more_viewpoints[" + std::to_string(k) + "]";
+      auto eye = viewpoint_of(m.more_viewpoints(k), where);
+      if (!eye) return eye.failure();
+      SimulatedCameraOptions more = camera;
+      more.viewpoint = *eye;
+      more.noise_seed = camera.noise_seed + k + 1;
+      auto extra = simulated(more);
+      if (!extra) return Error{where + ": " + extra.error()};
+      parts.more_cameras.push_back(std::move(extra).value());
+    }
     parts.arm = simulated_arm(world);
     parts.world = world;
   } else if (rig.has_recorded()) {
@@ -112,7 +147,7 @@ Result<std::unique_ptr<Pile>> rig_pile(const v1::Rig& rig, std::optional<Scene> 
   } else {
     return Error{"a hardware session needs rig.simulated, rig.recorded or rig.driver"};
   }
-  if (auto fits = frame_fits(*parts.camera, limits.frame_bytes); !fits) return fits.failure();
+  if (auto fits = frames_fit(parts, limits.frame_bytes); !fits) return fits.failure();
   auto pile = hardware_pile(std::move(parts), stop);
   if (!pile) return Error{"rig: " + pile.error(), pile.code()};
   return pile;

@@ -107,6 +107,59 @@ TEST(ServerHardware, SimulatedRigEndToEnd) {
   EXPECT_EQ(std::count(left.begin(), left.end(), id), 0);
 }
 
+// hidden_behind: from (5, 0, 1) the camera sees box 1 only; a second camera on the rig at
+// (-5, 0, 1) sees box 2 too, and every look fuses both (also after a removal).
+TEST(ServerHardware, ASecondCameraOnTheSimulatedRigSeesWhatTheFirstCannot) {
+  TestServer t(mujoco_server());
+  auto request = [](int more) {
+    v1::CreateSessionRequest req;
+    req.set_backend(v1::BACKEND_HARDWARE);
+    *req.mutable_scene() = io::to_proto(testing::hidden_behind());
+    v1::SimulatedRig* rig = req.mutable_rig()->mutable_simulated();
+    *rig->mutable_viewpoint() = io::to_proto(testing::kHiddenBehindCamera);
+    for (int k = 0; k < more; ++k)
+      *rig->add_more_viewpoints() = io::to_proto(Eigen::Vector3d(-5, 0.1 * k, 1));
+    return req;
+  };
+  auto observe = [&](const std::string& id) {
+    v1::ObserveRequest look;
+    look.set_session_id(id);
+    v1::ObserveResponse seen;
+    EXPECT_TRUE(rpc(*t.stub, &Stub::Observe, look, seen).ok());
+    return seen;
+  };
+  v1::CreateSessionResponse one, two;
+  ASSERT_TRUE(rpc(*t.stub, &Stub::CreateSession, request(0), one).ok());
+  ASSERT_TRUE(rpc(*t.stub, &Stub::CreateSession, request(1), two).ok());
+  EXPECT_EQ(ids_of(observe(one.session_id())), (std::vector<int>{1}));
+  const v1::ObserveResponse both = observe(two.session_id());
+  EXPECT_EQ(ids_of(both), (std::vector<int>{1, 2}));
+  ASSERT_EQ(both.more_viewpoints_size(), 1);
+  EXPECT_EQ(both.more_viewpoints(0).x(), -5);
+  EXPECT_EQ(both.hidden_size(), 0);
+
+  v1::RemoveObjectRequest remove;
+  remove.set_session_id(two.session_id());
+  remove.set_object_id(2);
+  *remove.mutable_approach() = io::to_proto(Eigen::Vector3d::UnitZ());
+  v1::RemoveObjectResponse removed;
+  const grpc::Status s = rpc(*t.stub, &Stub::RemoveObject, remove, removed);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  EXPECT_EQ(ids_of(observe(two.session_id())), (std::vector<int>{1}));
+
+  // Eight further cameras, or one without a z: refused, no session made.
+  v1::CreateSessionResponse refused;
+  grpc::Status bad = rpc(*t.stub, &Stub::CreateSession, request(8), refused);
+  EXPECT_EQ(bad.error_code(), StatusCode::INVALID_ARGUMENT) << bad.error_message();
+  EXPECT_NE(bad.error_message().find("at most 7"), std::string::npos) << bad.error_message();
+  v1::CreateSessionRequest no_z = request(1);
+  no_z.mutable_rig()->mutable_simulated()->mutable_more_viewpoints(0)->clear_z();
+  bad = rpc(*t.stub, &Stub::CreateSession, no_z, refused);
+  EXPECT_EQ(bad.error_code(), StatusCode::INVALID_ARGUMENT) << bad.error_message();
+  EXPECT_NE(bad.error_message().find("more_viewpoints[0]"), std::string::npos)
+      << bad.error_message();
+}
+
 TEST(ServerHardware, TheArmRefusesABlockedApproachAndNothingChanges) {
   TestServer t(mujoco_server());
   v1::CreateSessionResponse created;

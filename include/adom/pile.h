@@ -57,10 +57,19 @@ class Pile {
 
 std::unique_ptr<Pile> simulated_pile(Scene scene, PhysicsParams physics);
 
+/// A further camera on the rig, with the markers as it sees them: each look perceives its
+/// frame too and fuses what every camera found into one observation (a box seen by several
+/// appears once; the occupancy map takes every camera's rays).
+struct RigCamera {
+  std::unique_ptr<Camera> camera;
+  DimensionTable table;
+};
+
 struct RigParts {
   std::unique_ptr<Camera> camera;
   std::unique_ptr<Arm> arm;
   DimensionTable table;
+  std::vector<RigCamera> more_cameras;
   PerceptionOptions perception;
   PhysicsParams physics;                  // DBA's rollouts on the perceived pile
   std::shared_ptr<SimulatedWorld> world;  // the truth of a simulated rig; empty otherwise

@@ -13,29 +13,43 @@ class HardwarePile final : public Pile {
  public:
   explicit HardwarePile(RigParts parts) : parts_(std::move(parts)) {}
 
-  // The current frame and what perception made of it; taken at creation and after each removal,
-  // so that observing twice sees the same frame.
-  // `stop` is the calling request's: the camera polls it only during this grab.
+  // The current frames and what perception made of them; taken at creation and after each
+  // removal, so that observing twice sees the same frames.
+  // `stop` is the calling request's: each camera polls it only during its grab.
   Result<bool> look(const StopCondition& stop) {
-    parts_.camera->stop_when(stop);
-    auto frame = parts_.camera->grab();
-    parts_.camera->stop_when({});
-    if (!frame) return frame.failure();
-    const CameraModel camera = parts_.camera->model();
-    auto perception = perceive(*frame, camera, parts_.table, parts_.perception);
-    if (!perception) return perception.failure();
+    std::vector<Frame> frames;
+    std::vector<CameraModel> models;
+    std::vector<Perception> perceptions;
+    auto grab = [&](Camera& camera, const DimensionTable& table) -> Result<bool> {
+      camera.stop_when(stop);
+      auto frame = camera.grab();
+      camera.stop_when({});
+      if (!frame) return frame.failure();
+      models.push_back(camera.model());
+      auto perception = perceive(*frame, models.back(), table, parts_.perception);
+      if (!perception) return perception.failure();
+      frames.push_back(std::move(frame).value());
+      perceptions.push_back(std::move(perception).value());
+      return true;
+    };
+    if (auto done = grab(*parts_.camera, parts_.table); !done) return done.failure();
+    for (size_t k = 0; k < parts_.more_cameras.size(); ++k)
+      if (auto done = grab(*parts_.more_cameras[k].camera, parts_.more_cameras[k].table); !done)
+        return Error{"camera " + std::to_string(k + 2) + ": " + done.error(), done.code()};
     const std::vector<Plane> walls =
         parts_.world ? parts_.world->scene.walls : std::vector<Plane>{};
     const double friction = parts_.world ? parts_.world->scene.friction : kDefaultFriction;
-    frame_ = std::move(frame).value();
-    seen_ =
-        perceived_observation(*perception, {{&frame_, camera}}, walls, friction, parts_.perception);
+    frames_ = std::move(frames);
+    std::vector<View> views;
+    for (size_t k = 0; k < frames_.size(); ++k) views.push_back({&frames_[k], models[k]});
+    seen_ = perceived_observation(fuse_perceptions(perceptions), views, walls, friction,
+                                  parts_.perception);
     return true;
   }
 
   const char* backend() const override { return "hardware"; }
   const PhysicsParams& physics() const override { return parts_.physics; }
-  const Frame* frame() const override { return &frame_; }
+  const Frame* frame() const override { return &frames_.front(); }
   std::optional<CameraModel> camera() const override { return parts_.camera->model(); }
   std::optional<Scene> truth() const override {
     if (!parts_.world) return std::nullopt;
@@ -70,7 +84,7 @@ class HardwarePile final : public Pile {
 
  private:
   RigParts parts_;
-  Frame frame_;
+  std::vector<Frame> frames_;  // the first camera's first
   Observation seen_;
 };
 
@@ -81,6 +95,10 @@ std::unique_ptr<Arm> replay_arm() { return std::make_unique<ReplayArm>(); }
 Result<std::unique_ptr<Pile>> hardware_pile(RigParts parts, const StopCondition& stop) {
   if (!parts.camera || !parts.arm) return Error{"a rig needs a camera and an arm"};
   if (auto e = parts.table.invalid_reason(); !e.empty()) return Error{"dimension table: " + e};
+  for (const RigCamera& c : parts.more_cameras) {
+    if (!c.camera) return Error{"a rig's further camera is missing"};
+    if (auto e = c.table.invalid_reason(); !e.empty()) return Error{"dimension table: " + e};
+  }
   auto pile = std::make_unique<HardwarePile>(std::move(parts));
   if (auto looked = pile->look(stop); !looked) return looked.failure();
   return std::unique_ptr<Pile>(std::move(pile));
