@@ -361,7 +361,7 @@ TEST(ExperimentCsv, RoundTripsExactly) {
   ResultRow a;
   a.pile = 3, a.seed = 18446744073709551615ull, a.objects = 7, a.selector = "kba";
   a.knowledge = Knowledge::kPartial, a.selected = 4, a.seconds = 1.0 / 3.0, a.rest = true;
-  a.object = 2, a.dU = 0.1 + 0.2, a.dS = 5e-324;
+  a.object = 2, a.dU = 0.1 + 0.2, a.dS = 5e-324, a.views = 2;
   ResultRow refusal;
   refusal.pile = 4, refusal.selector = "cha";
   const std::string csv = rows_to_csv({a, refusal});
@@ -372,6 +372,12 @@ TEST(ExperimentCsv, RoundTripsExactly) {
   EXPECT_EQ((*back)[0].dU, 0.1 + 0.2);
   EXPECT_EQ((*back)[0].seed, a.seed);
   EXPECT_TRUE((*back)[1].refused());
+  EXPECT_EQ((*back)[0].views, 2);
+  // A file written before the views column: its rows read as one view each.
+  const auto old = rows_from_csv("1,2,5,cha,full,3,0,0,1,1,0.5,0\n");
+  ASSERT_TRUE(old) << old.error();
+  EXPECT_EQ(old->front().views, 1);
+  EXPECT_FALSE(rows_from_csv("1,2,5,cha,full,3,0,0,1,1,0.5,0,0\n"));  // no selection on 0 views
   EXPECT_FALSE(rows_from_csv("1,2,3\n"));
   EXPECT_FALSE(rows_from_csv("1,2,5,cha,full,,0,0,1,,,\n"));  // not refused, but nothing selected
   EXPECT_FALSE(rows_from_csv("1,2,5,cha,sideways,3,0,0,1,1,0,0\n"));

@@ -55,6 +55,7 @@ struct ResultRow {
   bool rest = false;     // the pile came to rest after the removal
   std::optional<int> object;
   double dU = 0.0, dS = 0.0;  // J, m
+  int views = 1;              // the views the selection was made on (second looks taken + 1)
   bool refused() const { return !selected; }
 };
 
@@ -67,7 +68,8 @@ Result<std::vector<ResultRow>> run_trials(const Scene& pile, int pile_index,
                                           const ExperimentSpec& spec);
 
 /// results.csv: header `pile,seed,objects,selector,knowledge,selected,refused,seconds,rest,
-/// object,dU,dS`; numbers in shortest round-trip form.
+/// object,dU,dS,views`; numbers in shortest round-trip form. Reads files without the views
+/// column too (one view each).
 std::string rows_to_csv(const std::vector<ResultRow>& rows, bool header = true);
 Result<std::vector<ResultRow>> rows_from_csv(std::string_view csv);
 

@@ -11,7 +11,9 @@ namespace adom {
 namespace {
 
 constexpr const char* kHeader =
-    "pile,seed,objects,selector,knowledge,selected,refused,seconds,rest,object,dU,dS";
+    "pile,seed,objects,selector,knowledge,selected,refused,seconds,rest,object,dU,dS,views";
+// Files written before the views column had 12 fields; their rows read as one view.
+constexpr size_t kFields = 13, kFieldsWithoutViews = 12;
 
 template <class T>
 std::string text_of(T value) {
@@ -54,6 +56,8 @@ Result<ResultRow> row_from(const std::vector<std::string_view>& f) {
     r.object = object;
   }
   r.rest = rest != 0;
+  if (f.size() == kFields && (!parse(f[12], r.views) || r.views < 1))
+    return Error{"malformed views"};
   return r;
 }
 
@@ -69,7 +73,7 @@ std::string rows_to_csv(const std::vector<ResultRow>& rows, bool header) {
       out += text_of(*r.object) + "," + text_of(r.dU) + "," + text_of(r.dS);
     else
       out += ",,";
-    out += "\n";
+    out += "," + text_of(r.views) + "\n";
   }
   return out;
 }
@@ -81,10 +85,10 @@ Result<std::vector<ResultRow>> rows_from_csv(std::string_view csv) {
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
-    if (number == 1 && line == kHeader) continue;
+    if (number == 1 && line.rfind("pile,seed,", 0) == 0) continue;  // a header, either width
     const auto fields = split(line);
-    if (fields.size() != 12)
-      return Error{"results line " + std::to_string(number) + ": expected 12 fields"};
+    if (fields.size() != kFields && fields.size() != kFieldsWithoutViews)
+      return Error{"results line " + std::to_string(number) + ": expected 13 fields"};
     auto row = row_from(fields);
     if (!row) return Error{"results line " + std::to_string(number) + ": " + row.error()};
     rows.push_back(std::move(row).value());

@@ -26,7 +26,7 @@ struct Stats {
 constexpr double kDisturbed = 1.0;
 
 struct Column {
-  Stats seconds, dU, dS;
+  Stats seconds, dU, dS, views;
   int piles = 0, refused = 0, unsettled = 0;
   std::set<int> disturbed;  // piles with a box moved by more than kDisturbed
 };
@@ -83,6 +83,7 @@ std::string table1_markdown(const std::vector<ResultRow>& rows, const Experiment
     piles.insert(r.pile);
     if (seen.insert({r.pile, r.selector, r.knowledge}).second) {
       c.seconds.add(r.seconds);
+      c.views.add(r.views);
       ++c.piles;
       c.refused += r.refused();
       c.unsettled += !r.refused() && !r.rest;
@@ -147,6 +148,9 @@ std::string table1_markdown(const std::vector<ResultRow>& rows, const Experiment
   out += line("Piles", [&](const Key&, const Column& c) { return std::to_string(c.piles); });
   out += line("Piles with a box moved > 1 J",
               [&](const Key&, const Column& c) { return std::to_string(c.disturbed.size()); });
+  if (spec.views > 1)
+    out += line("Views per selection (mean)",
+                [&](const Key&, const Column& c) { return num(c.views.mean()); });
   out += line("Refused (no safe option)",
               [&](const Key&, const Column& c) { return std::to_string(c.refused); });
   out += line("Not at rest after removal",

@@ -69,6 +69,7 @@ Result<std::vector<ResultRow>> run_trials(const Scene& pile, int pile_index,
       base.knowledge = mode;
       base.selected = selection.selected;
       base.seconds = spec.timing ? selection.seconds : 0.0;
+      base.views = 1 + static_cast<int>(looked->observation.more_viewpoints.size());
       if (!selection.selected) {
         rows.push_back(base);
         continue;
