@@ -76,16 +76,17 @@ class Experiment : public ::testing::Test {
 TEST_F(Experiment, CsvHasOneRowPerRemainingBoxOrRefusal) {
   const auto rows = csv_fields(read(fixture() + "/results.csv"));
   ASSERT_FALSE(rows.empty());
-  const std::vector<std::string> header{"pile",      "seed",     "objects", "selector",
-                                        "knowledge", "selected", "refused", "seconds",
-                                        "rest",      "object",   "dU",      "dS"};
+  const std::vector<std::string> header{"pile",     "seed",    "objects", "selector", "knowledge",
+                                        "selected", "refused", "seconds", "rest",     "object",
+                                        "dU",       "dS",      "views"};
   EXPECT_EQ(rows[0], header);
   // Per pile x selector x mode: the removed box is absent and every other box appears once.
   std::map<std::tuple<std::string, std::string, std::string>, std::set<int>> objects;
   std::map<std::string, int> counts;
   for (size_t i = 1; i < rows.size(); ++i) {
     const auto& r = rows[i];
-    ASSERT_EQ(r.size(), 12u) << "line " << i + 1;
+    ASSERT_EQ(r.size(), 13u) << "line " << i + 1;
+    EXPECT_EQ(r[12], "1");  // the fixture takes one view
     counts[r[0]] = std::stoi(r[2]);
     if (r[6] == "1") {
       EXPECT_TRUE(r[5].empty() && r[9].empty());
