@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "adom/pose_refinement.h"
 #include "adom/render.h"
 #include "adom/selector_registry.h"
 #include "bench_piles.h"
@@ -93,6 +94,28 @@ int main(int argc, char** argv) {
         opt.unknown = unknown;
         observations.push_back(*adom::observe(s, opt));
       }
+    {
+      // Pose refinement alone (--refine-poses), on each perceived observation's boxes.
+      std::vector<double> times;
+      for (const adom::Observation& obs : observations) {
+        if (obs.knowledge != adom::Knowledge::kPerceived) continue;
+        std::vector<adom::Box> boxes;
+        std::vector<double> uncertainty;
+        for (const adom::ObservedBox& b : obs.boxes) {
+          boxes.push_back(b.box);
+          uncertainty.push_back(b.pose_uncertainty);
+        }
+        for (int i = 0; i < 5; ++i) {
+          std::vector<adom::Box> copy = boxes;
+          const auto t0 = std::chrono::steady_clock::now();
+          adom::refine_poses(copy, uncertainty, obs.walls);
+          times.push_back(
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        }
+      }
+      std::printf("%8d %9s %8s %14.3e %14.3e\n", n, "refine", "perceived", median(times),
+                  *std::max_element(times.begin(), times.end()));
+    }
     for (const std::string& name : selectors) {
       const auto selector = adom::default_registry().create(name);
       if (!selector) {
