@@ -76,4 +76,17 @@ kinds=$(cut -d' ' -f1 "$work/watch.txt" | uniq | tr '\n' ' ')
 [[ $kinds == "WATCHING REMOVING POSES SETTLED CLOSED " ]] || { cat "$work/watch.txt"; exit 1; }
 grep -Eq '^SETTLED sim_time=[0-9.]+ object=1 boxes=4 max_du=[-0-9.e]+ sum_du=[-0-9.e]+ rest=(true|false)$' \
   "$work/watch.txt" || { cat "$work/watch.txt"; exit 1; }
+# A simulated rig with a second camera: every look fuses both (ObserveResponse.moreViewpoints);
+# a camera given without its z is refused with exit status 2 before anything is created.
+id=$("$client" --server "127.0.0.1:$port" create --backend hardware --seed 3 --objects 8 \
+  --engine mujoco --more-camera -3,0.5,2)
+"$client" --server "127.0.0.1:$port" observe --session "$id" >"$work/observe.json"
+grep -q '"moreViewpoints"' "$work/observe.json" || { echo "no second camera"; exit 1; }
+"$client" --server "127.0.0.1:$port" close --session "$id"
+set +e
+"$client" --server "127.0.0.1:$port" create --backend hardware --seed 3 --objects 5 \
+  --more-camera 1,2 2>"$work/err.txt"
+code=$?
+set -e
+[[ $code == 2 ]] && grep -q 'takes x,y,z' "$work/err.txt" || { echo "--more-camera 1,2 gave $code"; cat "$work/err.txt"; exit 1; }
 echo "examples: both clients cleared the pile"
