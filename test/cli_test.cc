@@ -131,6 +131,20 @@ TEST(Cli, RefusesBadViewsAndResolutionsWithASentence) {
   }
 }
 
+// A misspelt command is named, with the nearest real one; a word near none is named alone.
+TEST(Cli, AMisspeltCommandIsNamedWithTheNearestOne) {
+  const CliRun typo = adom("generat --seed 3");
+  EXPECT_EQ(typo.code, 2);
+  EXPECT_NE(typo.err.find("no command 'generat' (did you mean 'generate'?)"), std::string::npos)
+      << typo.err;
+  const CliRun after_option = adom("--log-level warn selectr");
+  EXPECT_NE(after_option.err.find("did you mean 'select'?"), std::string::npos) << after_option.err;
+  const CliRun far = adom("xyzzy");
+  EXPECT_EQ(far.code, 2);
+  EXPECT_NE(far.err.find("no command 'xyzzy'; the commands are generate,"), std::string::npos)
+      << far.err;
+}
+
 TEST(Cli, PluginSelectorsWorkOnTheCommandLine) {
   const std::string plugins = std::string("--plugin-dir ") + ADOM_PLUGIN_DIR + " ";
   const CliRun list = adom(plugins + "selectors");
