@@ -155,7 +155,8 @@ TEST(Cli, PluginSelectorsWorkOnTheCommandLine) {
   ASSERT_EQ(sel.code, 0) << sel.err;
   EXPECT_NE(sel.out.find("\"selected\": 2"), std::string::npos) << sel.out;
   const CliRun none = adom("select --scene " + support_scene() + " --selector top");
-  EXPECT_EQ(none.code, 2);  // without the plug-in there is no such selector
+  EXPECT_EQ(none.code, 2);  // without the plug-in there is no such selector, and it says how
+  EXPECT_NE(none.err.find("--plugin-dir"), std::string::npos) << none.err;
   EXPECT_EQ(adom("--plugin-dir /nonexistent selectors").code, 2);
 }
 

@@ -57,7 +57,9 @@ Result<std::unique_ptr<Selector>> SelectorRegistry::create(const std::string& na
                                                            const ParamValues& values,
                                                            const SelectorContext& context) const {
   const SelectorInfo* info = find(name);
-  if (!info) return Error{"unknown selector " + quoted(name) + " (known: " + names() + ")"};
+  if (!info)
+    return Error{"unknown selector " + quoted(name) + " (known: " + names() +
+                 "; a plug-in's selectors are known once --plugin-dir loads it)"};
   if (!info->make) return Error{"selector '" + name + "' has no factory"};
   auto complete = complete_params(info->params, values, "selector " + quoted(name));
   if (!complete) return Error{complete.error()};
