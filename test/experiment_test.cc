@@ -237,7 +237,11 @@ TEST_F(Experiment, RefusesADirectoryHoldingAnotherExperiment) {
   spec.seed = 12;
   const auto r = run_experiment(spec, fixture());
   ASSERT_FALSE(r);
-  EXPECT_NE(r.error().find("different experiment"), std::string::npos) << r.error();
+  // The field that differs is named, the directory's value first.
+  EXPECT_NE(
+      r.error().find("different experiment (its experiment.json -> this run: seed: 11 -> 12)"),
+      std::string::npos)
+      << r.error();
 }
 
 TEST_F(Experiment, ManifestRecordsTheEngineAndEveryPhysicsParameter) {
@@ -251,10 +255,13 @@ TEST_F(Experiment, ManifestRecordsTheEngineAndEveryPhysicsParameter) {
 
 TEST_F(Experiment, RefusesToResumeWithAnotherEngine) {
   ExperimentSpec spec = fixture_spec();
-  spec.physics.engine = spec.physics.engine == "mujoco" ? "simbody" : "mujoco";
+  const std::string was = spec.physics.engine;
+  spec.physics.engine = was == "mujoco" ? "simbody" : "mujoco";
   const auto r = run_experiment(spec, fixture());
   ASSERT_FALSE(r);
-  EXPECT_NE(r.error().find("different experiment"), std::string::npos) << r.error();
+  EXPECT_NE(r.error().find("engine: \"" + was + "\" -> \"" + spec.physics.engine + "\""),
+            std::string::npos)
+      << r.error();
 }
 
 TEST_F(Experiment, RefusesToMergeShardsOfAnotherEngine) {
@@ -269,7 +276,9 @@ TEST_F(Experiment, RefusesToMergeShardsOfAnotherEngine) {
   const CliRun r =
       adom("experiment merge " + fixture() + " " + other + " --out " + fresh_dir("mixed"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("engine elsewhere vs"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("engine: \"" + fixture_spec().physics.engine + "\" -> \"elsewhere\""),
+            std::string::npos)
+      << r.err;
 }
 
 TEST_F(Experiment, PlotsAreImagesWithLabelledAxes) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "experiment/experiment_dir.h"
 
+#include <google/protobuf/util/message_differencer.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -96,9 +97,17 @@ ExperimentSpec spec_of(const v1::ExperimentManifest& m) {
   return spec;
 }
 
-bool same_experiment(v1::ExperimentManifest a, v1::ExperimentManifest b) {
-  a.clear_shard(), b.clear_shard();
-  return a.SerializeAsString() == b.SerializeAsString();
+std::string experiment_difference(const v1::ExperimentManifest& a,
+                                  const v1::ExperimentManifest& b) {
+  std::string report;
+  google::protobuf::util::MessageDifferencer differ;
+  differ.ReportDifferencesToString(&report);
+  differ.IgnoreField(v1::ExperimentManifest::descriptor()->FindFieldByName("shard"));
+  if (differ.Compare(a, b)) return "";
+  // The reporter's first line, e.g. "modified: seed: 5 -> 6" or "added: views: 2".
+  const std::string first = report.substr(0, report.find('\n'));
+  const size_t colon = first.find(": ");
+  return colon == std::string::npos ? first : first.substr(colon + 2);
 }
 
 Result<std::vector<ResultRow>> read_rows(const std::string& path) {
@@ -128,9 +137,13 @@ Result<bool> prepare(const std::string& dir, const v1::ExperimentManifest& manif
   if (fs::exists(dir + "/experiment.json")) {
     auto existing = read_manifest(dir);
     if (!existing) return Error{existing.error()};
-    if (!same_experiment(*existing, manifest) || existing->shard() != manifest.shard())
-      return Error{dir + " holds a different experiment (see its experiment.json: engine " +
-                   existing->engine() + "); use another --out"};
+    std::string differs = experiment_difference(*existing, manifest);
+    if (differs.empty() && existing->shard() != manifest.shard())
+      differs =
+          "shard: " + std::to_string(existing->shard()) + " -> " + std::to_string(manifest.shard());
+    if (!differs.empty())
+      return Error{dir + " holds a different experiment (its experiment.json -> this run: " +
+                   differs + "); use another --out"};
     return true;
   }
   return write_atomically(dir + "/experiment.json", io::to_json(manifest));

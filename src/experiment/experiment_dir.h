@@ -22,8 +22,9 @@ v1::ExperimentManifest manifest_of(const ExperimentSpec& spec);
 Result<v1::ExperimentManifest> read_manifest(const std::string& dir);
 /// The spec a manifest describes, as far as the report needs it.
 ExperimentSpec spec_of(const v1::ExperimentManifest& m);
-/// The same experiment, whichever shard each holds.
-bool same_experiment(v1::ExperimentManifest a, v1::ExperimentManifest b);
+/// The first field (other than the shard) in which two manifests differ, as "seed: 5 -> 6"
+/// (a's value -> b's), or "" for the same experiment.
+std::string experiment_difference(const v1::ExperimentManifest& a, const v1::ExperimentManifest& b);
 
 Result<std::vector<ResultRow>> read_rows(const std::string& path);
 /// results.csv, table1.md and the plots.

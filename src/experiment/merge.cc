@@ -36,11 +36,11 @@ Result<MergePlan> plan_merge(const std::vector<std::string>& dirs) {
       return Error{d + " is named twice: each shard directory once"};
     auto m = read_manifest(d);
     if (!m) return Error{m.error()};
-    if (!manifests.empty() && !same_experiment(manifests.front(), *m))
-      return Error{d + " holds a different experiment from " + dirs.front() +
-                   (m->engine() != manifests.front().engine()
-                        ? " (engine " + m->engine() + " vs " + manifests.front().engine() + ")"
-                        : std::string())};
+    if (!manifests.empty())
+      if (const std::string differs = experiment_difference(manifests.front(), *m);
+          !differs.empty())
+        return Error{d + " holds a different experiment from " + dirs.front() + " (" +
+                     dirs.front() + " -> " + d + ": " + differs + ")"};
     manifests.push_back(std::move(m).value());
   }
   MergePlan plan;
