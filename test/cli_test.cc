@@ -157,6 +157,10 @@ TEST(Cli, PluginSelectorsWorkOnTheCommandLine) {
   const CliRun none = adom("select --scene " + support_scene() + " --selector top");
   EXPECT_EQ(none.code, 2);  // without the plug-in there is no such selector, and it says how
   EXPECT_NE(none.err.find("--plugin-dir"), std::string::npos) << none.err;
+  // A global option after the command is read as the global option.
+  const CliRun after = adom("select --scene " + support_scene() + " --selector top " + plugins);
+  ASSERT_EQ(after.code, 0) << after.err;
+  EXPECT_NE(after.out.find("\"selected\": 2"), std::string::npos) << after.out;
   EXPECT_EQ(adom("--plugin-dir /nonexistent selectors").code, 2);
 }
 

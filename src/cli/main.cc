@@ -127,6 +127,9 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("adom"));
   CLI::App app{"adom: disassembling randomly piled objects with minimal perturbation"};
   app.require_subcommand(1);
+  // Global options (--plugin-dir, --log-level) may also follow the command: "adom select ...
+  // --plugin-dir DIR" is what users type.
+  app.fallthrough();
   app.set_version_flag("--version", adom::version_line());
   std::string log_level = "info";
   std::string plugin_dir;
