@@ -42,9 +42,9 @@ Status read_knowledge(const v1::Knowledge& k, ObserveOptions& options) {
       return invalid("unknown knowledge mode " + std::to_string(k.mode()));
   }
   if (k.has_viewpoint()) {
-    const v1::Vec3& v = k.viewpoint();
-    if (!v.has_x() || !v.has_y() || !v.has_z()) return invalid("the viewpoint needs x, y and z");
-    options.viewpoint = Eigen::Vector3d(v.x(), v.y(), v.z());
+    auto eye = io::point_from_proto(k.viewpoint(), "the viewpoint");
+    if (!eye) return invalid(eye.error());
+    options.viewpoint = *eye;
   }
   options.hidden_contacts_known = k.hidden_contacts_known();
   if (k.has_depth_noise()) options.depth_noise = k.depth_noise();

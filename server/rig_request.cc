@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "adom/io/proto.h"
 #include "adom/io/rig_files.h"
 #include "adom/quote.h"
 #include "adom/recorded_camera.h"
@@ -50,11 +51,6 @@ Result<bool> frames_fit(const RigParts& parts, long budget) {
 // A simulated rig's cameras after the first: each look renders and perceives every one.
 constexpr int kMaxMoreCameras = 7;
 
-Result<Eigen::Vector3d> viewpoint_of(const v1::Vec3& v, const std::string& where) {
-  if (!v.has_x() || !v.has_y() || !v.has_z()) return Error{where + " needs x, y and z"};
-  return Eigen::Vector3d(v.x(), v.y(), v.z());
-}
-
 }  // namespace
 
 Result<std::unique_ptr<Pile>> rig_pile(const v1::Rig& rig, std::optional<Scene> truth,
@@ -74,7 +70,7 @@ Result<std::unique_ptr<Pile>> rig_pile(const v1::Rig& rig, std::optional<Scene> 
                    " more viewpoints"};
     SimulatedCameraOptions camera;
     if (m.has_viewpoint()) {
-      auto eye = viewpoint_of(m.viewpoint(), "rig.simulated.viewpoint");
+      auto eye = io::point_from_proto(m.viewpoint(), "rig.simulated.viewpoint");
       if (!eye) return eye.failure();
       camera.viewpoint = *eye;
     }
@@ -97,7 +93,7 @@ Result<std::unique_ptr<Pile>> rig_pile(const v1::Rig& rig, std::optional<Scene> 
     parts.table = first->table;
     for (int k = 0; k < m.more_viewpoints_size(); ++k) {
       const std::string where = "rig.simulated.more_viewpoints[" + std::to_string(k) + "]";
-      auto eye = viewpoint_of(m.more_viewpoints(k), where);
+      auto eye = io::point_from_proto(m.more_viewpoints(k), where);
       if (!eye) return eye.failure();
       SimulatedCameraOptions more = camera;
       more.viewpoint = *eye;

@@ -54,6 +54,11 @@ Result<Scene> from_proto(const v1::Scene& msg) {
   return scene;
 }
 
+Result<Eigen::Vector3d> point_from_proto(const v1::Vec3& v, const std::string& what) {
+  if (!v.has_x() || !v.has_y() || !v.has_z()) return Error{what + " needs x, y and z"};
+  return Eigen::Vector3d(v.x(), v.y(), v.z());
+}
+
 v1::Vec3 to_proto(const Eigen::Vector3d& v) {
   v1::Vec3 m;
   m.set_x(v.x());

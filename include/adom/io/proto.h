@@ -26,6 +26,8 @@ Result<Scene> from_proto(const v1::Scene& msg);
 Result<Scene> validated_scene(const v1::Scene& msg, const SceneLimits& limits = {});
 v1::Scene to_proto(const Scene& scene);
 v1::Vec3 to_proto(const Eigen::Vector3d& v);
+/// A point a request must give whole (a viewpoint): fails with "`what` needs x, y and z".
+Result<Eigen::Vector3d> point_from_proto(const v1::Vec3& v, const std::string& what);
 v1::KnowledgeMode to_proto(Knowledge knowledge);
 v1::Box to_proto(const Box& box);
 v1::Contact to_proto(const Contact& contact);
