@@ -55,11 +55,12 @@ std::string unknown_command_sentence(const CLI::App& app, int argc, char** argv)
   if (!app.get_subcommands().empty()) return "";
   for (int i = 1; i < argc; ++i) {
     const std::string word = argv[i];
-    if (word == "--plugin-dir" || word == "--log-level") {
-      ++i;
+    if (word.empty() || word[0] == '-') {
+      // A global option that takes a value (--plugin-dir DIR) takes the next word with it.
+      const CLI::Option* global = app.get_option_no_throw(word);
+      if (global && global->get_items_expected_min() > 0) ++i;
       continue;
     }
-    if (word.empty() || word[0] == '-') continue;
     std::string nearest;
     size_t best = 3;  // farther than this is no spelling of it
     std::string names;
