@@ -85,7 +85,6 @@ Observation perceived_observation(const Perception& perception, const std::vecto
     obs.more_viewpoints.push_back(views[k].camera.position());
   obs.walls = walls;
   obs.friction = friction;
-  std::vector<Box> known;
   for (const PerceivedBox& b : perception.boxes) {
     ObservedBox& ob = obs.boxes.emplace_back();
     ob.box = b.box;
@@ -96,18 +95,14 @@ Observation perceived_observation(const Perception& perception, const std::vecto
                               : 0.0;
   }
   if (perception_options.refine_poses) {
-    std::vector<Box> boxes;
+    std::vector<Box> boxes = obs.as_scene().boxes;
     std::vector<double> uncertainty;
-    for (const ObservedBox& ob : obs.boxes) {
-      boxes.push_back(ob.box);
-      uncertainty.push_back(ob.pose_uncertainty);
-    }
+    for (const ObservedBox& ob : obs.boxes) uncertainty.push_back(ob.pose_uncertainty);
     refine_poses(boxes, uncertainty, walls, perception_options.refine);
     for (size_t i = 0; i < boxes.size(); ++i) obs.boxes[i].box = boxes[i];
   }
-  for (const ObservedBox& ob : obs.boxes) known.push_back(ob.box);
   infer_contacts(obs, perception_options.contact_tolerance);
-  obs.unknown = occupancy_space(views, known, unknown);
+  obs.unknown = occupancy_space(views, obs.as_scene().boxes, unknown);
   infer_hidden(obs, hidden);
   return obs;
 }
