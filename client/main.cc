@@ -13,34 +13,17 @@
 #include <iostream>
 
 #include "adom/io/proto.h"
-#include "adom/io/rig_files.h"
-#include "adom/scene_io.h"
 #include "adom/v1/pile_service.grpc.pb.h"
 #include "adom/version.h"
 #include "grpc/health/v1/health.grpc.pb.h"
+#include "requests.h"
 
 namespace {
 
+using adom::client::knowledge_of;
+using adom::client::Options;
+using adom::client::select_request;
 using adom::v1::PileService;
-
-struct Options {
-  std::string server = "127.0.0.1:50051", token_file, tls_ca;
-  double timeout = 600.0;  // s per call
-  std::string session, selector = "kba", scene_path;
-  std::string knowledge;  // empty: the session's default (full; perceived for hardware)
-  std::vector<double> viewpoint;
-  std::vector<std::vector<double>> more_cameras;  // the simulated rig's further cameras
-  bool refine_poses = false;
-  bool hidden_contacts_known = false;
-  std::string backend = "simulated", recording, table_path, frames_dir, gltf_path;
-  double depth_noise = 0.0;
-  uint64_t seed = 1;
-  int objects = 0, object = 0, max_steps = 1000;
-  double max_du = 1.0;
-  std::vector<std::string> params;
-  std::string engine;                // empty: the server's
-  std::vector<std::string> physics;  // "key=value"
-};
 
 struct CallFailed {
   std::string what;
@@ -118,84 +101,11 @@ class Client {
   std::unique_ptr<PileService::Stub> stub_;
 };
 
-adom::v1::Vec3 vec3_of(const std::vector<double>& v, const char* flag) {
-  if (v.size() != 3) throw CLI::ValidationError(flag, "takes x,y,z");
-  return adom::io::to_proto(Eigen::Vector3d(v[0], v[1], v[2]));
-}
-
-adom::v1::Knowledge knowledge_of(const Options& o) {
-  adom::v1::Knowledge k;
-  if (o.knowledge == "full")
-    k.set_mode(adom::v1::KNOWLEDGE_MODE_FULL);
-  else if (o.knowledge == "partial")
-    k.set_mode(adom::v1::KNOWLEDGE_MODE_PARTIAL);
-  else if (o.knowledge == "perceived")
-    k.set_mode(adom::v1::KNOWLEDGE_MODE_PERCEIVED);
-  else if (!o.knowledge.empty())
-    throw CLI::ValidationError("--knowledge",
-                               "takes full, partial or perceived, not '" + o.knowledge + "'");
-  if (!o.viewpoint.empty()) *k.mutable_viewpoint() = vec3_of(o.viewpoint, "--viewpoint");
-  k.set_hidden_contacts_known(o.hidden_contacts_known);
-  return k;
-}
-
-// The session's rig, for --backend hardware: recorded frames, or a simulated camera and arm.
-void set_rig(adom::v1::CreateSessionRequest& req, const Options& o) {
-  req.set_backend(adom::v1::BACKEND_HARDWARE);
-  if (!o.recording.empty()) {
-    if (o.table_path.empty())
-      throw CLI::ValidationError("--table", "recorded frames need their dimension table");
-    auto table = adom::io::load_dimension_table(o.table_path);
-    if (!table) throw std::runtime_error(table.error());
-    req.mutable_rig()->mutable_recorded()->set_recording(o.recording);
-    *req.mutable_rig()->mutable_recorded()->mutable_table() = adom::io::to_proto(*table);
-    return;
-  }
-  adom::v1::SimulatedRig* rig = req.mutable_rig()->mutable_simulated();
-  if (!o.viewpoint.empty()) *rig->mutable_viewpoint() = vec3_of(o.viewpoint, "--viewpoint");
-  for (const std::vector<double>& v : o.more_cameras)
-    *rig->add_more_viewpoints() = vec3_of(v, "--more-camera");
-  rig->set_depth_noise(o.depth_noise);
-  req.mutable_rig()->set_refine_poses(o.refine_poses);
-}
-
 std::string create(Client& c, const Options& o) {
-  adom::v1::CreateSessionRequest req;
-  if (o.backend == "hardware") set_rig(req, o);
-  if (!o.recording.empty()) {
-    // the recording is the pile
-  } else if (!o.scene_path.empty()) {
-    auto scene = adom::load_scene(o.scene_path);
-    if (!scene) throw std::runtime_error(scene.error());
-    *req.mutable_scene() = adom::io::to_proto(*scene);
-  } else {
-    req.mutable_generator()->set_seed(o.seed);
-    req.mutable_generator()->set_objects(o.objects);
-  }
-  if (!o.engine.empty()) req.mutable_physics()->set_engine(o.engine);
-  for (const std::string& p : o.physics) {
-    adom::ParamValues values;
-    if (auto r = adom::parse_param(p, values); !r)
-      throw CLI::ValidationError("--physics", r.error());
-    for (const auto& [k, v] : values) (*req.mutable_physics()->mutable_params())[k] = v;
-  }
   return c
       .call<adom::v1::CreateSessionRequest, adom::v1::CreateSessionResponse>(
-          "CreateSession", req, &PileService::Stub::CreateSession)
+          "CreateSession", adom::client::create_request(o), &PileService::Stub::CreateSession)
       .session_id();
-}
-
-adom::v1::SelectObjectRequest select_request(const Options& o, const std::string& session) {
-  adom::v1::SelectObjectRequest req;
-  req.set_session_id(session);
-  req.set_selector(o.selector);
-  *req.mutable_knowledge() = knowledge_of(o);
-  for (const std::string& p : o.params) {
-    adom::ParamValues values;
-    if (auto r = adom::parse_param(p, values); !r) throw CLI::ValidationError("--param", r.error());
-    for (const auto& [k, v] : values) (*req.mutable_params())[k] = v;
-  }
-  return req;
 }
 
 adom::v1::RemoveObjectResponse remove(Client& c, const Options& o, const std::string& session,

@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "requests.h"
+
+#include <CLI/CLI.hpp>
+#include <stdexcept>
+
+#include "adom/io/proto.h"
+#include "adom/io/rig_files.h"
+#include "adom/params.h"
+#include "adom/scene_io.h"
+
+namespace adom::client {
+namespace {
+
+v1::Vec3 vec3_of(const std::vector<double>& v, const char* flag) {
+  if (v.size() != 3) throw CLI::ValidationError(flag, "takes x,y,z");
+  return io::to_proto(Eigen::Vector3d(v[0], v[1], v[2]));
+}
+
+// The session's rig, for --backend hardware: recorded frames, or a simulated camera and arm.
+void set_rig(v1::CreateSessionRequest& req, const Options& o) {
+  req.set_backend(v1::BACKEND_HARDWARE);
+  if (!o.recording.empty()) {
+    if (o.table_path.empty())
+      throw CLI::ValidationError("--table", "recorded frames need their dimension table");
+    auto table = io::load_dimension_table(o.table_path);
+    if (!table) throw std::runtime_error(table.error());
+    req.mutable_rig()->mutable_recorded()->set_recording(o.recording);
+    *req.mutable_rig()->mutable_recorded()->mutable_table() = io::to_proto(*table);
+    return;
+  }
+  v1::SimulatedRig* rig = req.mutable_rig()->mutable_simulated();
+  if (!o.viewpoint.empty()) *rig->mutable_viewpoint() = vec3_of(o.viewpoint, "--viewpoint");
+  for (const std::vector<double>& v : o.more_cameras)
+    *rig->add_more_viewpoints() = vec3_of(v, "--more-camera");
+  rig->set_depth_noise(o.depth_noise);
+  req.mutable_rig()->set_refine_poses(o.refine_poses);
+}
+
+}  // namespace
+
+v1::Knowledge knowledge_of(const Options& o) {
+  v1::Knowledge k;
+  if (o.knowledge == "full")
+    k.set_mode(v1::KNOWLEDGE_MODE_FULL);
+  else if (o.knowledge == "partial")
+    k.set_mode(v1::KNOWLEDGE_MODE_PARTIAL);
+  else if (o.knowledge == "perceived")
+    k.set_mode(v1::KNOWLEDGE_MODE_PERCEIVED);
+  else if (!o.knowledge.empty())
+    throw CLI::ValidationError("--knowledge",
+                               "takes full, partial or perceived, not '" + o.knowledge + "'");
+  if (!o.viewpoint.empty()) *k.mutable_viewpoint() = vec3_of(o.viewpoint, "--viewpoint");
+  k.set_hidden_contacts_known(o.hidden_contacts_known);
+  return k;
+}
+
+v1::CreateSessionRequest create_request(const Options& o) {
+  v1::CreateSessionRequest req;
+  if (o.backend == "hardware") set_rig(req, o);
+  if (!o.recording.empty()) {
+    // the recording is the pile
+  } else if (!o.scene_path.empty()) {
+    auto scene = load_scene(o.scene_path);
+    if (!scene) throw std::runtime_error(scene.error());
+    *req.mutable_scene() = io::to_proto(*scene);
+  } else {
+    req.mutable_generator()->set_seed(o.seed);
+    req.mutable_generator()->set_objects(o.objects);
+  }
+  if (!o.engine.empty()) req.mutable_physics()->set_engine(o.engine);
+  for (const std::string& p : o.physics) {
+    ParamValues values;
+    if (auto r = parse_param(p, values); !r) throw CLI::ValidationError("--physics", r.error());
+    for (const auto& [k, v] : values) (*req.mutable_physics()->mutable_params())[k] = v;
+  }
+  return req;
+}
+
+v1::SelectObjectRequest select_request(const Options& o, const std::string& session) {
+  v1::SelectObjectRequest req;
+  req.set_session_id(session);
+  req.set_selector(o.selector);
+  *req.mutable_knowledge() = knowledge_of(o);
+  for (const std::string& p : o.params) {
+    ParamValues values;
+    if (auto r = parse_param(p, values); !r) throw CLI::ValidationError("--param", r.error());
+    for (const auto& [k, v] : values) (*req.mutable_params())[k] = v;
+  }
+  return req;
+}
+
+}  // namespace adom::client

@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// adom-client's flags, and the request messages they ask the server for. Flags that do not fit
+// a request throw CLI::ValidationError (exit 2).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "adom/v1/pile_service.pb.h"
+
+namespace adom::client {
+
+struct Options {
+  std::string server = "127.0.0.1:50051", token_file, tls_ca;
+  double timeout = 600.0;  // s per call
+  std::string session, selector = "kba", scene_path;
+  std::string knowledge;  // empty: the session's default (full; perceived for hardware)
+  std::vector<double> viewpoint;
+  std::vector<std::vector<double>> more_cameras;  // the simulated rig's further cameras
+  bool refine_poses = false;
+  bool hidden_contacts_known = false;
+  std::string backend = "simulated", recording, table_path, frames_dir, gltf_path;
+  double depth_noise = 0.0;
+  uint64_t seed = 1;
+  int objects = 0, object = 0, max_steps = 1000;
+  double max_du = 1.0;
+  std::vector<std::string> params;
+  std::string engine;                // empty: the server's
+  std::vector<std::string> physics;  // "key=value"
+};
+
+v1::Knowledge knowledge_of(const Options& o);
+/// The pile (a scene file, a recording or the generator) and, with --backend hardware, the rig.
+v1::CreateSessionRequest create_request(const Options& o);
+v1::SelectObjectRequest select_request(const Options& o, const std::string& session);
+
+}  // namespace adom::client
