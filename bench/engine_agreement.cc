@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// Cross-engine agreement: on seeded piles certified at rest by both engines, every box is removed
+// Cross-engine agreement of two engines (--engines, simbody and mujoco unless told): on seeded
+// piles certified at rest by both engines, every box is removed
 // in each engine from the same pile (settled to that engine's contact equilibrium first), and the
 // outcomes are compared: the confusion matrix of safe
 // (max dU < 0.5 J) / in between / unsafe (> 5 J), the safe<->unsafe flips, and the per-pile rank
@@ -52,17 +53,27 @@ int main(int argc, char** argv) {
   CLI::App app{"adom cross-engine agreement"};
   int piles = 30, first_seed = 4001, min_objects = 5, max_objects = 25;
   std::string generator = "mujoco";
+  std::vector<std::string> engines{"simbody", "mujoco"};
   app.add_option("--piles", piles)->capture_default_str();
   app.add_option("--first-seed", first_seed)->capture_default_str();
   app.add_option("--min-objects", min_objects)->capture_default_str();
   app.add_option("--max-objects", max_objects)->capture_default_str();
   app.add_option("--generator", generator, "engine that generates the piles")
       ->capture_default_str();
+  app.add_option("--engines", engines, "the two engines compared")
+      ->delimiter(',')
+      ->expected(2)
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   adom::PhysicsParams a, b;
-  a.engine = "simbody";
-  b.engine = "mujoco";
+  a.engine = engines[0];
+  b.engine = engines[1];
+  for (const adom::PhysicsParams* p : {&a, &b})
+    if (const std::string why = p->invalid_reason(); !why.empty()) {
+      std::fprintf(stderr, "%s\n", why.c_str());
+      return 2;
+    }
   int confusion[3][3] = {};
   int candidates = 0, skipped = 0;
   std::vector<double> correlations;
@@ -104,8 +115,8 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   const char* names[3] = {"safe", "between", "unsafe"};
-  std::printf("\nrows simbody, columns mujoco (%d candidates on %d piles, %d skipped)\n%10s",
-              candidates, piles - skipped, skipped, "");
+  std::printf("\nrows %s, columns %s (%d candidates on %d piles, %d skipped)\n%10s",
+              a.engine.c_str(), b.engine.c_str(), candidates, piles - skipped, skipped, "");
   for (const char* n : names) std::printf(" %9s", n);
   std::printf("\n");
   int same = 0;

@@ -20,6 +20,16 @@ target_include_directories(adom_mujoco SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(adom_mujoco PRIVATE Eigen3::Eigen spdlog::spdlog adom_proto)
 target_compile_options(adom_mujoco PRIVATE -Wall -Wextra)
 
+# ODE likewise: its headers are seen by its engine file only.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+add_library(adom_ode OBJECT physics/ode_engine.cc)
+set_target_properties(adom_ode PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(adom_ode PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(adom_ode SYSTEM PRIVATE ${ODE_INCLUDE_DIRS})
+target_link_libraries(adom_ode PRIVATE Eigen3::Eigen spdlog::spdlog adom_proto)
+target_compile_options(adom_ode PRIVATE -Wall -Wextra)
+
 # OpenCV (core and imgproc only) is private to perception the same way. Debian ships OpenCV's
 # CMake package only in libopencv-dev, which pulls in highgui and Qt, so the two modules are
 # found directly.
@@ -98,6 +108,7 @@ add_library(adom
   io/scene_io.cc
   $<TARGET_OBJECTS:adom_simbody>
   $<TARGET_OBJECTS:adom_mujoco>
+  $<TARGET_OBJECTS:adom_ode>
   $<TARGET_OBJECTS:adom_vision>
 )
 target_include_directories(adom
@@ -106,7 +117,7 @@ target_include_directories(adom
 target_include_directories(adom SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${GLPK_INCLUDE_DIR})
 target_link_libraries(adom
   PUBLIC Eigen3::Eigen adom_proto spdlog::spdlog Threads::Threads
-  PRIVATE ${Simbody_LIBRARIES} fcl ${MUJOCO_LIBRARY} ${OpenCV_LIBS} PNG::PNG TinyGLTF::TinyGLTF
+  PRIVATE ${Simbody_LIBRARIES} fcl ${MUJOCO_LIBRARY} PkgConfig::ODE ${OpenCV_LIBS} PNG::PNG TinyGLTF::TinyGLTF
           ${OCTOMAP_LIBRARIES} ${GLPK_LIBRARY} ${CMAKE_DL_LIBS})
 target_compile_options(adom PRIVATE -Wall -Wextra)
 set_target_properties(adom PROPERTIES POSITION_INDEPENDENT_CODE ON)

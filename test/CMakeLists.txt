@@ -21,6 +21,7 @@ add_executable(adom_tests
   observer_conformance_test.cc
   gltf_test.cc
   mujoco_box_box_guard_test.cc
+  ode_engine_test.cc
   box_collision_test.cc
 )
 target_link_libraries(adom_tests PRIVATE adom GTest::gtest_main nlohmann_json::nlohmann_json

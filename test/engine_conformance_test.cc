@@ -303,8 +303,8 @@ TEST(Physics, ACreepingBoxIsNotAtRest) {
 
 TEST(Physics, UnknownEngineAndBadRestCriteriaAreNamed) {
   PhysicsParams p;
-  p.engine = "ode";
-  EXPECT_NE(p.invalid_reason().find("unknown physics engine 'ode'"), std::string::npos);
+  p.engine = "bullet";
+  EXPECT_NE(p.invalid_reason().find("unknown physics engine 'bullet'"), std::string::npos);
   p = {};
   p.rest.max_time = -1;
   EXPECT_NE(p.invalid_reason().find("max_time"), std::string::npos);

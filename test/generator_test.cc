@@ -93,8 +93,8 @@ TEST(Generator, SameSeedGivesTheSamePileBitForBit) {
 
 // Every engine's generated piles are certified at rest, and hold up when checked by a fresh
 // simulation of the same engine and of every other engine: 2 s with all boxes free move no box
-// by more than 1 mm.
-class GeneratedBy : public ::testing::TestWithParam<std::string> {};
+// by more than 1 mm in the same engine, 1 cm in another.
+class GeneratedBy : public ::testing::TestWithParam<PhysicsEngine> {};
 
 TEST_P(GeneratedBy, PilesStandOnTheirOwnInEveryEngine) {
   int carrying = 0;  // boxes carrying another (a contact normal pointing up to a box)
@@ -103,7 +103,7 @@ TEST_P(GeneratedBy, PilesStandOnTheirOwnInEveryEngine) {
     spec.seed = seed;
     spec.objects = 8;
     PhysicsParams physics;
-    physics.engine = GetParam();
+    physics.engine = GetParam().name;
     const auto g = generate_pile(spec, physics);
     ASSERT_TRUE(g) << g.error();
     EXPECT_TRUE(g->rest);
@@ -117,9 +117,14 @@ TEST_P(GeneratedBy, PilesStandOnTheirOwnInEveryEngine) {
       other.engine = checker.name;
       auto sim = std::move(start_simulation(g->pile, other)).value();
       sim->advance(2.0);
+      // Its own engine holds the pile to the certificate's millimetre. Another contact model
+      // sinks each layer by a different fraction of a millimetre, which tilts the top of a
+      // tall stack by a millimetre or two (seed 79 from ode: 1.5 mm in mujoco); a fall is
+      // centimetres, the bound issue 19 sets for piles that stand in every engine.
+      const double bound = checker.name == GetParam().name ? 1e-3 : 1e-2;
       const Drift d = max_drift(g->pile, sim->scene());
-      EXPECT_LT(d.distance, 1e-3) << "seed " << seed << ": box " << d.id << " moved in "
-                                  << checker.name;
+      EXPECT_LT(d.distance, bound)
+          << "seed " << seed << ": box " << d.id << " moved in " << checker.name;
     }
     for (const BoxContacts& bc : find_contacts(g->pile))
       carrying += std::any_of(bc.contacts.begin(), bc.contacts.end(), [](const Contact& c) {
@@ -129,8 +134,8 @@ TEST_P(GeneratedBy, PilesStandOnTheirOwnInEveryEngine) {
   EXPECT_GT(carrying, 0) << "piles, not boxes side by side";
 }
 
-INSTANTIATE_TEST_SUITE_P(AllEngines, GeneratedBy, ::testing::Values("simbody", "mujoco"),
-                         [](const auto& info) { return info.param; });
+INSTANTIATE_TEST_SUITE_P(AllEngines, GeneratedBy, ::testing::ValuesIn(engine_registry().list()),
+                         [](const auto& info) { return info.param.name; });
 
 TEST(Generator, APileThatNeverComesToRestIsRefusedWithItsSeed) {
   PileSpec spec;

@@ -13,6 +13,7 @@ namespace adom {
 
 void register_simbody(EngineRegistry& registry);
 void register_mujoco(EngineRegistry& registry);
+void register_ode(EngineRegistry& registry);
 
 const EngineRegistry& engine_registry() {
   // The one list of built-in engines: a new engine is a new file and one line here.
@@ -20,6 +21,7 @@ const EngineRegistry& engine_registry() {
     EngineRegistry r;
     register_simbody(r);
     register_mujoco(r);
+    register_ode(r);
     return r;
   }();
   return registry;

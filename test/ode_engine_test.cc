@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: Apache-2.0
+// What the conformance suite cannot see of the ode engine: its two steppers agree with each other
+// and with statics, and its process-wide state (quickstep's random generator, the threading
+// implementation) does not leak between simulations running in parallel.
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "adom/generator.h"
+#include "adom/physics.h"
+#include "adom/statics.h"
+#include "test_utilities/scenes.h"
+
+namespace adom {
+namespace {
+
+PhysicsParams ode(int stepper) {
+  PhysicsParams p;
+  p.engine = "ode";
+  p.config["stepper"] = stepper;
+  return p;
+}
+
+// Three boxes dropped onto each other: contacts come and go for the whole half second.
+Scene tumbling() {
+  Scene s = testing::support_and_lone_box();
+  for (Box& b : s.boxes) b.position.z() += 0.05 * b.id;
+  s.boxes[1].orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()));
+  return s;
+}
+
+Scene simulated(const Scene& s, const PhysicsParams& p, double seconds) {
+  auto sim = std::move(start_simulation(s, p)).value();
+  sim->advance(seconds);
+  return sim->scene();
+}
+
+void expect_same(const Scene& a, const Scene& b) {
+  for (size_t i = 0; i < a.boxes.size(); ++i) {
+    EXPECT_EQ(a.boxes[i].position, b.boxes[i].position) << "box " << a.boxes[i].id;
+    EXPECT_EQ(a.boxes[i].orientation.coeffs(), b.boxes[i].orientation.coeffs());
+  }
+}
+
+// Quickstep draws from ODE's one global generator: a simulation must give the same trajectory
+// alone and while others step in other threads, in either stepper.
+TEST(OdeEngine, ParallelSimulationsGiveTheTrajectoryOfASerialOne) {
+  for (int stepper : {0, 1}) {
+    const Scene alone = simulated(tumbling(), ode(stepper), 0.5);
+    Scene first, second;
+    std::thread a([&] { first = simulated(tumbling(), ode(stepper), 0.5); });
+    std::thread b([&] { second = simulated(tumbling(), ode(stepper), 0.5); });
+    a.join();
+    b.join();
+    SCOPED_TRACE("stepper " + std::to_string(stepper));
+    expect_same(first, alone);
+    expect_same(second, alone);
+  }
+}
+
+// A pile either stepper certifies at rest is balanced by contact forces inside the friction
+// cones (the statics LP, independent of the engine). Quickstep needs its 200 iterations for this:
+// at Gazebo's 50, seeds 77 and 79 of 8 boxes came to "rest" out of balance (docs/physics.md).
+TEST(OdeEngine, APileEitherStepperCertifiesIsStaticallyBalanced) {
+  for (int stepper : {0, 1}) {
+    PileSpec spec;
+    spec.objects = 10;
+    spec.seed = 2013;
+    const auto g = generate_pile(spec, ode(stepper));
+    ASSERT_TRUE(g) << g.error();
+    EXPECT_TRUE(g->certificate.at_rest) << "stepper " << stepper;
+    const StaticEquilibrium statics = static_equilibrium(g->pile);
+    EXPECT_LT(std::max(statics.force_residual, statics.torque_residual), 1e-6)
+        << "stepper " << stepper;
+  }
+}
+
+// Both steppers model the same physics: a box sliding down a 35 degree incline covers the
+// Coulomb distance in either (the conformance suite checks the default stepper only).
+TEST(OdeEngine, QuickstepAndWorldStepSlideAlike) {
+  const testing::Incline inc = testing::incline(testing::deg(35));
+  const double world =
+      (simulated(inc.scene, ode(0), 1.0).boxes[0].position - inc.scene.boxes[0].position)
+          .dot(inc.downhill);
+  const double quick =
+      (simulated(inc.scene, ode(1), 1.0).boxes[0].position - inc.scene.boxes[0].position)
+          .dot(inc.downhill);
+  EXPECT_NEAR(quick, world, 0.01 * world);
+}
+
+}  // namespace
+}  // namespace adom
