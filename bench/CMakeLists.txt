@@ -19,3 +19,6 @@ target_link_libraries(adom_bench_engines PRIVATE adom CLI11::CLI11)
 
 add_executable(adom_bench_perception perception_bench.cc)
 target_link_libraries(adom_bench_perception PRIVATE adom CLI11::CLI11)
+
+add_executable(adom_bench_certify cross_certify.cc)
+target_link_libraries(adom_bench_certify PRIVATE adom CLI11::CLI11)

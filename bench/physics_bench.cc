@@ -31,7 +31,7 @@ double largest(const std::vector<double>& v) {
 int main(int argc, char** argv) {
   CLI::App app{"adom physics benchmark"};
   std::vector<int> sizes{5, 15, 25};
-  std::vector<std::string> engines{"simbody", "mujoco"};
+  std::vector<std::string> engines{"simbody", "mujoco", "ode"};
   int seeds = 5, removals = 5, first_seed = 2000;
   app.add_option("--engines", engines, "engines to compare")->delimiter(',')->capture_default_str();
   app.add_option("--sizes", sizes, "pile sizes")->delimiter(',')->capture_default_str();
@@ -43,13 +43,16 @@ int main(int argc, char** argv) {
   const std::string cache = adom::bench::pile_cache();
 
   std::printf("generate+settle+certify (drop, settle in walls, settle without, re-settle check)\n");
-  std::printf("%8s %8s %9s %9s %9s %8s %9s %9s\n", "engine", "objects", "median s", "min s",
-              "max s", "sim s", "resettle", "redraws");
+  std::printf(
+      "(sim s: simulated seconds of every phase, the certificate's too; s/sim s: wall time per\n"
+      "simulated second; medians over the seeds)\n");
+  std::printf("%8s %8s %9s %9s %9s %8s %8s %9s %9s\n", "engine", "objects", "median s", "min s",
+              "max s", "sim s", "s/sim s", "resettle", "redraws");
   for (const std::string& engine : engines) {
     adom::PhysicsParams params;
     params.engine = engine;
     for (int n : sizes) {
-      std::vector<double> wall, sim;
+      std::vector<double> wall, sim, per_sim;
       int resettles = 0, redraws = 0;
       for (int k = 0; k < seeds; ++k) {
         adom::PileSpec spec;
@@ -63,7 +66,10 @@ int main(int argc, char** argv) {
                       g.error().c_str());
           continue;
         }
-        sim.push_back(g->settle_time);
+        double simulated = 0.0;
+        for (const adom::PhysicsPhase& p : g->phases) simulated += p.time;
+        sim.push_back(simulated);
+        per_sim.push_back(wall.back() / simulated);
         resettles += g->resettles;
         redraws += g->redraws;
         // Saved for the other benchmarks (bench_piles.h naming).
@@ -71,9 +77,9 @@ int main(int argc, char** argv) {
                                         std::to_string(spec.seed) + ".json",
                                     adom::scene_to_json(g->pile));
       }
-      std::printf("%8s %8d %9.2f %9.2f %9.2f %8.2f %9d %9d\n", engine.c_str(), n, median(wall),
-                  *std::min_element(wall.begin(), wall.end()), largest(wall), median(sim),
-                  resettles, redraws);
+      std::printf("%8s %8d %9.2f %9.2f %9.2f %8.2f %8.2f %9d %9d\n", engine.c_str(), n,
+                  median(wall), *std::min_element(wall.begin(), wall.end()), largest(wall),
+                  median(sim), median(per_sim), resettles, redraws);
       std::fflush(stdout);
     }
   }
@@ -96,13 +102,21 @@ int main(int argc, char** argv) {
                   r->settle_time, r->disturbance.max_dU, r->rest ? "yes" : "no");
     }
     std::printf("%8s median remove+resettle+certify: %.3f s\n", engine.c_str(), median(wall));
-    const auto dba = adom::default_registry().create("dba", {}, {params});
     const adom::Observation obs = *adom::observe(pile15, {});
-    std::vector<double> dba_s;
-    for (int k = 0; k < std::max(1, removals / 2); ++k)
-      dba_s.push_back(dba.value()->rank(obs, {}).seconds);
-    std::printf("%8s DBA on 15 boxes: median %.3f s, max %.3f s (%zu runs)\n", engine.c_str(),
-                median(dba_s), largest(dba_s), dba_s.size());
+    double serial = 0.0;
+    for (int threads : {1, 2}) {
+      const auto dba = adom::default_registry().create("dba", {{"threads", threads}}, {params});
+      std::vector<double> dba_s;
+      for (int k = 0; k < std::max(1, removals / 2); ++k)
+        dba_s.push_back(dba.value()->rank(obs, {}).seconds);
+      if (threads == 1) serial = median(dba_s);
+      std::printf(
+          "%8s DBA on 15 boxes, %d thread(s): median %.3f s, max %.3f s (%zu runs)%s\n",
+          engine.c_str(), threads, median(dba_s), largest(dba_s), dba_s.size(),
+          threads == 1
+              ? ""
+              : (" = " + std::to_string(median(dba_s) / serial).substr(0, 4) + "x serial").c_str());
+    }
     std::fflush(stdout);
   }
 }

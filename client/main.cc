@@ -284,6 +284,9 @@ int main(int argc, char** argv) {
             "SEED"));
     cmd->add_option("--objects", o.objects, "boxes (0: uniform in [5, 25])")->capture_default_str();
     cmd->add_option("--scene", o.scene_path, "scene file instead of a generated pile");
+    cmd->add_option("--certify-engines", o.certify_engines,
+                    "engines that must also certify the generated pile at rest (e.g. mujoco,ode)")
+        ->delimiter(',');
     cmd->add_option("--engine", o.engine, "the session's physics engine (default: the server's)");
     cmd->add_option("--backend", o.backend, "simulated|hardware (a camera and an arm)")
         ->capture_default_str()

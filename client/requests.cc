@@ -67,6 +67,7 @@ v1::CreateSessionRequest create_request(const Options& o) {
   } else {
     req.mutable_generator()->set_seed(o.seed);
     req.mutable_generator()->set_objects(o.objects);
+    for (const std::string& e : o.certify_engines) req.mutable_generator()->add_certify_engines(e);
   }
   if (!o.engine.empty()) req.mutable_physics()->set_engine(o.engine);
   for (const std::string& p : o.physics) {

@@ -26,8 +26,9 @@ struct Options {
   int objects = 0, object = 0, max_steps = 1000;
   double max_du = 1.0;
   std::vector<std::string> params;
-  std::string engine;                // empty: the server's
-  std::vector<std::string> physics;  // "key=value"
+  std::string engine;                        // empty: the server's
+  std::vector<std::string> physics;          // "key=value"
+  std::vector<std::string> certify_engines;  // engines that must also certify a generated pile
 };
 
 v1::Knowledge knowledge_of(const Options& o);

@@ -26,7 +26,10 @@ Status PileService::read_physics(const v1::CreateSessionRequest& req,
   return Status::OK;
 }
 
-Status PileService::read_generator(const v1::GeneratorSpec& g, PileSpec& spec) const {
+Status PileService::read_generator(const v1::GeneratorSpec& g, PileSpec& spec,
+                                   CertifyPolicy& certify) const {
+  certify.other_engines.assign(g.certify_engines().begin(), g.certify_engines().end());
+  if (auto e = certify.invalid_reason(); !e.empty()) return invalid("generator: " + e);
   spec.seed = g.seed();
   spec.objects = g.objects();
   // objects 0 draws the count, up to max_objects: the limit holds for every draw.
@@ -41,7 +44,8 @@ Status PileService::read_generator(const v1::GeneratorSpec& g, PileSpec& spec) c
 }
 
 Status PileService::generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
-                                 const PhysicsParams& physics, Session& session, Scene& out) {
+                                 const CertifyPolicy& certify, const PhysicsParams& physics,
+                                 Session& session, Scene& out) {
   // Watchers see the pile settle: poses every 50 ms of simulated time.
   GenerationClock clock;
   double next_event = 0.0;
@@ -58,7 +62,7 @@ Status PileService::generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
     }
     return true;
   };
-  auto made = generate_pile(spec, physics, {}, progress, stop);
+  auto made = generate_pile(spec, physics, certify, progress, stop);
   if (!made && stop.should_stop())
     return stopped_status(stop, "generating the pile", stopping_, &session);
   if (!made) return invalid("generator: " + made.error());
@@ -109,12 +113,14 @@ Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSess
       if (Status s = engine_builds(*scene, physics); !s.ok()) return s;
     } else if (req->has_generator()) {
       PileSpec spec;
-      if (Status s = read_generator(req->generator(), spec); !s.ok()) return s;
+      CertifyPolicy certify;
+      if (Status s = read_generator(req->generator(), spec, certify); !s.ok()) return s;
       if (Status s = engine_builds(drop_boxes(spec), physics); !s.ok()) return s;
       if (Status s = sessions_.reserve(backend, physics.engine, reserved); !s.ok()) return s;
       busy = std::unique_lock(reserved->busy, std::adopt_lock);
       scene.emplace();
-      if (Status s = generate_for(ctx, spec, physics, *reserved, *scene); !s.ok()) return fail(s);
+      if (Status s = generate_for(ctx, spec, certify, physics, *reserved, *scene); !s.ok())
+        return fail(s);
     } else if (!hardware || req->rig().has_simulated()) {
       return invalid("give either a generator spec or a scene");
     }

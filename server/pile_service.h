@@ -89,9 +89,11 @@ class PileService final
   // CreateSession's parts: the request's physics and generator spec, and generating the pile of
   // a reserved session (its watchers see it settle).
   grpc::Status read_physics(const v1::CreateSessionRequest& req, PhysicsParams& physics) const;
-  grpc::Status read_generator(const v1::GeneratorSpec& g, PileSpec& spec) const;
+  grpc::Status read_generator(const v1::GeneratorSpec& g, PileSpec& spec,
+                              CertifyPolicy& certify) const;
   grpc::Status generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
-                            const PhysicsParams& physics, Session& session, Scene& out);
+                            const CertifyPolicy& certify, const PhysicsParams& physics,
+                            Session& session, Scene& out);
 
   const SelectorRegistry& registry_;
   const RigDrivers& drivers_;

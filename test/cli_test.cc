@@ -170,6 +170,37 @@ TEST(Cli, VersionNamesTheProjectVersion) {
   EXPECT_EQ(r.out.rfind(std::string("adom ") + kVersion, 0), 0u) << r.out;
 }
 
+// The phase report: the simulated times of the phases are the settle time they make up, and the
+// certificate runs its certify_time (1 s) on a pile at rest.
+TEST(Cli, GenerateAndRemoveReportWhereTheTimeWent) {
+  const std::string pile = (scratch() / "phases.json").string();
+  const CliRun g = adom("generate --objects 6 --seed 3 --engine mujoco --out " + pile);
+  ASSERT_EQ(g.code, 0) << g.err;
+  v1::GenerateResult generated;
+  ASSERT_TRUE(io::parse_json(g.out, generated)) << g.out;
+  ASSERT_GE(generated.phases_size(), 3);
+  EXPECT_EQ(generated.phases(0).name(), "drop");
+  EXPECT_EQ(generated.phases(1).name(), "settle");
+  double settling = 0.0;
+  for (const v1::PhysicsPhase& p : generated.phases()) {
+    EXPECT_GT(p.work(), 0) << p.name();
+    EXPECT_GT(p.seconds(), 0.0) << p.name();
+    if (p.name() != "certify") settling += p.simulated_time();
+  }
+  EXPECT_NEAR(settling, generated.settle_time(), 1e-9);
+  const v1::PhysicsPhase& last = generated.phases(generated.phases_size() - 1);
+  EXPECT_EQ(last.name(), "certify");
+  EXPECT_NEAR(last.simulated_time(), 1.0, 0.011);
+
+  const CliRun r = adom("remove --scene " + pile + " --object 1 --engine mujoco");
+  ASSERT_EQ(r.code, 0) << r.err;
+  v1::RemoveResult removed;
+  ASSERT_TRUE(io::parse_json(r.out, removed));
+  ASSERT_EQ(removed.phases_size(), removed.rest() ? 2 : 1);
+  EXPECT_EQ(removed.phases(0).name(), "settle");
+  EXPECT_DOUBLE_EQ(removed.phases(0).simulated_time(), removed.settle_time());
+}
+
 TEST(Cli, SameSeedTwiceWritesIdenticalFiles) {
   const std::string a = (scratch() / "a.json").string(), b = (scratch() / "b.json").string();
   ASSERT_EQ(adom("generate --objects 5 --seed 99 --out " + a).code, 0);
@@ -205,6 +236,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadArgs{"bad_number", "generate --objects lots", 2, "lots"},
         BadArgs{"unknown_engine", "generate --objects 5 --engine bullet", 2,
                 "unknown physics engine 'bullet'"},
+        BadArgs{"unknown_certify_engine", "generate --objects 5 --certify-engines mujoco,bullet", 2,
+                "--certify-engines: unknown engine 'bullet' to certify with"},
+        BadArgs{"experiment_unknown_certify_engine",
+                "experiment --piles 1 --certify-engines bullet --out /tmp/never", 2,
+                "--certify-engines: unknown engine 'bullet' to certify with"},
         BadArgs{"ode_stepper_out_of_range",
                 "settle --scene " + support_scene() + " --engine ode --physics stepper=2", 2,
                 "parameter 'stepper' of engine 'ode' must be in [0, 1], not 2"},

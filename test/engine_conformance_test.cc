@@ -7,9 +7,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <tuple>
 
 #include "adom/contacts.h"
 #include "adom/physics.h"
+#include "adom/removal.h"
 #include "test_utilities/scenes.h"
 
 namespace adom {
@@ -79,6 +81,42 @@ TEST_P(Engine, DroppedBoxComesToRestAtHalfItsHeight) {
   EXPECT_NEAR(out.scene.boxes[0].position.z(), h / 2, 1e-3);
   // Free fall alone takes sqrt(2 * 0.5 / g) = 0.32 s.
   EXPECT_GT(out.time, 0.32);
+}
+
+// The phase report of a removal, against analytic settle times. A far box is removed from
+// (a) a box dropped from 0.5 m: it falls sqrt(2 * 0.5 / g) = 0.319 s, and is at rest rest_hold
+// (0.2 s) after it lands, plus at most 0.15 s while the compliant contact rings down and a
+// check interval; (b) an exactly stacked pair: rest_hold, plus at most 0.05 s while the boxes
+// sink into their contacts' compliance (simbody: 0.04 s), plus a check interval. The
+// certificate then runs its certify_time, to a check interval.
+TEST_P(Engine, PhaseReportOfARemovalHasTheAnalyticSettleTimes) {
+  const RestCriteria c;
+  const Box far = aligned_box(9, {0.2, 0.2, 0.2}, 3, 3, 0);
+  Scene dropped = single(aligned_box(1, {0.3, 0.3, 0.2}, 0, 0, 0.5));
+  dropped.boxes.push_back(far);
+  Scene stack;
+  stack.boxes.push_back(aligned_box(1, {0.4, 0.4, 0.2}, 0, 0, 0));
+  stack.boxes.push_back(aligned_box(2, {0.4, 0.4, 0.2}, 0, 0, 0.2));
+  stack.boxes.push_back(far);
+  const double fall = std::sqrt(2 * 0.5 / kGravity);
+  for (const auto& [scene, earliest, latest] :
+       {std::tuple{dropped, fall + c.rest_hold, fall + c.rest_hold + 0.15 + c.check_interval},
+        std::tuple{stack, c.rest_hold, c.rest_hold + 0.05 + c.check_interval}}) {
+    const auto r = remove_box(scene, 9, params());
+    ASSERT_TRUE(r) << r.error();
+    ASSERT_TRUE(r->rest);
+    ASSERT_EQ(r->phases.size(), 2u);
+    EXPECT_EQ(r->phases[0].name, "settle");
+    EXPECT_GE(r->phases[0].time, earliest);
+    EXPECT_LE(r->phases[0].time, latest);
+    EXPECT_EQ(r->phases[0].time, r->settle_time);
+    EXPECT_EQ(r->phases[1].name, "certify");
+    EXPECT_NEAR(r->phases[1].time, c.certify_time, c.check_interval);
+    for (const PhysicsPhase& p : r->phases) {
+      EXPECT_GT(p.work, 0) << p.name;
+      EXPECT_GT(p.seconds, 0.0) << p.name;
+    }
+  }
 }
 
 TEST_P(Engine, ThreeBoxStackStands) {

@@ -6,6 +6,7 @@
 #include "adom/contacts.h"
 #include "adom/random.h"
 #include "adom/scene_io.h"
+#include "adom/statics.h"
 
 namespace adom {
 namespace {
@@ -147,6 +148,41 @@ TEST(Generator, APileThatNeverComesToRestIsRefusedWithItsSeed) {
   ASSERT_FALSE(g);
   EXPECT_NE(g.error().find("seed 5"), std::string::npos) << g.error();
   EXPECT_NE(g.error().find("2 draws"), std::string::npos) << g.error();
+}
+
+// Certified by every engine. ode at 50 quickstep sweeps (Gazebo's default) stops before the contact
+// forces balance and certifies piles that are out of balance (docs/physics.md); with mujoco
+// certifying too, such a draw is redrawn, and the pile that comes out stands in mujoco (a fresh 2 s
+// run) and balances by the statics check, which shares nothing with either engine.
+TEST(Generator, ADrawAnotherEngineRejectsIsRedrawn) {
+  PileSpec spec;
+  spec.seed = 77;
+  spec.objects = 8;
+  PhysicsParams loose;
+  loose.engine = "ode";
+  loose.config["iterations"] = 50;
+  const auto alone = generate_pile(spec, loose);
+  ASSERT_TRUE(alone) << alone.error();
+  ASSERT_FALSE(static_equilibrium(alone->pile).balanced()) << "the case needs a bad pile";
+
+  CertifyPolicy policy;
+  policy.other_engines = {"mujoco", "ode"};  // its own engine is skipped
+  const auto g = generate_pile(spec, loose, policy);
+  ASSERT_TRUE(g) << g.error();
+  EXPECT_GE(g->engine_rejections, 1);
+  EXPECT_EQ(g->redraws, g->engine_rejections);
+  const auto mujoco_checks =
+      std::count_if(g->phases.begin(), g->phases.end(),
+                    [](const PhysicsPhase& p) { return p.name == "certify:mujoco"; });
+  EXPECT_EQ(mujoco_checks, g->redraws + 1);
+  EXPECT_FALSE(std::any_of(g->phases.begin(), g->phases.end(),
+                           [](const PhysicsPhase& p) { return p.name == "certify:ode"; }));
+  EXPECT_TRUE(static_equilibrium(g->pile).balanced());
+  PhysicsParams mujoco;
+  mujoco.engine = "mujoco";
+  auto sim = std::move(start_simulation(g->pile, mujoco)).value();
+  sim->advance(2.0);
+  EXPECT_LT(max_drift(g->pile, sim->scene()).distance, policy.other_drift);
 }
 
 TEST(Generator, BadSpecsAreRefused) {

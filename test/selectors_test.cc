@@ -129,6 +129,43 @@ TEST_P(DbaShortcuts, DoNotChangeTheChoiceOnGeneratedPiles) {
 
 INSTANTIATE_TEST_SUITE_P(TwentyPiles, DbaShortcuts, ::testing::Range(0, 4));
 
+// Rollouts in parallel give the serial run's answer on every engine: without the shortcuts every
+// rank to the bit; with them the choice and every exact rank (a stopped rollout's bound depends
+// on which candidates finished before it, i.e. on the wave size).
+class DbaThreads : public ::testing::TestWithParam<PhysicsEngine> {};
+
+TEST_P(DbaThreads, GiveTheSerialChoiceAndRanks) {
+  PhysicsParams physics;
+  physics.engine = "mujoco";
+  PileSpec spec;
+  spec.seed = 11;
+  spec.objects = 6;
+  const auto pile = generate_pile(spec, physics);
+  ASSERT_TRUE(pile) << pile.error();
+  physics.engine = GetParam().name;
+  const Observation obs = *observe(pile->pile, {});
+  for (int shortcuts : {0, 1}) {
+    auto run = [&](int threads) {
+      const auto dba = default_registry().create(
+          "dba", {{"horizon", 0.5}, {"threads", threads}, {"shortcuts", shortcuts}}, {physics});
+      return (*dba)->rank(obs, StopCondition{});
+    };
+    const Selection serial = run(1), parallel = run(3);
+    SCOPED_TRACE("shortcuts " + std::to_string(shortcuts));
+    ASSERT_TRUE(serial.selected);
+    EXPECT_EQ(parallel.selected, serial.selected);
+    ASSERT_EQ(parallel.ranks.size(), serial.ranks.size());
+    for (size_t i = 0; i < serial.ranks.size(); ++i) {
+      EXPECT_EQ(parallel.ranks[i].id, serial.ranks[i].id);
+      if (shortcuts == 0 || (serial.ranks[i].exact && parallel.ranks[i].exact))
+        EXPECT_EQ(parallel.ranks[i].rank, serial.ranks[i].rank) << "box " << serial.ranks[i].id;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllEngines, DbaThreads, ::testing::ValuesIn(engine_registry().list()),
+                         [](const auto& info) { return info.param.name; });
+
 TEST(Dba, HonoursTheStopCondition) {
   std::atomic<bool> cancelled{true};
   const auto dba = default_registry().create("dba");
@@ -151,10 +188,10 @@ TEST(Registry, RejectsUnknownSelectorsAndParameters) {
                        }}));
   EXPECT_FALSE(own.create("null"));
   PhysicsParams unknown;
-  unknown.engine = "ode";
+  unknown.engine = "bullet";
   const auto dba = default_registry().create("dba", {}, {unknown});
   ASSERT_FALSE(dba);
-  EXPECT_NE(dba.error().find("ode"), std::string::npos);
+  EXPECT_NE(dba.error().find("bullet"), std::string::npos);
   ParamValues v;
   EXPECT_TRUE(parse_param("horizon=0.5", v));
   EXPECT_EQ(v["horizon"], 0.5);

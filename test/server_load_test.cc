@@ -62,6 +62,7 @@ std::vector<std::string> scripted_session(Stub& stub) {
         req.set_object_id(sel.result().selected());
         v1::RemoveObjectResponse res;
         s = rpc(stub, &Stub::RemoveObject, req, res);
+        for (v1::PhysicsPhase& p : *res.mutable_result()->mutable_phases()) p.clear_seconds();
         transcript.push_back(res.SerializeAsString());
       }
     } else {

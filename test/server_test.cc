@@ -139,8 +139,9 @@ TEST(Server, ASessionRunsOnTheEngineItAsksForAndBadPhysicsIsRefused) {
   ASSERT_TRUE(rpc(*t.stub, &Stub::RemoveObject, remove, removed).ok());
   EXPECT_GT(removed.result().max_du(), 100.0);
 
-  for (const auto& [engine, key] : {std::pair<std::string, std::string>{"ode", "max_time"},
+  for (const auto& [engine, key] : {std::pair<std::string, std::string>{"bullet", "max_time"},
                                     {"mujoco", "stiffness"},
+                                    {"ode", "stiffness"},
                                     {"simbody", "engine"}}) {
     v1::CreateSessionRequest bad = req;
     bad.mutable_physics()->set_engine(engine);
@@ -150,6 +151,13 @@ TEST(Server, ASessionRunsOnTheEngineItAsksForAndBadPhysicsIsRefused) {
     EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT) << engine << " " << key;
     EXPECT_NE(s.error_message().find("physics"), std::string::npos) << s.error_message();
   }
+  v1::CreateSessionRequest bad;
+  bad.mutable_generator()->set_objects(5);
+  bad.mutable_generator()->add_certify_engines("bullet");
+  const grpc::Status s = rpc(*t.stub, &Stub::CreateSession, bad, res);
+  EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("unknown engine 'bullet' to certify with"), std::string::npos)
+      << s.error_message();
 }
 
 TEST(Server, CreatesAGeneratedPileAndObservesItPartially) {

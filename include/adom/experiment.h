@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "adom/generator.h"
 #include "adom/observation.h"
 #include "adom/physics.h"
 #include "adom/result.h"
@@ -37,6 +38,7 @@ struct ExperimentSpec {
   bool timing = true;         // false: runtimes recorded as 0, so outputs compare byte for byte
   std::string piles_from;     // a directory of saved piles (DIR/piles/); empty: generate
   PhysicsParams physics;
+  CertifyPolicy certify;  // how generated piles are certified (the engines that must agree)
 
   /// Why this spec cannot run (unknown selector, bad parameter, bad shard...), or "".
   std::string invalid_reason() const;

@@ -37,13 +37,32 @@ struct GeneratedPile {
   int resettles = 0;            // settles after the first that certification asked for
   int redraws = 0;              // piles drawn and rejected before this one
   RestCertificate certificate;  // the check that passed (or the last that failed)
+  int engine_rejections = 0;    // draws certified by params' engine that another engine rejected
+  std::vector<PhysicsPhase> phases;  // every simulation run, redrawn piles' too, in order
 };
 
 /// How hard generate_pile tries before it gives up.
 struct CertifyPolicy {
   int max_resettles = 3;  // settles after a failed certificate, per draw
   int max_redraws = 5;    // further draws, box set k from derive_seed(seed, k)
+  /// Engines that must certify the pile too, each started fresh from it with its own default
+  /// parameters and the same rest criteria but other_drift (docs/physics.md, "Certified by every
+  /// engine"). A draw one of them rejects is redrawn: it stands in one engine, falls in another.
+  std::vector<std::string> other_engines;
+  /// m: the certify_drift of the other engines. Another contact model sinks a pile by fractions
+  /// of a millimetre and tilts a tall stack by 1-2 mm; a fall is centimetres.
+  double other_drift = 0.01;
+
+  /// Why this policy cannot be used (an unknown engine), or "".
+  std::string invalid_reason() const;
 };
+
+/// `engine`'s certificate (its default parameters, `rest` with certify_drift = policy.other_drift)
+/// of a pile another engine made.
+RestCertificate certify_in_other_engine(const Scene& pile, const std::string& engine,
+                                        const RestCriteria& rest, const CertifyPolicy& policy,
+                                        const SettleMonitor& monitor = {},
+                                        const StopCondition& stop = {});
 
 /// A generation's simulated time so far, for its monitor: generate_pile settles several times,
 /// and each simulation starts its own clock at 0.
@@ -62,8 +81,9 @@ class GenerationClock {
 /// Drops, settles inside the walls, removes them and settles again; then certifies the pile at
 /// rest with a fresh simulation, settling again while that fails, and redrawing the pile (from
 /// seeds derived from spec.seed, so still reproducible) when it keeps failing. Fails when no draw
-/// came to certified rest, and with kUnavailable as soon as `monitor` returns false or `stop`
-/// fires (a deadline, a cancelled call; polled inside the engines).
+/// came to certified rest (in every engine of the policy), and with kUnavailable as soon as
+/// `monitor` returns false or `stop` fires (a deadline, a cancelled call; polled inside the
+/// engines).
 Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& params,
                                     const CertifyPolicy& policy = {},
                                     const SettleMonitor& monitor = {},

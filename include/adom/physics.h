@@ -2,9 +2,10 @@
 #pragma once
 // The physics model behind one interface: a PhysicsEngine starts a Simulation of a Scene; settle()
 // runs any Simulation until the engine-neutral RestCriteria hold. Engines: "simbody" (the
-// default: Simbody free bodies with FCL box contact and anchored-spring stiction) and "mujoco"
-// (MuJoCo 2.2.2, native box contact, elliptic cones with no-slip). docs/physics.md has both
-// models and their measured accuracy.
+// default: Simbody free bodies with FCL box contact and anchored-spring stiction), "mujoco"
+// (MuJoCo 2.2.2, native box contact, elliptic cones with no-slip) and "ode" (ODE 0.16, the
+// paper's engine: dBoxBox contact, friction pyramid, quickstep). docs/physics.md has the models
+// and their measured accuracy.
 
 #include <functional>
 #include <memory>
@@ -121,6 +122,7 @@ struct SettleOutcome {
   double time = 0.0;       // simulated s
   double max_speed = 0.0;  // m/s, fastest box at the end
   long work = 0;           // the engine's work units
+  double seconds = 0.0;    // wall time it took
 };
 
 /// Called every check_interval; returning false stops the settle early.
@@ -144,6 +146,8 @@ struct RestCertificate {
   Drift drift;           // the largest displacement seen
   double time = 0.0;     // simulated s checked
   bool stopped = false;  // the monitor or the stop condition ended it early (not at rest then)
+  long work = 0;         // the engine's work units
+  double seconds = 0.0;  // wall time it took
 };
 
 /// The independent rest check: a new simulation of `scene` (nothing carried over from the one
@@ -153,5 +157,16 @@ struct RestCertificate {
 /// A stopped certificate is not at rest.
 RestCertificate certify_rest(const Scene& scene, const PhysicsParams& params,
                              const SettleMonitor& monitor = {}, const StopCondition& stop = {});
+
+/// One simulation of a job that settles and certifies (generate, settle, remove), for the phase
+/// report: where the simulated time, the engine's work and the wall time went.
+struct PhysicsPhase {
+  std::string name;      // "drop" (inside the walls), "settle", "certify", "resettle"
+  double time = 0.0;     // simulated s
+  long work = 0;         // the engine's work units
+  double seconds = 0.0;  // wall time
+};
+PhysicsPhase phase(std::string name, const SettleOutcome& outcome);
+PhysicsPhase phase(std::string name, const RestCertificate& certificate);
 
 }  // namespace adom

@@ -18,6 +18,7 @@ struct Removal {
   bool stopped = false;      // the stop condition or the monitor ended it: not a result
   Disturbance disturbance;
   Scene after;
+  std::vector<PhysicsPhase> phases;  // the settle, then the certificate when it ran
 };
 
 /// Fails when `id` is not a box of `pile`. The monitor sees the settle and then the certifying

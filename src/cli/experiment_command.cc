@@ -50,6 +50,7 @@ ExperimentSpec spec_from(const ExperimentCommand& c) {
   spec.refine_poses = c.refine_poses;
   spec.piles_from = c.piles_from;
   spec.physics = physics_from(c.physics);
+  spec.certify = certify_policy_from(c.certify_engines);
   if (auto e = spec.invalid_reason(); !e.empty()) throw BadInput{e};
   return spec;
 }
@@ -124,6 +125,7 @@ void add_experiment_command(CLI::App& app, ExperimentCommand& c) {
                   "record runtimes as 0 so that outputs compare byte for byte");
   c.run->add_option("--out", c.out, "output directory (rerun with the same flags to resume)");
   add_physics_options(c.run, c.physics);
+  add_certify_engines_option(c.run, c.certify_engines);
   c.merge = c.run->add_subcommand("merge", "combine shard directories into one report");
   c.merge->add_option("dirs", c.merge_dirs, "shard output directories")->required();
   c.merge->add_option("--out", c.out, "directory for the merged report")->required();

@@ -23,7 +23,7 @@ struct ExperimentCommand {
   bool hidden_contacts_known = false;
   bool refine_poses = false;
   int views = 1;
-  std::vector<std::string> merge_dirs;
+  std::vector<std::string> merge_dirs, certify_engines;
   PhysicsOptions physics;
 };
 

@@ -28,6 +28,7 @@
 
 namespace {
 
+using adom::cli::add_certify_engines_option;
 using adom::cli::BadInput;
 using adom::cli::need;
 using adom::cli::PhysicsOptions;
@@ -99,6 +100,8 @@ adom::v1::GenerateResult summary_of(const adom::GeneratedPile& g, const std::str
   m.set_certified_drift(g.certificate.drift.distance);
   const adom::StaticEquilibrium statics = adom::static_equilibrium(g.pile);
   m.set_static_residual(std::max(statics.force_residual, statics.torque_residual));
+  m.set_engine_rejections(g.engine_rejections);
+  for (const adom::PhysicsPhase& p : g.phases) *m.add_phases() = adom::io::to_proto(p);
   return m;
 }
 
@@ -142,6 +145,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 
   PhysicsOptions physics_options;
+  std::vector<std::string> certify_engines;
   adom::PileSpec spec;
   std::string scene_path, out_path;
   double tolerance = adom::kDefaultContactTolerance;
@@ -156,6 +160,7 @@ int main(int argc, char** argv) {
       ->check(adom::cli::kSeedCheck);
   gen->add_option("--out", out_path, "scene file to write (default: print the scene)");
   add_physics_options(gen, physics_options);
+  add_certify_engines_option(gen, certify_engines);
 
   auto* run =
       app.add_subcommand("run", "the main job: generate the default pile and print its summary");
@@ -163,6 +168,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(adom::cli::kSeedCheck);
   add_physics_options(run, physics_options);
+  add_certify_engines_option(run, certify_engines);
 
   auto* set = app.add_subcommand("settle", "let a scene come to rest");
   set->add_option("--scene", scene_path, "scene file")->required();
@@ -246,7 +252,7 @@ int main(int argc, char** argv) {
       adom::cli::check_writable(out_path, "--out");
     if (gen->parsed() || run->parsed()) {
       const auto pile =
-          need(adom::generate_pile(spec, physics, {},
+          need(adom::generate_pile(spec, physics, adom::cli::certify_policy_from(certify_engines),
                                    adom::cli::generation_progress("generating the pile of seed " +
                                                                   std::to_string(spec.seed))));
       adom::cli::end_progress_line();

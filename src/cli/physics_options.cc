@@ -26,4 +26,18 @@ PhysicsParams physics_from(const PhysicsOptions& o) {
   return p;
 }
 
+void add_certify_engines_option(CLI::App* cmd, std::vector<std::string>& engines) {
+  cmd->add_option("--certify-engines", engines,
+                  "engines that must also certify each generated pile at rest, each started "
+                  "fresh from it (e.g. simbody,mujoco,ode); a pile one rejects is redrawn")
+      ->delimiter(',');
+}
+
+CertifyPolicy certify_policy_from(const std::vector<std::string>& engines) {
+  CertifyPolicy policy;
+  policy.other_engines = engines;
+  if (auto e = policy.invalid_reason(); !e.empty()) throw BadInput{"--certify-engines: " + e};
+  return policy;
+}
+
 }  // namespace adom::cli

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "adom/generator.h"
 #include "adom/physics.h"
 
 namespace adom::cli {
@@ -28,5 +29,11 @@ void add_physics_options(CLI::App* cmd, PhysicsOptions& options);
 /// The parameters the options name; throws BadInput with a sentence on an unknown engine, an
 /// unknown key or a value out of range.
 PhysicsParams physics_from(const PhysicsOptions& options);
+
+/// `--certify-engines A,B` on commands that generate piles: engines that must certify them too.
+void add_certify_engines_option(CLI::App* cmd, std::vector<std::string>& engines);
+
+/// The generator's policy with those engines; throws BadInput on an unknown one.
+CertifyPolicy certify_policy_from(const std::vector<std::string>& engines);
 
 }  // namespace adom::cli

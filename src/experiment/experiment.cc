@@ -46,7 +46,7 @@ Result<Scene> load_or_make_pile(const ExperimentSpec& spec, const std::string& d
     p.seed = pile_seed(spec.seed, k);
     p.min_objects = spec.min_objects;
     p.max_objects = spec.max_objects;
-    auto made = generate_pile(p, spec.physics);
+    auto made = generate_pile(p, spec.physics, spec.certify);
     if (!made) return Error{made.error()};
     if (!made->rest)
       spdlog::warn("pile {} (seed {}) did not come to rest when generated", k, p.seed);

@@ -65,6 +65,7 @@ v1::ExperimentManifest manifest_of(const ExperimentSpec& spec) {
   m.set_shards(spec.shards);
   m.set_engine(spec.physics.engine);
   m.set_piles_from(spec.piles_from);
+  for (const std::string& e : spec.certify.other_engines) m.add_certify_engines(e);
   for (const auto& [key, value] : physics_param_list(spec.physics))
     m.add_physics(key_value(key, value));
   return m;

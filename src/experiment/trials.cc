@@ -43,6 +43,7 @@ std::string ExperimentSpec::invalid_reason() const {
   if (shards < 1 || shard < 0 || shard >= shards) return "a shard is K/N with 0 <= K < N";
   if (threads < 0 || threads > 256) return "threads must be in [0, 256]";
   if (views < 1 || views > 64) return "views must be in [1, 64]";
+  if (auto e = certify.invalid_reason(); !e.empty()) return e;
   return physics.invalid_reason();
 }
 

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "adom/generator.h"
 #include "adom/random.h"
@@ -95,11 +98,29 @@ Scene drop_boxes(const PileSpec& spec) {
   return scene;
 }
 
+std::string CertifyPolicy::invalid_reason() const {
+  if (max_resettles < 0 || max_redraws < 0) return "resettles and redraws must be >= 0";
+  if (!(other_drift > 0.0 && other_drift <= 1.0)) return "other_drift must be in (0, 1] m";
+  for (const std::string& e : other_engines)
+    if (!engine_registry().find(e))
+      return "unknown engine '" + e + "' to certify with (adom engines lists them)";
+  return "";
+}
+
+RestCertificate certify_in_other_engine(const Scene& pile, const std::string& engine,
+                                        const RestCriteria& rest, const CertifyPolicy& policy,
+                                        const SettleMonitor& monitor, const StopCondition& stop) {
+  PhysicsParams checker{engine, rest, {}};
+  checker.rest.certify_drift = policy.other_drift;
+  return certify_rest(pile, checker, monitor, stop);
+}
+
 Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& params,
                                     const CertifyPolicy& policy, const SettleMonitor& monitor,
                                     const StopCondition& stop) {
   if (auto e = spec.invalid_reason(); !e.empty()) return Error{e};
   if (auto e = params.invalid_reason(); !e.empty()) return Error{e};
+  if (auto e = policy.invalid_reason(); !e.empty()) return Error{e};
   bool stopped = false;
   const SettleMonitor watch = [&](const Simulation& sim) {
     return !(stopped = stopped || (monitor && !monitor(sim)));
@@ -112,32 +133,57 @@ Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& p
   };
   const Error stopped_error{"the generation was stopped", ErrorCode::kUnavailable};
   GeneratedPile g;
+  std::pair<std::string, RestCertificate> last_failure;  // the engine and its certificate
   for (g.redraws = 0; g.redraws <= policy.max_redraws; ++g.redraws) {
     PileSpec draw = spec;
     if (g.redraws > 0) draw.seed = derive_seed(spec.seed, static_cast<uint64_t>(g.redraws));
     const SettleOutcome boxed = settled(drop_boxes(draw));
+    g.phases.push_back(phase("drop", boxed));
     if (stopped) return stopped_error;
     Scene freed = boxed.scene;
     freed.walls.clear();
     SettleOutcome standing = settled(freed);
+    g.phases.push_back(phase("settle", standing));
     g.settle_time = boxed.time + standing.time;
     for (g.resettles = 0;; ++g.resettles) {
       if (stopped) return stopped_error;
       g.certificate = certify_rest(standing.scene, params, watch, stop);
+      g.phases.push_back(phase("certify", g.certificate));
       if (stopped || g.certificate.stopped) return stopped_error;
       g.rest = standing.rest && g.certificate.at_rest;
       if (g.rest || g.resettles == policy.max_resettles) break;
       standing = settled(standing.scene);
+      g.phases.push_back(phase("resettle", standing));
       g.settle_time += standing.time;
     }
     g.pile = standing.scene;
     g.pile.seed = spec.seed;
+    // Resettling would not help here: the pile is at rest in params' engine, so it would not
+    // move there, and the other engine's verdict would stay the same.
+    last_failure = {params.engine, g.certificate};
+    for (const std::string& engine : policy.other_engines) {
+      if (!g.rest || engine == params.engine) continue;
+      const RestCertificate other =
+          certify_in_other_engine(g.pile, engine, params.rest, policy, watch, stop);
+      g.phases.push_back(phase("certify:" + engine, other));
+      if (stopped || other.stopped) return stopped_error;
+      if (!other.at_rest) {
+        g.rest = false;
+        ++g.engine_rejections;
+        last_failure = {engine, other};
+        spdlog::info("seed {}: draw {} is at rest in {} but not in {} (box {} moved {:.2f} mm)",
+                     spec.seed, g.redraws, params.engine, engine, other.drift.id,
+                     other.drift.distance * 1e3);
+      }
+    }
     if (g.rest) return g;
   }
+  const auto& [engine, failed] = last_failure;
   return Error{"no pile drawn from seed " + std::to_string(spec.seed) +
                " came to certified rest in " + std::to_string(policy.max_redraws + 1) +
-               " draws (last: box " + std::to_string(g.certificate.drift.id) + " moved " +
-               std::to_string(g.certificate.drift.distance * 1e3) + " mm when re-settled)"};
+               " draws (last: box " + std::to_string(failed.drift.id) + " moved " +
+               std::to_string(failed.drift.distance * 1e3) + " mm when re-settled in " + engine +
+               ")"};
 }
 
 }  // namespace adom

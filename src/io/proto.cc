@@ -146,11 +146,21 @@ v1::RemoveResult to_proto(int removed, const Disturbance& d) {
   return m;
 }
 
+v1::PhysicsPhase to_proto(const PhysicsPhase& p) {
+  v1::PhysicsPhase m;
+  m.set_name(p.name);
+  m.set_simulated_time(p.time);
+  m.set_work(p.work);
+  m.set_seconds(p.seconds);
+  return m;
+}
+
 v1::RemoveResult to_proto(const Removal& r) {
   v1::RemoveResult m = to_proto(r.removed, r.disturbance);
   m.set_rest(r.rest);
   m.set_settle_time(r.settle_time);
   m.set_certified_drift(r.certificate.drift.distance);
+  for (const PhysicsPhase& p : r.phases) *m.add_phases() = to_proto(p);
   return m;
 }
 
@@ -160,6 +170,8 @@ v1::SettleResult to_proto(const SettleOutcome& outcome, const RestCertificate& c
   m.set_settle_time(outcome.time);
   m.set_max_speed(outcome.max_speed);
   m.set_certified_drift(certificate.drift.distance);
+  *m.add_phases() = to_proto(phase("settle", outcome));
+  if (outcome.rest) *m.add_phases() = to_proto(phase("certify", certificate));  // else not run
   return m;
 }
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Engine-neutral physics: parameters, the engine list, settling to rest and certifying it.
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -124,6 +125,10 @@ Result<std::unique_ptr<Simulation>> start_simulation(const Scene& scene,
 
 namespace {
 
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 std::unique_ptr<Simulation> start_or_throw(const Scene& scene, const PhysicsParams& params,
                                            const StopCondition& stop) {
   auto sim = start_simulation(scene, params);
@@ -145,6 +150,7 @@ Drift max_drift(const Scene& before, const Scene& after) {
 
 SettleOutcome settle(const Scene& scene, const PhysicsParams& params, const SettleMonitor& monitor,
                      const StopCondition& stop) {
+  const auto t0 = std::chrono::steady_clock::now();
   const RestCriteria& c = params.rest;
   const std::unique_ptr<Simulation> sim = start_or_throw(scene, params, stop);
   SettleOutcome out;
@@ -181,11 +187,13 @@ SettleOutcome settle(const Scene& scene, const PhysicsParams& params, const Sett
   out.time = sim->time();
   out.max_speed = sim->max_speed();
   out.work = sim->work();
+  out.seconds = seconds_since(t0);
   return out;
 }
 
 RestCertificate certify_rest(const Scene& scene, const PhysicsParams& params,
                              const SettleMonitor& monitor, const StopCondition& stop) {
+  const auto t0 = std::chrono::steady_clock::now();
   const RestCriteria& c = params.rest;
   const std::unique_ptr<Simulation> sim = start_or_throw(scene, params, stop);
   RestCertificate cert;
@@ -203,12 +211,22 @@ RestCertificate certify_rest(const Scene& scene, const PhysicsParams& params,
   }
   cert.time = sim->time();
   cert.stopped = stopped;
+  cert.work = sim->work();
   // Still moving at the end is not rest either (a slow topple has only begun): the last rest_hold
   // must pass the rest_drift test. Displacement, not speed: integration buzz of a few mm/s that
   // goes nowhere is not motion.
   cert.at_rest = !stopped && cert.drift.distance <= c.certify_drift &&
                  (!late || max_drift(*late, sim->scene()).distance <= c.rest_drift);
+  cert.seconds = seconds_since(t0);
   return cert;
+}
+
+PhysicsPhase phase(std::string name, const SettleOutcome& outcome) {
+  return {std::move(name), outcome.time, outcome.work, outcome.seconds};
+}
+
+PhysicsPhase phase(std::string name, const RestCertificate& certificate) {
+  return {std::move(name), certificate.time, certificate.work, certificate.seconds};
 }
 
 }  // namespace adom

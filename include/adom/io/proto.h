@@ -36,6 +36,7 @@ v1::RemoveResult to_proto(const Removal& removal);
 /// Only the disturbance (a hardware removal measured between two observations: no settle).
 v1::RemoveResult to_proto(int removed, const Disturbance& disturbance);
 v1::SettleResult to_proto(const SettleOutcome& outcome, const RestCertificate& certificate);
+v1::PhysicsPhase to_proto(const PhysicsPhase& phase);
 v1::EngineList to_proto(const EngineRegistry& engines);
 v1::ContactsResult to_proto(const std::vector<BoxContacts>& contacts);
 /// With the observation's unknown space (its cells when `unknown_cells`) and hidden evidence.
