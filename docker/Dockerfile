@@ -16,12 +16,18 @@ RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=
  && install -D -m 755 /build/server/adom-server /out/bin/adom-server \
  && install -D -m 755 /build/client/adom-client /out/bin/adom-client \
  && install -D -m 644 /build/plugins/top_first.so /out/lib/adom/plugins/top_first.so \
- && strip /out/bin/*
+ && strip /out/bin/* \
+ && mkdir -p /out/share/adom \
+ && bash /src/scripts/runtime-packages /out/bin/* /out/lib/adom/plugins/*.so \
+      > /out/share/adom/runtime-packages.txt
 
 FROM ${RUNTIME_BASE}
+# The packages of every library the binaries need, as the build stage found them
+# (scripts/runtime-packages), not a list typed here.
+COPY --from=build /out/share/adom/runtime-packages.txt /tmp/runtime-packages.txt
 RUN apt-get update \
- && apt-get install -y --no-install-recommends libgrpc++1.51 libprotobuf32 libsimbody3.7 libfcl0.7 \
-      libspdlog1.10 libfmt9 liboctomap1.9 libglpk40 \
+ && xargs -a /tmp/runtime-packages.txt apt-get install -y --no-install-recommends \
+ && rm /tmp/runtime-packages.txt \
  && apt-get clean && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --home-dir /var/lib/adom --create-home adom
 COPY --from=build /out/ /usr/local/

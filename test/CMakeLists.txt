@@ -82,3 +82,10 @@ add_test(NAME examples_clear_pile
                  $<TARGET_FILE:adom_client> $<TARGET_FILE:adom_example_clear_pile>
                  ${PROJECT_BINARY_DIR}/python ${PROJECT_SOURCE_DIR}/examples)
 set_tests_properties(examples_clear_pile PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "examples: both clients")
+
+# The container's runtime stage installs the packages of every library the binaries need.
+add_test(NAME runtime_packages
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runtime_packages_test.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:adom_cli> $<TARGET_FILE:adom_server> $<TARGET_FILE:adom_client>
+                 $<TARGET_FILE:adom_plugin_top_first>)
+set_tests_properties(runtime_packages PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "runtime packages: ")
