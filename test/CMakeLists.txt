@@ -89,3 +89,9 @@ add_test(NAME runtime_packages
                  $<TARGET_FILE:adom_cli> $<TARGET_FILE:adom_server> $<TARGET_FILE:adom_client>
                  $<TARGET_FILE:adom_plugin_top_first>)
 set_tests_properties(runtime_packages PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "runtime packages: ")
+
+# docs/api.md is what the proto comments say (scripts/api-doc), and CITATION.cff names this version.
+add_test(NAME api_reference_in_sync
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/api-doc --check ${PROJECT_SOURCE_DIR}/docs/api.md)
+add_test(NAME citation_names_the_version
+         COMMAND grep -qx "version: ${PROJECT_VERSION}" ${PROJECT_SOURCE_DIR}/CITATION.cff)
