@@ -152,6 +152,19 @@ TEST_P(Engine, BoxSlidesOnA35DegreeInclineAtTheCoulombRate) {
   EXPECT_NEAR(slid(inc, advanced(inc.scene, t)), expected, 0.1 * expected);
 }
 
+// Coulomb's cone is round: the slope's direction must not matter. ODE's friction pyramid is not
+// (it holds this box on a diagonal slope): a known deviation, pinned in ode_engine_test.cc.
+TEST_P(Engine, BoxSlidesAtTheCoulombRateWhicheverWayTheSlopeFaces) {
+  if (GetParam() == "ode") GTEST_SKIP() << "ODE's friction pyramid (docs/physics.md, \"ode\")";
+  const double a = deg(35), t = 1.0;
+  const double expected = 0.5 * kGravity * (std::sin(a) - 0.6 * std::cos(a)) * t * t;  // 0.40 m
+  for (double azimuth : {deg(22.5), deg(45), deg(67.5), deg(135)}) {
+    const Incline inc = incline(a, azimuth);
+    EXPECT_NEAR(slid(inc, advanced(inc.scene, t)), expected, 0.1 * expected)
+        << "slope facing " << azimuth * 180 / M_PI << " deg";
+  }
+}
+
 TEST_P(Engine, AFrictionlessWallLetsTheBoxSlideAtGSinTheta) {
   const double a = deg(25), t = 0.8;
   Incline inc = incline(a);

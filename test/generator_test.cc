@@ -150,10 +150,11 @@ TEST(Generator, APileThatNeverComesToRestIsRefusedWithItsSeed) {
   EXPECT_NE(g.error().find("2 draws"), std::string::npos) << g.error();
 }
 
-// Certified by every engine. ode at 50 quickstep sweeps (Gazebo's default) stops before the contact
-// forces balance and certifies piles that are out of balance (docs/physics.md); with mujoco
-// certifying too, such a draw is redrawn, and the pile that comes out stands in mujoco (a fresh 2 s
-// run) and balances by the statics check, which shares nothing with either engine.
+// Certified by every engine. ode as Gazebo runs it (50 quickstep sweeps, its friction pyramid on
+// fixed axes, which holds up to sqrt(2) mu N on a diagonal) certifies piles that are out of
+// balance (docs/physics.md); with mujoco certifying too, such a draw is redrawn, and the pile
+// that comes out stands in mujoco (a fresh 2 s run) and balances by the statics check, which
+// shares nothing with either engine.
 TEST(Generator, ADrawAnotherEngineRejectsIsRedrawn) {
   PileSpec spec;
   spec.seed = 77;

@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 // What the conformance suite cannot see of the ode engine: its two steppers agree with each other
-// and with statics, and its process-wide state (quickstep's random generator, the threading
-// implementation) does not leak between simulations running in parallel.
+// and with statics, its process-wide state (quickstep's random generator, the threading
+// implementation) does not leak between simulations running in parallel, and where its
+// friction pyramid departs from Coulomb's cone.
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <thread>
 
 #include "adom/generator.h"
@@ -87,6 +89,21 @@ TEST(OdeEngine, QuickstepAndWorldStepSlideAlike) {
       (simulated(inc.scene, ode(1), 1.0).boxes[0].position - inc.scene.boxes[0].position)
           .dot(inc.downhill);
   EXPECT_NEAR(quick, world, 0.01 * world);
+}
+
+// The deviation the conformance suite's round-cone test skips for ode, pinned so that it is
+// noticed when it goes (docs/physics.md, "ode"): ODE bounds each of its two friction axes by
+// mu N, so a slope of tan 35 deg = 1.17 mu facing 45 deg between the axes holds the box
+// (the pyramid allows up to sqrt(2) mu N there), while one facing along an axis lets it slide.
+// Gazebo, where the paper ran, uses the same pyramid.
+TEST(OdeEngine, ItsPyramidHoldsABoxOnADiagonalSlopeThatCoulombsConeLetsSlide) {
+  const auto slid = [](double azimuth) {
+    const testing::Incline inc = testing::incline(testing::deg(35), testing::deg(azimuth));
+    return (simulated(inc.scene, ode(1), 1.0).boxes[0].position - inc.scene.boxes[0].position)
+        .dot(inc.downhill);
+  };
+  EXPECT_GT(slid(0), 0.35);             // m: Coulomb's 0.40
+  EXPECT_LT(std::abs(slid(45)), 1e-3);  // held
 }
 
 }  // namespace

@@ -51,9 +51,15 @@ class FieldForce : public SimTK::Force::Custom::Implementation {
   mutable std::vector<BodyWrench> wrenches_;
 };
 
-std::unique_ptr<SimTK::Integrator> make_integrator(bool rk3, const SimTK::System& system) {
-  if (rk3) return std::make_unique<SimTK::RungeKutta3Integrator>(system);
-  return std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
+std::unique_ptr<SimTK::Integrator> make_integrator(int method, const SimTK::System& system) {
+  switch (method) {
+    case 1:
+      return std::make_unique<SimTK::RungeKutta3Integrator>(system);
+    case 2:
+      return std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
+    default:
+      return std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
+  }
 }
 
 }  // namespace
@@ -94,11 +100,12 @@ RigidSystem::RigidSystem(const std::vector<RigidBodyInit>& bodies,
     m.mobs[i].setUToFitVelocity(state, SimTK::SpatialVec(SimTK::Vec3(s.w[0], s.w[1], s.w[2]),
                                                          SimTK::Vec3(s.v[0], s.v[1], s.v[2])));
   }
-  m.integrator = make_integrator(settings.rk3, m.system);
+  m.integrator = make_integrator(settings.method, m.system);
   // Every accepted step comes back, so the field's memory (friction anchors) follows each one.
   m.integrator->setReturnEveryInternalStep(true);
   m.integrator->setAccuracy(settings.accuracy);
   if (settings.fixed_step > 0) m.integrator->setFixedStepSize(settings.fixed_step);
+  if (settings.max_step > 0) m.integrator->setMaximumStepSize(settings.max_step);
   m.integrator->initialize(state);
 }
 

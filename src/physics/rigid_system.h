@@ -13,9 +13,10 @@
 namespace adom::physics {
 
 struct IntegratorSettings {
-  bool rk3;           // Runge-Kutta 3 instead of Runge-Kutta-Merson
+  int method;         // 0 Runge-Kutta-Merson, 1 Runge-Kutta 3, 2 semi-explicit Euler 2
   double accuracy;    // Simbody's relative accuracy
   double fixed_step;  // s; > 0 turns error control off and steps by exactly this
+  double max_step;    // s; > 0 caps the steps error control takes
 };
 
 class RigidSystem {

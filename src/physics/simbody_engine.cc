@@ -46,8 +46,8 @@ class SimbodySimulation final : public Simulation {
     forces_ = std::make_shared<physics::ContactForces>(std::move(halves), scene.supports(), law);
     system_ = std::make_unique<physics::RigidSystem>(
         bodies_, forces_,
-        physics::IntegratorSettings{c.at("integrator") == 1.0, c.at("accuracy"),
-                                    c.at("fixed_step")});
+        physics::IntegratorSettings{static_cast<int>(c.at("integrator")), c.at("accuracy"),
+                                    c.at("fixed_step"), c.at("max_step")});
   }
 
   void advance(double dt) override {
@@ -112,8 +112,6 @@ class SimbodySimulation final : public Simulation {
 constexpr double kMinFixedStep = 1e-6;  // s
 
 std::string invalid_config(const ParamValues& config) {
-  if (config.at("integrator") != 0.0 && config.at("integrator") != 1.0)
-    return "integrator is 0 (Runge-Kutta-Merson) or 1 (Runge-Kutta 3)";
   const double step = config.at("fixed_step");
   if (step != 0.0 && step < kMinFixedStep) {
     char given[32];
@@ -141,9 +139,14 @@ void register_simbody(EngineRegistry& registry) {
         // Below 1e-6 the error control only chases the penalty contacts' stiffness: hours of
         // steps for nothing the 1 mm rest bound can see.
         {"accuracy", "integrator relative accuracy", 1e-3, 1e-6, 0.1},
-        {"integrator", "0: Runge-Kutta-Merson, 1: Runge-Kutta 3", 0, 0, 1, ParamType::kInteger},
+        {"integrator",
+         "0: Runge-Kutta-Merson, 1: Runge-Kutta 3, 2: semi-explicit Euler 2 (faster through "
+         "impacts, but its free fall is cm off: docs/physics.md)",
+         0, 0, 2, ParamType::kInteger},
         {"fixed_step", "s; 0: error control, else steps of exactly this size (at least 1e-6 s)",
-         0.0, 0.0, 0.01}},
+         0.0, 0.0, 0.01},
+        {"max_step", "s; 0: as error control likes, else the longest step it may take", 0.0, 0.0,
+         0.1}},
        [](const Scene& scene, const ParamValues& config) -> Result<std::unique_ptr<Simulation>> {
          if (auto why = invalid_config(config); !why.empty()) return Error{why};
          return std::unique_ptr<Simulation>(std::make_unique<SimbodySimulation>(scene, config));

@@ -132,21 +132,22 @@ inline Scene fig10b_scene() {
 inline const Eigen::Vector3d kFig10bCamera(3, 1.5, 1.5);
 
 /// A box (0.3 x 0.3 x 0.2 m) on a fixed incline through the origin at `angle` rad, 2 m up the
-/// slope, its bottom face on the plane.
+/// slope, its bottom face on the plane; the slope rises along x turned by `azimuth` about z.
 struct Incline {
   Scene scene;
   Eigen::Vector3d downhill;
 };
 
-inline Incline incline(double angle) {
-  const Eigen::Vector3d up(-std::sin(angle), 0, std::cos(angle));
-  const Eigen::Vector3d along(std::cos(angle), 0, std::sin(angle));
+inline Incline incline(double angle, double azimuth = 0.0) {
+  const Eigen::AngleAxisd turn(azimuth, Eigen::Vector3d::UnitZ());
+  const Eigen::Vector3d up = turn * Eigen::Vector3d(-std::sin(angle), 0, std::cos(angle));
+  const Eigen::Vector3d along = turn * Eigen::Vector3d(std::cos(angle), 0, std::sin(angle));
   Incline inc{{}, -along};
   inc.scene.walls.push_back(Plane{up, 0.0});
   Box b;
   b.id = 1;
   b.size = {0.3, 0.3, 0.2};
-  b.orientation = about_y(-angle);
+  b.orientation = Eigen::Quaterniond(turn) * about_y(-angle);
   b.position = 2.0 * along + 0.1 * up;
   inc.scene.boxes.push_back(b);
   return inc;
