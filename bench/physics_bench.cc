@@ -110,12 +110,10 @@ int main(int argc, char** argv) {
       for (int k = 0; k < std::max(1, removals / 2); ++k)
         dba_s.push_back(dba.value()->rank(obs, {}).seconds);
       if (threads == 1) serial = median(dba_s);
-      std::printf(
-          "%8s DBA on 15 boxes, %d thread(s): median %.3f s, max %.3f s (%zu runs)%s\n",
-          engine.c_str(), threads, median(dba_s), largest(dba_s), dba_s.size(),
-          threads == 1
-              ? ""
-              : (" = " + std::to_string(median(dba_s) / serial).substr(0, 4) + "x serial").c_str());
+      std::printf("%8s DBA on 15 boxes, %d thread(s): median %.3f s, max %.3f s (%zu runs)",
+                  engine.c_str(), threads, median(dba_s), largest(dba_s), dba_s.size());
+      if (threads > 1) std::printf(" = %.2fx serial", median(dba_s) / serial);
+      std::printf("\n");
     }
     std::fflush(stdout);
   }
