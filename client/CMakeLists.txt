@@ -14,7 +14,8 @@ add_library(adom_health_proto STATIC ${ADOM_HEALTH_OUT}/health.pb.cc ${ADOM_HEAL
 target_include_directories(adom_health_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(adom_health_proto PUBLIC gRPC::grpc++ protobuf::libprotobuf)
 
-add_executable(adom_client main.cc requests.cc)
+add_executable(adom_client main.cc requests.cc connection.cc commands.h create_command.cc
+                           clear_command.cc session_commands.cc)
 set_target_properties(adom_client PROPERTIES OUTPUT_NAME adom-client)
 target_link_libraries(adom_client PRIVATE adom adom_grpc adom_health_proto CLI11::CLI11)
 target_compile_options(adom_client PRIVATE -Wall -Wextra)

@@ -3,6 +3,7 @@
 // so that it can be watched) or a rig, and the session that holds it.
 
 #include "adom/generator.h"
+#include "adom/input_check.h"
 #include "adom/io/proto.h"
 #include "handler_support.h"
 #include "pile_service.h"
@@ -45,15 +46,17 @@ Status PileService::read_generator(const v1::GeneratorSpec& g, PileSpec& spec,
 
 Status PileService::generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
                                  const CertifyPolicy& certify, const PhysicsParams& physics,
-                                 Session& session, Scene& out) {
+                                 const GenerationSink& progress, Session& session, Scene& out) {
   // Watchers see the pile settle: poses every 50 ms of simulated time.
   GenerationClock clock;
   double next_event = 0.0;
   const StopCondition stop = stop_condition(ctx, &session);
-  const auto progress = [&](const Simulation& sim) {
+  const auto monitor = [&](const Simulation& sim) {
     const double simulated = clock(sim);
-    if (simulated >= next_event && session.watched()) {
-      next_event = simulated + 0.05;
+    if (simulated < next_event) return true;
+    next_event = simulated + 0.05;
+    if (progress) progress(session, simulated);
+    if (session.watched()) {
       v1::WatchSessionResponse poses;
       poses.set_kind(v1::SESSION_EVENT_KIND_GENERATING);
       poses.set_sim_time(simulated);
@@ -62,10 +65,11 @@ Status PileService::generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
     }
     return true;
   };
-  auto made = generate_pile(spec, physics, certify, progress, stop);
+  auto made = generate_pile(spec, physics, certify, monitor, stop);
   if (!made && stop.should_stop())
     return stopped_status(stop, "generating the pile", stopping_, &session);
   if (!made) return invalid("generator: " + made.error());
+  for (const PhysicsPhase& p : made->phases) session.sim_clock += p.time;
   out = std::move(made->pile);
   return Status::OK;
 }
@@ -84,85 +88,124 @@ Status engine_builds(const Scene& scene, const PhysicsParams& physics) {
 
 Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSessionRequest* req,
                                   v1::CreateSessionResponse* res) {
-  return call("CreateSession", ctx, "", [&]() -> Status {
-    const bool hardware = req->backend() == v1::BACKEND_HARDWARE;
-    const v1::Backend backend = hardware ? v1::BACKEND_HARDWARE : v1::BACKEND_SIMULATED;
-    if (!hardware && req->backend() != v1::BACKEND_UNSPECIFIED &&
-        req->backend() != v1::BACKEND_SIMULATED)
-      return invalid("unknown backend " + std::to_string(req->backend()));
-    if (!hardware && req->has_rig()) return invalid("a rig is for BACKEND_HARDWARE sessions only");
-    PhysicsParams physics;
-    if (Status s = read_physics(*req, physics); !s.ok()) return s;
-    std::optional<Scene> scene;
-    // A generated pile's session exists (listed, watchable, busy) while it is generated; it is
-    // closed again if the generation fails or is stopped, so nothing is left behind.
-    std::shared_ptr<Session> reserved;
-    std::unique_lock<std::timed_mutex> busy;
-    auto fail = [&](Status s) {
-      if (reserved) (void)sessions_.close(reserved->id);
-      return s;
+  return call("CreateSession", ctx, "", [&] { return create_session(ctx, *req, {}, *res); });
+}
+
+Status PileService::CreateSessionWatched(grpc::ServerContext* ctx,
+                                         const v1::CreateSessionRequest* req,
+                                         grpc::ServerWriter<v1::CreateSessionProgress>* writer) {
+  return call("CreateSessionWatched", ctx, "", [&]() -> Status {
+    // A client that stops reading is noticed by the generation's stop condition (the call is
+    // cancelled), so a failed write needs no handling of its own.
+    const auto progress = [writer](const Session& session, double sim_time) {
+      v1::CreateSessionProgress p;
+      p.mutable_generating()->set_session_id(session.id);
+      p.mutable_generating()->set_sim_time(sim_time);
+      (void)writer->Write(p);
     };
-    if (req->has_scene()) {
-      if (req->scene().objects_size() > limits_.max_boxes)
-        return {StatusCode::RESOURCE_EXHAUSTED,
-                "the scene has " + std::to_string(req->scene().objects_size()) +
-                    " boxes; this server takes at most " + std::to_string(limits_.max_boxes)};
-      auto parsed = io::validated_scene(req->scene());
-      if (!parsed) return invalid("scene: " + parsed.error());
-      scene = std::move(parsed).value();
-      if (Status s = engine_builds(*scene, physics); !s.ok()) return s;
-    } else if (req->has_generator()) {
-      PileSpec spec;
-      CertifyPolicy certify;
-      if (Status s = read_generator(req->generator(), spec, certify); !s.ok()) return s;
-      if (Status s = engine_builds(drop_boxes(spec), physics); !s.ok()) return s;
-      if (Status s = sessions_.reserve(backend, physics.engine, reserved); !s.ok()) return s;
-      busy = std::unique_lock(reserved->busy, std::adopt_lock);
-      scene.emplace();
-      if (Status s = generate_for(ctx, spec, certify, physics, *reserved, *scene); !s.ok())
-        return fail(s);
-    } else if (!hardware || req->rig().has_simulated()) {
-      return invalid("give either a generator spec or a scene");
-    }
-    std::unique_ptr<Pile> pile;
-    Scene shown;
-    if (hardware) {
-      auto made = rig_pile(req->rig(), scene, physics, limits_.rig, drivers_, stop_condition(ctx));
-      if (!made) return fail(status_of(made.failure()));
-      pile = std::move(made).value();
-      if (scene) {
-        shown = *scene;
-      } else {
-        ObserveOptions perceived;
-        perceived.knowledge = Knowledge::kPerceived;
-        auto seen = pile->observe(perceived);
-        if (!seen) return fail(status_of(seen.failure()));
-        shown = seen->as_scene();
-      }
-    } else {
-      shown = *scene;
-      pile = simulated_pile(*scene, physics);
-    }
-    std::shared_ptr<Session> session = reserved;
-    if (session) {
-      session->pile = std::move(pile);
-      {
-        std::lock_guard lock(session->scene_mutex);
-        session->scene = shown;
-      }
-      session->generating = false;
-      v1::WatchSessionResponse ready;
-      ready.set_kind(v1::SESSION_EVENT_KIND_GENERATED);
-      *ready.mutable_scene() = io::to_proto(shown);
-      session->publish(ready);
-      session->touch();
-    } else if (Status s = sessions_.add(std::move(pile), shown, backend, session); !s.ok()) {
-      return s;
-    }
-    res->set_session_id(session->id);
-    *res->mutable_scene() = io::to_proto(shown);
+    v1::CreateSessionProgress last;
+    if (Status s = create_session(ctx, *req, progress, *last.mutable_created()); !s.ok()) return s;
+    if (!writer->Write(last))
+      return {StatusCode::CANCELLED, "the client left before the session could be sent"};
     return Status::OK;
   });
+}
+
+Status PileService::create_session(grpc::ServerContext* ctx, const v1::CreateSessionRequest& r,
+                                   const GenerationSink& progress, v1::CreateSessionResponse& res) {
+  const v1::CreateSessionRequest* req = &r;
+  const bool hardware = req->backend() == v1::BACKEND_HARDWARE;
+  const v1::Backend backend = hardware ? v1::BACKEND_HARDWARE : v1::BACKEND_SIMULATED;
+  if (!hardware && req->backend() != v1::BACKEND_UNSPECIFIED &&
+      req->backend() != v1::BACKEND_SIMULATED)
+    return invalid("unknown backend " + std::to_string(req->backend()));
+  if (!hardware && req->has_rig()) return invalid("a rig is for BACKEND_HARDWARE sessions only");
+  PhysicsParams physics;
+  if (Status s = read_physics(*req, physics); !s.ok()) return s;
+  std::optional<Scene> scene;
+  std::optional<bool> at_rest;  // a given scene's check; a generated pile is certified
+  // A generated pile's session exists (listed, watchable, busy) while it is generated; it is
+  // closed again if the generation fails or is stopped, so nothing is left behind.
+  std::shared_ptr<Session> reserved;
+  std::unique_lock<std::timed_mutex> busy;
+  auto fail = [&](Status s) {
+    if (reserved) (void)sessions_.close(reserved->id);
+    return s;
+  };
+  if (req->has_scene()) {
+    if (req->scene().objects_size() > limits_.max_boxes)
+      return {StatusCode::RESOURCE_EXHAUSTED,
+              "the scene has " + std::to_string(req->scene().objects_size()) +
+                  " boxes; this server takes at most " + std::to_string(limits_.max_boxes)};
+    auto parsed = io::validated_scene(req->scene());
+    if (!parsed) return invalid("scene: " + parsed.error());
+    scene = std::move(parsed).value();
+    if (Status s = engine_builds(*scene, physics); !s.ok()) return s;
+    // A scene that does not stand would charge its own motion to the first removal.
+    const StopCondition stop = stop_condition(ctx);
+    const InputCheck check = check_input(*scene, physics, stop);
+    if (check.certificate->stopped)
+      return stopped_status(stop, "checking the scene", stopping_, nullptr);
+    if (!check.at_rest() && req->strict()) return invalid(check.problem());
+    res.set_input_at_rest(check.at_rest());
+    res.set_input_problem(check.problem());
+    at_rest = check.at_rest();
+  } else if (req->has_generator()) {
+    PileSpec spec;
+    CertifyPolicy certify;
+    if (Status s = read_generator(req->generator(), spec, certify); !s.ok()) return s;
+    if (Status s = engine_builds(drop_boxes(spec), physics); !s.ok()) return s;
+    if (Status s = sessions_.reserve(backend, physics.engine, reserved); !s.ok()) return s;
+    busy = std::unique_lock(reserved->busy, std::adopt_lock);
+    scene.emplace();
+    at_rest = true;
+    if (Status s = generate_for(ctx, spec, certify, physics, progress, *reserved, *scene); !s.ok())
+      return fail(s);
+  } else if (!hardware || req->rig().has_simulated()) {
+    return invalid("give either a generator spec or a scene");
+  }
+  std::unique_ptr<Pile> pile;
+  Scene shown;
+  if (hardware) {
+    auto made = rig_pile(req->rig(), scene, physics, limits_.rig, drivers_, stop_condition(ctx));
+    if (!made) return fail(status_of(made.failure()));
+    pile = std::move(made).value();
+    if (scene) {
+      shown = *scene;
+    } else {
+      ObserveOptions perceived;
+      perceived.knowledge = Knowledge::kPerceived;
+      auto seen = pile->observe(perceived);
+      if (!seen) return fail(status_of(seen.failure()));
+      shown = seen->as_scene();
+    }
+  } else {
+    shown = *scene;
+    pile = simulated_pile(*scene, physics);
+  }
+  std::shared_ptr<Session> session = reserved;
+  if (session) {
+    session->pile = std::move(pile);
+    session->pile_at_rest = at_rest;
+    {
+      std::lock_guard lock(session->scene_mutex);
+      session->scene = shown;
+    }
+    session->generating = false;
+    v1::WatchSessionResponse ready;
+    ready.set_kind(v1::SESSION_EVENT_KIND_GENERATED);
+    *ready.mutable_scene() = io::to_proto(shown);
+    session->publish(ready);
+    session->touch();
+  } else if (Status s = sessions_.add(std::move(pile), shown, backend, session); !s.ok()) {
+    return s;
+  } else {
+    std::lock_guard lock(session->busy);  // listed already: a removal may be waiting for it
+    session->pile_at_rest = at_rest;
+  }
+  res.set_session_id(session->id);
+  *res.mutable_scene() = io::to_proto(shown);
+  return Status::OK;
 }
 
 }  // namespace adom::server

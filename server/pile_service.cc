@@ -83,7 +83,10 @@ void PileService::stop_watches() {
   watches_ending_ = true;
   v1::WatchSessionResponse bye;
   bye.set_kind(v1::SESSION_EVENT_KIND_CLOSED);
-  for (const auto& s : sessions_.list()) s->publish(bye);
+  for (const auto& s : sessions_.list()) {
+    bye.set_sim_time(s->sim_clock);
+    s->publish(bye);
+  }
 }
 
 Status PileService::authorize(const grpc::ServerContextBase* ctx) const {
@@ -264,10 +267,18 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
         return invalid("approach must be a finite, non-zero direction");
     }
 
+    // Watchers hear how it starts and how it ends, failures too, on the session's one clock.
+    const double started = session->sim_clock;
     v1::WatchSessionResponse event;
     event.set_kind(v1::SESSION_EVENT_KIND_REMOVING);
     event.set_object_id(id);
+    event.set_sim_time(started);
+    {
+      std::lock_guard scene_lock(session->scene_mutex);
+      *event.mutable_scene() = io::to_proto(session->scene);
+    }
     session->publish(event);
+    event.clear_scene();
     const StopCondition stop = stop_condition(ctx, session.get());
     const auto removal =
         session->pile->remove(id, approach.normalized(), stop, [&](const PilePoses& p) {
@@ -275,14 +286,20 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
           v1::WatchSessionResponse poses;
           poses.set_kind(v1::SESSION_EVENT_KIND_POSES);
           poses.set_object_id(p.removing);
-          poses.set_sim_time(p.sim_time);
+          poses.set_sim_time(started + p.sim_time);
           *poses.mutable_scene() = io::to_proto(p.scene);
           session->publish(poses);
         });
     session->touch();
-    if (!removal)
-      return stop.should_stop() ? stopped_status(stop, "the removal", stopping_, session.get())
+    if (!removal) {
+      const Status failed = stop.should_stop()
+                                ? stopped_status(stop, "the removal", stopping_, session.get())
                                 : status_of(removal.failure());
+      event.set_kind(v1::SESSION_EVENT_KIND_FAILED);
+      event.set_error(failed.error_message());
+      session->publish(event);
+      return failed;
+    }
     const auto truth = session->pile->truth();
     Scene shown;
     if (truth) {
@@ -301,7 +318,10 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
     if (removal->truth) {
       *res->mutable_result() = io::to_proto(*removal->truth);
       res->set_within_threshold(removal->truth->disturbance.max_dU <= threshold);
-      event.set_sim_time(removal->truth->settle_time);
+      if (session->pile_at_rest) res->mutable_result()->set_input_at_rest(*session->pile_at_rest);
+      session->pile_at_rest = removal->truth->rest;
+      for (const PhysicsPhase& p : removal->truth->phases) session->sim_clock += p.time;
+      event.set_sim_time(session->sim_clock);
     }
     if (removal->observed) {
       *res->mutable_observed() = io::to_proto(id, *removal->observed);
@@ -342,6 +362,7 @@ grpc::ServerWriteReactor<v1::WatchSessionResponse>* PileService::WatchSession(
         v1::WatchSessionResponse event;
         event.set_kind(session->closed ? v1::SESSION_EVENT_KIND_CLOSED
                                        : v1::SESSION_EVENT_KIND_WATCHING);
+        event.set_sim_time(session->sim_clock);
         std::lock_guard lock(session->scene_mutex);
         *event.mutable_scene() = io::to_proto(session->scene);
         return event;

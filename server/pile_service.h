@@ -45,6 +45,8 @@ class PileService final
 
   grpc::Status CreateSession(grpc::ServerContext*, const v1::CreateSessionRequest*,
                              v1::CreateSessionResponse*) override;
+  grpc::Status CreateSessionWatched(grpc::ServerContext*, const v1::CreateSessionRequest*,
+                                    grpc::ServerWriter<v1::CreateSessionProgress>*) override;
   grpc::Status Observe(grpc::ServerContext*, const v1::ObserveRequest*,
                        v1::ObserveResponse*) override;
   grpc::ServerWriteReactor<v1::WatchSessionResponse>* WatchSession(
@@ -86,14 +88,19 @@ class PileService final
                                std::unique_lock<std::timed_mutex>& lock, Observation& out);
   /// Stops on the deadline, the client leaving, shutdown, or `session` being closed.
   StopCondition stop_condition(grpc::ServerContext* ctx, const Session* session = nullptr) const;
+  // Told how far a generation got (simulated s) in the session reserved for it.
+  using GenerationSink = std::function<void(const Session&, double sim_time)>;
+  // Both CreateSession calls: `progress` (may be empty) hears the generation as watchers do.
+  grpc::Status create_session(grpc::ServerContext* ctx, const v1::CreateSessionRequest& req,
+                              const GenerationSink& progress, v1::CreateSessionResponse& res);
   // CreateSession's parts: the request's physics and generator spec, and generating the pile of
-  // a reserved session (its watchers see it settle).
+  // a reserved session (its watchers and `progress` see it settle).
   grpc::Status read_physics(const v1::CreateSessionRequest& req, PhysicsParams& physics) const;
   grpc::Status read_generator(const v1::GeneratorSpec& g, PileSpec& spec,
                               CertifyPolicy& certify) const;
   grpc::Status generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
                             const CertifyPolicy& certify, const PhysicsParams& physics,
-                            Session& session, Scene& out);
+                            const GenerationSink& progress, Session& session, Scene& out);
 
   const SelectorRegistry& registry_;
   const RigDrivers& drivers_;

@@ -111,6 +111,7 @@ void SessionStore::close_locked(std::map<std::string, std::shared_ptr<Session>>:
   it->second->closed = true;
   v1::WatchSessionResponse bye;
   bye.set_kind(v1::SESSION_EVENT_KIND_CLOSED);
+  bye.set_sim_time(it->second->sim_clock);
   it->second->publish(bye);
   sessions_.erase(it);
 }

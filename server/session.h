@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "adom/pile.h"
@@ -57,6 +58,12 @@ struct Session {
   std::mutex scene_mutex;
   Scene scene;
   std::vector<int> removed;
+  // Simulated s since the session began, its generation included: the one clock of its events
+  // (advanced only by the call holding busy; read by watch streams).
+  std::atomic<double> sim_clock{0.0};
+  // Whether the pile stands as it is (a given scene's check; then each removal's rest), for the
+  // next removal's input_at_rest; absent where there is no truth to check.
+  std::optional<bool> pile_at_rest;
   std::atomic<Clock::rep> last_used{0};
   std::atomic<bool> closed{false};
 

@@ -63,6 +63,7 @@ add_library(adom
   contacts/contacts.cc
   statics/equilibrium.cc
   statics/unheld_load.cc
+  statics/input_check.cc
   metrics/disturbance.cc
   generator/random.cc
   generator/pile_generator.cc

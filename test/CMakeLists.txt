@@ -7,6 +7,7 @@ add_executable(adom_tests
   generator_test.cc
   removal_test.cc
   cli_test.cc
+  input_check_test.cc
   kba_area_test.cc
   observe_test.cc
   selectors_test.cc
@@ -55,7 +56,7 @@ gtest_discover_tests(adom_experiment_tests DISCOVERY_TIMEOUT 60
 # The server end to end over loopback (in-process servers, and the adom-server binary).
 add_executable(adom_server_tests server_test.cc server_hardening_test.cc server_load_test.cc
                server_hardware_test.cc server_lifecycle_test.cc server_work_ends_test.cc
-               server_recordings_test.cc server_untrusted_test.cc)
+               server_recordings_test.cc server_untrusted_test.cc server_events_test.cc)
 target_link_libraries(adom_server_tests PRIVATE adom_server_lib adom_health_proto GTest::gtest_main)
 target_include_directories(adom_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 # The plug-in resolves the selector API from the process that loads it, as with adom-server.

@@ -49,7 +49,7 @@ grep -q 'SelectObject failed: NOT_FOUND' "$work/err.txt" || { cat "$work/err.txt
 if "$client" --server "127.0.0.1:$port" clear --seed 1 --objects 10 --selector nope 2>"$work/err.txt"; then
   echo "adom-client clear accepted an unknown selector"; exit 1
 fi
-grep -q "no selector named 'nope' (known: cha, dba, kba, okba, sea, osea)" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
+grep -q "no selector named 'nope' (known: cha, dba, kba, okba, sea, osea; plug-ins" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
 sessions=$("$client" --server "127.0.0.1:$port" sessions)
 if grep -q sessionId <<<"$sessions"; then echo "a failed run left a session: $sessions"; exit 1; fi
 # A negative seed is bad input (exit 2), in both examples.
@@ -69,11 +69,24 @@ for _ in $(seq 200); do
   grep -q '^WATCHING' "$work/watch.txt" && break
   sleep 0.05
 done
+# A box the pile lacks: NOT_FOUND is bad input, exit 2 (as adom's), and watchers hear FAILED.
+set +e
+"$client" --server "127.0.0.1:$port" remove --session "$id" --object 99 2>"$work/err.txt"
+code=$?
+set -e
+[[ $code == 2 ]] && grep -q 'RemoveObject failed: .*no box 99 (NOT_FOUND)' "$work/err.txt" ||
+  { echo "remove --object 99 gave $code"; cat "$work/err.txt"; exit 1; }
 "$client" --server "127.0.0.1:$port" remove --session "$id" --object 1 >/dev/null
 "$client" --server "127.0.0.1:$port" close --session "$id"
 wait "$watcher"
 kinds=$(cut -d' ' -f1 "$work/watch.txt" | uniq | tr '\n' ' ')
-[[ $kinds == "WATCHING REMOVING POSES SETTLED CLOSED " ]] || { cat "$work/watch.txt"; exit 1; }
+[[ $kinds == "WATCHING REMOVING FAILED REMOVING POSES SETTLED CLOSED " ]] || { cat "$work/watch.txt"; exit 1; }
+grep -q '^FAILED sim_time=[0-9.]* object=99 boxes=0 error=".*no box 99"$' "$work/watch.txt" ||
+  { cat "$work/watch.txt"; exit 1; }
+grep -q '^REMOVING sim_time=[0-9.]* object=1 boxes=5$' "$work/watch.txt" || { cat "$work/watch.txt"; exit 1; }
+# One clock per session: sim_time never runs back, from the generation's end to the removal's.
+sort -c -s -g -t= -k2,2 <(sed 's/^[A-Z]* //' "$work/watch.txt") ||
+  { echo "sim_time ran back"; cat "$work/watch.txt"; exit 1; }
 grep -Eq '^SETTLED sim_time=[0-9.]+ object=1 boxes=4 max_du=[-0-9.e]+ sum_du=[-0-9.e]+ rest=(true|false)$' \
   "$work/watch.txt" || { cat "$work/watch.txt"; exit 1; }
 # A simulated rig with a second camera: every look fuses both (ObserveResponse.moreViewpoints);

@@ -22,6 +22,7 @@
 #include "adom/version.h"
 #include "cli/bad_input.h"
 #include "cli/experiment_command.h"
+#include "cli/input_warning.h"
 #include "cli/physics_options.h"
 #include "cli/progress.h"
 #include "cli/rig_commands.h"
@@ -140,6 +141,10 @@ int main(int argc, char** argv) {
   app.add_option("--plugin-dir", plugin_dir,
                  "load selector plug-ins (*.so, adom/plugin.h) from this directory first")
       ->check(CLI::ExistingDirectory);
+  bool strict = false;
+  app.add_flag("--strict", strict,
+               "refuse a scene given as input that is not at rest (select, contacts, remove, "
+               "render, export, perceive) instead of warning");
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
@@ -277,22 +282,31 @@ int main(int argc, char** argv) {
       write_or_print("", adom::io::to_json(adom::io::to_proto(settled, certificate)));
     } else if (rem->parsed()) {
       const auto scene = need(adom::load_scene(scene_path));
+      if (!scene.find(object))
+        throw BadInput{"no box with id " + std::to_string(object) + " in the scene"};
+      const bool at_rest = adom::cli::accept_input(adom::check_input(scene, physics), strict);
       const auto removal = need(adom::remove_box(scene, object, physics));
       if (!out_path.empty()) write_or_print(out_path, adom::scene_to_json(removal.after));
-      write_or_print("", adom::io::to_json(adom::io::to_proto(removal)));
+      adom::v1::RemoveResult result = adom::io::to_proto(removal);
+      result.set_input_at_rest(at_rest);
+      write_or_print("", adom::io::to_json(result));
     } else if (sel->parsed()) {
       adom::ParamValues values;
       for (const std::string& t : param_texts) need(adom::parse_param(t, values));
       const auto selector = need(adom::default_registry().create(selector_name, values, {physics}));
       const auto scene = need(adom::load_scene(scene_path));
       if (views < 1 || views > 64) throw BadInput{"--views must be in [1, 64]"};
+      const bool at_rest = adom::cli::accept_input(adom::check_input(scene), strict);
       observe_options.knowledge = need(adom::knowledge_from_string(knowledge));
       set_viewpoints(viewpoint, observe_options);
       const auto looked = need(adom::select_with_views(scene, observe_options, *selector, views, {},
                                                        adom::StopCondition{}));
-      write_or_print("", select_json(adom::io::to_proto(selector_name, looked.observation,
-                                                        looked.selection, unknown_cells)));
+      adom::v1::SelectResult result =
+          adom::io::to_proto(selector_name, looked.observation, looked.selection, unknown_cells);
+      result.set_input_at_rest(at_rest);
+      write_or_print("", select_json(result));
     } else if (rig.parsed()) {
+      rig.strict = strict;
       return adom::cli::run_rig_command(rig);
     } else if (experiment.run->parsed()) {
       return adom::cli::run_experiment_command(experiment);
@@ -306,8 +320,9 @@ int main(int argc, char** argv) {
       adom::SceneLimits limits;
       limits.overlap_tolerance = std::max(limits.overlap_tolerance, tolerance);
       const auto scene = need(adom::load_scene(scene_path, limits));
-      write_or_print("",
-                     adom::io::to_json(adom::io::to_proto(adom::find_contacts(scene, tolerance))));
+      adom::v1::ContactsResult result = adom::io::to_proto(adom::find_contacts(scene, tolerance));
+      result.set_input_at_rest(adom::cli::accept_input(adom::check_input(scene), strict));
+      write_or_print("", adom::io::to_json(result));
     }
   } catch (const BadInput& e) {
     adom::cli::end_progress_line();

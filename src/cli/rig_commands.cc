@@ -15,6 +15,7 @@
 #include "adom/scene_io.h"
 #include "adom/v1/rig.pb.h"
 #include "cli/bad_input.h"
+#include "cli/input_warning.h"
 #include "cli/physics_options.h"
 
 namespace adom::cli {
@@ -154,6 +155,7 @@ void add_rig_commands(CLI::App& app, RigCommands& c) {
 int run_rig_command(const RigCommands& c) {
   if (!c.perceive->parsed()) check_writable(c.out, "--out");  // perceive's --out is a folder
   const Scene scene = need(load_scene(c.scene));
+  (void)accept_input(check_input(scene), c.strict);  // a picture of it is still a picture
   if (c.render->parsed()) return render(c, scene);
   if (c.exporter->parsed()) return export_model(c, scene);
   return perceive(c, scene);

@@ -23,6 +23,7 @@ struct RigCommands {
   uint64_t noise_seed = 1;
   double inflate = 1.0;
   std::string unknown;  // render: draw the unknown space of this knowledge mode
+  bool strict = false;  // the global --strict: refuse a scene that is not at rest
 
   bool parsed() const { return render->parsed() || perceive->parsed() || exporter->parsed(); }
 };

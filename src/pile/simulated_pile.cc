@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
+#include "adom/generator.h"
 #include "adom/pile.h"
 
 namespace adom {
@@ -21,10 +22,12 @@ class SimulatedPile final : public Pile {
     if (!scene_.find(id))
       return Error{"the pile has no box " + std::to_string(id), ErrorCode::kNotFound};
     int checks = 0;
+    GenerationClock clock;  // the settle and its certificate, one after the other
     auto removal = remove_box(
         scene_, id, physics_,
         [&](const Simulation& sim) {
-          if (poses && ++checks % 5 == 0) poses({id, sim.time(), sim.scene()});  // every 50 ms
+          const double t = clock(sim);
+          if (poses && ++checks % 5 == 0) poses({id, t, sim.scene()});  // every 50 ms
           return true;
         },
         stop);

@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// adom-client's subcommands, each over one Connection. They print their answer to stdout and
+// return the exit code; a failed call throws CallFailed.
+
+#include <string>
+
+#include "connection.h"
+#include "requests.h"
+
+namespace adom::client {
+
+/// A new session (its generation's progress on stderr once it passes a few seconds); its id.
+std::string create(Connection& c, const Options& o);
+void close_session(Connection& c, const std::string& session);
+v1::RemoveObjectResponse remove(Connection& c, const Options& o, const std::string& session, int id,
+                                const v1::Vec3* approach = nullptr);
+
+/// Select and remove until the pile is gone or the selector refuses.
+int clear(Connection& c, const Options& o);
+/// The session's events, one line each, until it closes.
+int watch(Connection& c, const Options& o);
+/// The gRPC health service: 0 when SERVING.
+int health(Connection& c);
+
+}  // namespace adom::client

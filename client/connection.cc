@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "connection.h"
+
+#include <cctype>
+#include <chrono>
+#include <iterator>
+#include <stdexcept>
+
+#include "adom/scene_io.h"
+
+namespace adom::client {
+namespace {
+
+std::string need_file(const std::string& path) {
+  auto text = read_text_file(path);
+  if (!text) throw std::runtime_error(text.error());
+  return *text;
+}
+
+}  // namespace
+
+const char* status_name(grpc::StatusCode code) {
+  static const char* const names[] = {"OK",
+                                      "CANCELLED",
+                                      "UNKNOWN",
+                                      "INVALID_ARGUMENT",
+                                      "DEADLINE_EXCEEDED",
+                                      "NOT_FOUND",
+                                      "ALREADY_EXISTS",
+                                      "PERMISSION_DENIED",
+                                      "RESOURCE_EXHAUSTED",
+                                      "FAILED_PRECONDITION",
+                                      "ABORTED",
+                                      "OUT_OF_RANGE",
+                                      "UNIMPLEMENTED",
+                                      "INTERNAL",
+                                      "UNAVAILABLE",
+                                      "DATA_LOSS",
+                                      "UNAUTHENTICATED"};
+  const int i = static_cast<int>(code);
+  return i >= 0 && i < static_cast<int>(std::size(names)) ? names[i] : "UNKNOWN";
+}
+
+int exit_code_of(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::INVALID_ARGUMENT:
+    case grpc::StatusCode::NOT_FOUND:
+    case grpc::StatusCode::FAILED_PRECONDITION:
+    case grpc::StatusCode::OUT_OF_RANGE:
+    case grpc::StatusCode::ALREADY_EXISTS:
+      return 2;
+    default:
+      return 1;
+  }
+}
+
+Connection::Connection(const Options& o) : o_(o) {
+  std::shared_ptr<grpc::ChannelCredentials> creds = grpc::InsecureChannelCredentials();
+  if (!o.tls_ca.empty()) {
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = need_file(o.tls_ca);
+    creds = grpc::SslCredentials(ssl);
+  }
+  if (!o.token_file.empty()) {
+    token_ = need_file(o.token_file);
+    while (!token_.empty() && std::isspace(static_cast<unsigned char>(token_.back())))
+      token_.pop_back();
+  }
+  channel_ = grpc::CreateChannel(o.server, creds);
+  stub_ = v1::PileService::NewStub(channel_);
+}
+
+void Connection::prepare(grpc::ClientContext& ctx) const {
+  ctx.set_deadline(std::chrono::system_clock::now() +
+                   std::chrono::milliseconds(static_cast<long>(o_.timeout * 1000)));
+  if (!token_.empty()) ctx.AddMetadata("authorization", "Bearer " + token_);
+}
+
+}  // namespace adom::client

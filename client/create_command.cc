@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: Apache-2.0
+// `create`: a session over CreateSessionWatched, so that a generation that takes a while shows
+// how far it got (a rewritten line on a terminal, a line every 5 s otherwise).
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "commands.h"
+
+namespace adom::client {
+namespace {
+
+class GenerationLine {
+ public:
+  void show(const v1::GenerationProgress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_).count() < (tty_ ? 0.5 : 5.0)) return;
+    last_ = now;
+    const double wall = std::chrono::duration<double>(now - start_).count();
+    std::fprintf(stderr, "%sgenerating the pile of session %s: %.1f s simulated in %.0f s%s",
+                 tty_ ? "\r" : "", p.session_id().c_str(), p.sim_time(), wall, tty_ ? "  " : "\n");
+    shown_ = true;
+  }
+  ~GenerationLine() {
+    if (shown_ && tty_) std::fprintf(stderr, "\r\033[K");
+  }
+
+ private:
+  const bool tty_ = isatty(STDERR_FILENO) != 0;
+  const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_ = start_;
+  bool shown_ = false;
+};
+
+}  // namespace
+
+std::string create(Connection& c, const Options& o) {
+  const v1::CreateSessionRequest req = create_request(o);
+  grpc::ClientContext ctx;
+  c.prepare(ctx);
+  auto reader = c.stub().CreateSessionWatched(&ctx, req);
+  v1::CreateSessionProgress update;
+  std::string id;
+  {
+    GenerationLine line;
+    while (reader->Read(&update)) {
+      if (update.has_generating()) line.show(update.generating());
+      if (update.has_created()) id = update.created().session_id();
+    }
+  }
+  const grpc::Status s = reader->Finish();
+  if (s.error_code() == grpc::StatusCode::UNIMPLEMENTED)  // a server older than the streaming call
+    return c
+        .call<v1::CreateSessionRequest, v1::CreateSessionResponse>(
+            "CreateSession", req, &v1::PileService::Stub::CreateSession)
+        .session_id();
+  if (!s.ok()) throw CallFailed{"CreateSession", s};
+  if (id.empty())
+    throw CallFailed{"CreateSession",
+                     {grpc::StatusCode::INTERNAL, "the server ended the call without a session"}};
+  return id;
+}
+
+}  // namespace adom::client
