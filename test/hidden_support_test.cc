@@ -42,6 +42,23 @@ TEST(UnheldLoad, IsZeroForBoxesAtRestAndTheWholeWeightOfAFloatingBox) {
   EXPECT_NEAR(lp_load(floating), weight(floating), 1e-9 * weight(floating));
 }
 
+// A body's share of the unheld load: all of the floating box's weight, none of the standing
+// box's, and the shares sum to the load.
+TEST(UnheldLoad, GivesEachBodyItsShare) {
+  Scene s;
+  s.boxes.push_back(aligned_box(1, {0.4, 0.3, 0.2}, 0, 0, 0));
+  s.boxes.push_back(aligned_box(2, {0.2, 0.2, 0.2}, 2, 0, 0.5));
+  std::vector<StaticBody> bodies;
+  std::vector<PointContact> contacts;
+  static_problem(s, {}, bodies, contacts);
+  const UnheldLoad u = unheld_load(bodies, contacts);
+  ASSERT_EQ(u.body.size(), 2u);
+  const double floating = s.boxes[1].mass() * kGravity;
+  EXPECT_NEAR(u.body[0], 0.0, 1e-9 * floating);
+  EXPECT_NEAR(u.body[1], floating, 1e-9 * floating);
+  EXPECT_NEAR(u.body[0] + u.body[1], u.load, 1e-9 * floating);
+}
+
 // The LP and the NNLS check share the problem (static_problem) and nothing else: on every
 // hand-built case they must agree on whether the boxes can stand.
 TEST(UnheldLoad, AgreesWithTheNnlsCheckOnEveryHandBuiltCase) {
@@ -230,6 +247,30 @@ TEST(NewSelectors, Fig8bNeverTakeTheBoxThatHoldsThePlank) {
       ASSERT_TRUE(s.selected) << name;
       EXPECT_TRUE(*s.selected == 2 || *s.selected == 3) << name << " took " << *s.selected;
     }
+}
+
+// A counterweight that cannot be held itself (as perception's pose errors make a box look): a
+// plank (2) on a support (1) with its centroid 0.1 m past the support's edge, held by a box (3)
+// pressing its other end, whose own centroid is 0.15 m past the plank's end; a lone box (4)
+// stands on the ground. Without 3 the plank tips: 3's rank is that load, not that load less
+// 3's own imbalance (which made it rank 0 beside the lone box, and win the tie).
+TEST(NewSelectors, ACandidateThatCannotBeHeldItselfStillCountsTheLoadItLeaves) {
+  Scene s;
+  s.boxes.push_back(aligned_box(1, {0.4, 0.4, 0.4}, 0, 0, 0));
+  s.boxes.push_back(aligned_box(2, {1.0, 0.3, 0.1}, 0.3, 0, 0.4));
+  s.boxes.push_back(aligned_box(3, {0.4, 0.3, 0.3}, -0.35, 0, 0.5));
+  s.boxes.push_back(aligned_box(4, {0.3, 0.3, 0.3}, 2.0, 0, 0));
+  // The plank tipping, from another LP (its contacts within statics' 2 mm, not the
+  // observation's 1 cm: hence 2% below).
+  const double alone = lp_load(without_box(s, 3));
+  ASSERT_GT(alone, 10.0);
+  const Observation obs = *observe(s, {});
+  for (const char* name : {"sea", "osea"}) {
+    const Selection sel = pick(name, obs);
+    EXPECT_EQ(sel.selected, 4) << name;
+    for (const Rank& r : sel.ranks)
+      if (r.id == 3) EXPECT_NEAR(r.rank, alone, 0.02 * alone) << name;
+  }
 }
 
 // The warm start is a shortcut: the ranks must be those of LPs solved from scratch.

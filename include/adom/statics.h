@@ -51,6 +51,7 @@ struct PointContact {
 struct UnheldLoad {
   double load = 0.0;           // N: sum over bodies of |unbalanced force| + |torque| / scale
   std::vector<double> normal;  // N, per contact: the push of the minimising forces
+  std::vector<double> body;    // N, per body: its share of `load` at those forces
 };
 
 /// The load that contact forces (pushes inside friction pyramids of `cone_sides` sides,

@@ -64,7 +64,7 @@ class Sea final : public Selector {
     std::vector<PointContact> contacts;
     observed_problem(obs, o_.occlusion, bodies, contacts);
     UnheldLoadProblem problem(bodies, contacts);
-    const double before = problem.solve().load;
+    const UnheldLoad whole = problem.solve();
     std::vector<std::optional<Eigen::Vector3d>> directions;
     for (size_t i = 0; i < obs.boxes.size(); ++i) {
       if (stop.should_stop()) {
@@ -72,8 +72,11 @@ class Sea final : public Selector {
         return s;
       }
       const ObservedBox& b = obs.boxes[i];
+      // What the others could not hold even with it (its own unheld share is not theirs: a
+      // candidate that cannot be held itself would otherwise hide the load it leaves).
+      const double others_before = whole.load - whole.body[i];
       const double rank =
-          std::max(0.0, problem.without(static_cast<int>(i), o_.warm_start) - before);
+          std::max(0.0, problem.without(static_cast<int>(i), o_.warm_start) - others_before);
       // Among boxes whose removal leaves the same load unheld: KBA's (okba's) choice, the
       // most free directions, then (osea) the least unseen mass it could carry.
       const kba::FreeDirections free =

@@ -140,6 +140,12 @@ UnheldLoad UnheldLoadProblem::solve() {
   for (size_t c = 0; c < contacts_.size(); ++c)
     for (int k = 0; k < sides_; ++k)
       out.normal[c] += glp_get_col_prim(lp, static_cast<int>(c) * sides_ + k + 1);
+  // A body's share: the slacks of its six balance rows (the objective is their sum).
+  const int forces = static_cast<int>(contacts_.size()) * sides_;
+  out.body.assign(static_cast<size_t>(bodies_), 0.0);
+  for (int r = 0; r < 6 * bodies_; ++r)
+    for (int sign = 0; sign < 2; ++sign)
+      out.body[static_cast<size_t>(r / 6)] += glp_get_col_prim(lp, forces + 2 * r + sign + 1);
   return out;
 }
 
