@@ -8,6 +8,7 @@
 #include <string>
 
 #include "adom/generator.h"
+#include "adom/limits.h"
 #include "adom/physics.h"
 #include "adom/rig_drivers.h"
 #include "adom/selector_registry.h"
@@ -19,8 +20,8 @@ namespace adom::server {
 
 struct ServiceLimits {
   int max_sessions = 64;
-  int max_boxes = 100;       // per pile
-  int max_watchers = 16384;  // open WatchSession streams, all sessions together
+  int max_boxes = kMaxBoxes;  // per pile, at most kMaxBoxes
+  int max_watchers = 16384;   // open WatchSession streams, all sessions together
   std::chrono::seconds idle_expiry{600};
   RigLimits rig;  // recorded frames' folder and a hardware session's frame budget
 };

@@ -56,6 +56,9 @@ Result<std::unique_ptr<Server>> Server::start(const ServerOptions& o) {
   if (o.limits.max_sessions < 1 || o.limits.max_boxes < 1 || o.limits.max_watchers < 1 ||
       o.limits.rig.frame_bytes < 1 || o.max_message_bytes < 1024)
     return Error{"limits must be positive (and messages at least 1 KiB)"};
+  if (o.limits.max_boxes > kMaxBoxes)
+    return Error{"--max-boxes must be at most " + std::to_string(kMaxBoxes) +
+                 " (adom's limit for every engine, docs/limits.md)"};
   RigDrivers drivers = builtin_rig_drivers();
   if (!o.plugin_dir.empty())
     if (auto n = load_plugins(o.plugin_dir, default_registry(), drivers); !n)

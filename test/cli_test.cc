@@ -31,6 +31,14 @@ std::string support_scene() {
   return write("support.json", scene_to_json(testing::support_and_lone_box()));
 }
 
+// One box more than adom takes (docs/limits.md): cubes in a row on the ground.
+std::string too_big_scene() {
+  Scene s;
+  for (int k = 0; k <= kMaxBoxes; ++k)
+    s.boxes.push_back(testing::aligned_box(k + 1, {0.2, 0.2, 0.2}, 0.3 * k, 0, 0));
+  return write("too_big.json", scene_to_json(s));
+}
+
 TEST(Cli, RemoveReportsTheDocumentedKeys) {
   const CliRun r = adom("remove --scene " + support_scene() + " --object 1");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -234,6 +242,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadArgs{"unknown_object", "remove --scene " + support_scene() + " --object 42", 2,
                 "no box with id 42"},
         BadArgs{"bad_number", "generate --objects lots", 2, "lots"},
+        // One set of limits: refused with the limit's sentence before any work, on every path.
+        BadArgs{"too_many_objects", "generate --objects 101 --engine mujoco", 2,
+                "at most 100 boxes a pile"},
+        BadArgs{"experiment_too_many_objects",
+                "experiment --piles 1 --max-objects 101 --out /tmp/never", 2,
+                "at most 100 boxes a pile"},
+        BadArgs{"too_many_boxes_in_a_scene", "contacts --scene " + too_big_scene(), 2,
+                "at most 100 boxes a scene"},
+        BadArgs{"too_many_boxes_to_select", "select --selector kba --scene " + too_big_scene(), 2,
+                "at most 100 boxes a scene"},
         BadArgs{"unknown_engine", "generate --objects 5 --engine bullet", 2,
                 "unknown physics engine 'bullet'"},
         BadArgs{"unknown_certify_engine", "generate --objects 5 --certify-engines mujoco,bullet", 2,

@@ -465,6 +465,13 @@ TEST(Server, RefusesBadStartOptions) {
   server::ServerOptions port;
   port.listen = "127.0.0.1:99999";
   EXPECT_FALSE(server::Server::start(port));
+  // The server may take fewer boxes than adom's one limit (docs/limits.md), not more.
+  server::ServerOptions boxes;
+  boxes.listen = "127.0.0.1:0";
+  boxes.limits.max_boxes = kMaxBoxes + 1;
+  const auto refused = server::Server::start(boxes);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().find("at most 100"), std::string::npos) << refused.error();
 }
 
 }  // namespace

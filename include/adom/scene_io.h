@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "adom/limits.h"
 #include "adom/result.h"
 #include "adom/scene.h"
 
@@ -17,8 +18,8 @@ struct SceneLimits {
   double max_edge = 100.0;          // m
   double max_density = 1e5;         // kg/m^3 (osmium is 22,590)
   double max_coordinate = 1e4;      // m from the origin
-  size_t max_boxes = 10000;
-  size_t max_walls = 64;
+  size_t max_boxes = kMaxBoxes;
+  size_t max_walls = kMaxWalls;
 };
 
 /// Why `scene` is not physically admissible, or an empty string. Checks every rule the files

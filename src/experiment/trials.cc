@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "adom/experiment.h"
+#include "adom/limits.h"
 #include "adom/random.h"
 #include "adom/removal.h"
 #include "adom/second_look.h"
@@ -38,8 +39,9 @@ std::string ExperimentSpec::invalid_reason() const {
   for (const SelectorChoice& s : selectors)
     if (auto made = default_registry().create(s.name, single_threaded(s), {physics}); !made)
       return made.error();
-  if (min_objects < 2 || max_objects > 200 || min_objects > max_objects)
-    return "object counts must satisfy 2 <= min <= max <= 200";
+  if (min_objects < 2 || max_objects > kMaxBoxes || min_objects > max_objects)
+    return "object counts must satisfy 2 <= min <= max <= " + std::to_string(kMaxBoxes) +
+           " (at most " + std::to_string(kMaxBoxes) + " boxes a pile, docs/limits.md)";
   if (shards < 1 || shard < 0 || shard >= shards) return "a shard is K/N with 0 <= K < N";
   if (threads < 0 || threads > 256) return "threads must be in [0, 256]";
   if (views < 1 || views > 64) return "views must be in [1, 64]";

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "adom/generator.h"
+#include "adom/limits.h"
 #include "adom/random.h"
 #include "geometry/box_collision.h"
 
@@ -47,9 +48,12 @@ bool clashes(const Box& box, const std::vector<Box>& placed) {
 }  // namespace
 
 std::string PileSpec::invalid_reason() const {
-  if (objects < 0 || objects > 1000) return "objects must be in [0, 1000] (0: random)";
-  if (objects == 0 && (min_objects < 1 || max_objects < min_objects || max_objects > 1000))
-    return "object count range must satisfy 1 <= min <= max <= 1000";
+  const std::string most = std::to_string(kMaxBoxes);
+  if (objects < 0 || objects > kMaxBoxes)
+    return "objects must be in [0, " + most + "] (0: random; at most " + most +
+           " boxes a pile, docs/limits.md)";
+  if (objects == 0 && (min_objects < 1 || max_objects < min_objects || max_objects > kMaxBoxes))
+    return "object count range must satisfy 1 <= min <= max <= " + most + " (docs/limits.md)";
   if (!(min_volume > 0.0) || !(max_volume >= min_volume) || max_volume > 1000.0)
     return "volumes must satisfy 0 < min <= max <= 1000 m^3";
   if (!(max_stretch >= 1.0) || max_stretch > 10.0) return "max_stretch must be in [1, 10]";

@@ -44,8 +44,8 @@ std::string where(const Box& b, size_t i) {
 
 std::string invalid_scene_reason(const Scene& scene, const SceneLimits& lim) {
   if (scene.boxes.size() > lim.max_boxes)
-    return "too many objects: " + std::to_string(scene.boxes.size()) + " > " +
-           std::to_string(lim.max_boxes);
+    return "too many objects: " + std::to_string(scene.boxes.size()) + " (at most " +
+           std::to_string(lim.max_boxes) + " boxes a scene, docs/limits.md)";
   if (!std::isfinite(scene.friction) || scene.friction < 0.0 || scene.friction > 10.0)
     return "friction must be in [0, 10]";
   if (scene.walls.size() > lim.max_walls)

@@ -1,0 +1,16 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The limits every front end and engine agree on, declared once (docs/limits.md). The CLI, the
+// server and the generator check them before any work and name them in their refusal, so the
+// same input is refused the same way wherever it enters.
+
+namespace adom {
+
+/// Boxes in a scene or a generated pile. Every engine simulates this many within its memory
+/// bound (mujoco: about 900 of its 1024 MiB at 12 contacts per box; 300 boxes would need 8 GiB),
+/// and a simbody generation of it takes minutes, not hours.
+inline constexpr int kMaxBoxes = 100;
+/// Walls (planes) in a scene: the generator uses 4.
+inline constexpr int kMaxWalls = 64;
+
+}  // namespace adom
