@@ -14,8 +14,15 @@ add_library(adom_health_proto STATIC ${ADOM_HEALTH_OUT}/health.pb.cc ${ADOM_HEAL
 target_include_directories(adom_health_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(adom_health_proto PUBLIC gRPC::grpc++ protobuf::libprotobuf)
 
+# The clearing loop's recovery policy, a library of its own so that the tests can reach it.
+add_library(adom_client_policy STATIC lift_attempts.cc)
+target_include_directories(adom_client_policy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(adom_client_policy PUBLIC adom_proto)
+target_compile_options(adom_client_policy PRIVATE -Wall -Wextra)
+
 add_executable(adom_client main.cc requests.cc connection.cc commands.h create_command.cc
                            clear_command.cc session_commands.cc)
 set_target_properties(adom_client PROPERTIES OUTPUT_NAME adom-client)
-target_link_libraries(adom_client PRIVATE adom adom_grpc adom_health_proto CLI11::CLI11)
+target_link_libraries(adom_client PRIVATE adom adom_grpc adom_health_proto adom_client_policy
+                      CLI11::CLI11)
 target_compile_options(adom_client PRIVATE -Wall -Wextra)

@@ -16,7 +16,11 @@ void close_session(Connection& c, const std::string& session);
 v1::RemoveObjectResponse remove(Connection& c, const Options& o, const std::string& session, int id,
                                 const v1::Vec3* approach = nullptr);
 
-/// Select and remove until the pile is gone or the selector refuses.
+/// `clear`'s exit code when the pile was not cleared (the selector refused, the arm could lift
+/// none of the candidates, or --max-steps ran out).
+inline constexpr int kNotCleared = 3;
+/// Select and remove until the pile is gone; when the arm refuses a lift, the next attempt of
+/// the recovery policy (lift_attempts.h). 0 when cleared, else kNotCleared.
 int clear(Connection& c, const Options& o);
 /// The session's events, one line each, until it closes.
 int watch(Connection& c, const Options& o);

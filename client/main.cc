@@ -2,7 +2,8 @@
 // adom-client: scripted sessions against adom-server. Responses go to stdout as protobuf JSON
 // (`clear` prints one line per step); errors go to stderr with the gRPC status. Exit codes as
 // `adom`'s: 2 for bad input (flags, or a request the server refused as invalid: see
-// exit_code_of), 1 for everything else that failed.
+// exit_code_of), 1 for everything else that failed; `clear` exits 3 when the pile was not
+// cleared.
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -119,6 +120,15 @@ int main(int argc, char** argv) {
   add_pile(clear_cmd);
   add_selection(clear_cmd);
   clear_cmd->add_option("--max-du", o.max_du, "perturbation threshold, J")->capture_default_str();
+  clear_cmd
+      ->add_option("--attempts", o.attempts,
+                   "lifts tried per step: the pick along the selector's direction, straight up, "
+                   "then the next-ranked boxes (1: stop at the first refusal)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  clear_cmd->add_option("--max-steps", o.max_steps, "removals at most")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   auto* watch_cmd = app.add_subcommand("watch", "print the session's events until it closes");
   add_session(watch_cmd);
   auto* scene_cmd = app.add_subcommand("scene", "the session's pile now");

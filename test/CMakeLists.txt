@@ -56,8 +56,10 @@ gtest_discover_tests(adom_experiment_tests DISCOVERY_TIMEOUT 60
 # The server end to end over loopback (in-process servers, and the adom-server binary).
 add_executable(adom_server_tests server_test.cc server_hardening_test.cc server_load_test.cc
                server_hardware_test.cc server_lifecycle_test.cc server_work_ends_test.cc
-               server_recordings_test.cc server_untrusted_test.cc server_events_test.cc)
-target_link_libraries(adom_server_tests PRIVATE adom_server_lib adom_health_proto GTest::gtest_main)
+               server_recordings_test.cc server_untrusted_test.cc server_events_test.cc
+               lift_attempts_test.cc)
+target_link_libraries(adom_server_tests PRIVATE adom_server_lib adom_health_proto adom_client_policy
+                      GTest::gtest_main)
 target_include_directories(adom_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 # The plug-in resolves the selector API from the process that loads it, as with adom-server.
 set_target_properties(adom_server_tests PROPERTIES ENABLE_EXPORTS ON)

@@ -89,6 +89,22 @@ sort -c -s -g -t= -k2,2 <(sed 's/^[A-Z]* //' "$work/watch.txt") ||
   { echo "sim_time ran back"; cat "$work/watch.txt"; exit 1; }
 grep -Eq '^SETTLED sim_time=[0-9.]+ object=1 boxes=4 max_du=[-0-9.e]+ sum_du=[-0-9.e]+ rest=(true|false)$' \
   "$work/watch.txt" || { cat "$work/watch.txt"; exit 1; }
+# The clearing loop recovers from a refused lift (docs/hardware.md, "Clearing"): on seed 4's
+# pile the arm cannot lift KBA's third pick; stopping there is "not cleared", exit 3; trying the
+# pick straight up and then the next-ranked boxes clears it. Both say what was refused.
+rig=(clear --backend hardware --seed 4 --viewpoint 3,1,1.5 --depth-noise 1.425e-3)
+set +e
+"$client" --server "127.0.0.1:$port" "${rig[@]}" --attempts 1 >"$work/once.txt" 2>&1
+once=$?
+"$client" --server "127.0.0.1:$port" "${rig[@]}" >"$work/recovers.txt" 2>&1
+recovers=$?
+set -e
+[[ $once == 3 ]] && grep -q '^step 3: the arm could lift none of the candidates; box .* refused: .*; not cleared$' "$work/once.txt" ||
+  { echo "--attempts 1 gave $once"; cat "$work/once.txt"; exit 1; }
+[[ $recovers == 0 ]] && grep -q '^cleared in [0-9]* removals, .*, [1-9][0-9]* refused lifts$' "$work/recovers.txt" &&
+  grep -q 'removed box .* (choice [2-9], straight up;.*refused: ' "$work/recovers.txt" ||
+  { echo "the default policy gave $recovers"; cat "$work/recovers.txt"; exit 1; }
+
 # A simulated rig with a second camera: every look fuses both (ObserveResponse.moreViewpoints);
 # a camera given without its z is refused with exit status 2 before anything is created.
 id=$("$client" --server "127.0.0.1:$port" create --backend hardware --seed 3 --objects 8 \
