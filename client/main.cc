@@ -89,7 +89,15 @@ int main(int argc, char** argv) {
                   "hardware: refine perceived poses before reasoning (docs/unknown-space.md)");
     cmd->add_option("--recording", o.recording,
                     "hardware: replay this folder of the server's --recordings-dir");
-    cmd->add_option("--table", o.table_path, "hardware, recorded: the dimension table (JSON)");
+    cmd->add_option("--table", o.table_path,
+                    "hardware, recorded or driver: the dimension table (JSON, adom perceive's "
+                    "markers.json)");
+    cmd->add_option("--driver", o.driver,
+                    "hardware: the camera driver of the server's plug-ins (`info` lists them)");
+    cmd->add_option("--arm", o.arm, "hardware, --driver: the arm driver")->capture_default_str();
+    cmd->add_option("--driver-param", o.driver_params,
+                    "hardware, --driver: a driver setting key=value, passed to camera and arm "
+                    "(repeatable; device paths, serial numbers)");
     cmd->add_option("--physics", o.physics,
                     "the session's physics parameter key=value (repeatable)");
   };

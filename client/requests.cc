@@ -17,16 +17,37 @@ v1::Vec3 vec3_of(const std::vector<double>& v, const char* flag) {
   return io::to_proto(Eigen::Vector3d(v[0], v[1], v[2]));
 }
 
-// The session's rig, for --backend hardware: recorded frames, or a simulated camera and arm.
+v1::DimensionTable table_of(const Options& o, const char* needs) {
+  if (o.table_path.empty())
+    throw CLI::ValidationError("--table", std::string(needs) + " need their dimension table");
+  auto table = io::load_dimension_table(o.table_path);
+  if (!table) throw std::runtime_error(table.error());
+  return io::to_proto(*table);
+}
+
+// The session's rig, for --backend hardware: recorded frames, driver plug-ins' camera and arm,
+// or a simulated camera and arm.
 void set_rig(v1::CreateSessionRequest& req, const Options& o) {
   req.set_backend(v1::BACKEND_HARDWARE);
+  if (!o.recording.empty() && !o.driver.empty())
+    throw CLI::ValidationError("--driver", "give either --recording or --driver, not both");
   if (!o.recording.empty()) {
-    if (o.table_path.empty())
-      throw CLI::ValidationError("--table", "recorded frames need their dimension table");
-    auto table = io::load_dimension_table(o.table_path);
-    if (!table) throw std::runtime_error(table.error());
     req.mutable_rig()->mutable_recorded()->set_recording(o.recording);
-    *req.mutable_rig()->mutable_recorded()->mutable_table() = io::to_proto(*table);
+    *req.mutable_rig()->mutable_recorded()->mutable_table() = table_of(o, "recorded frames");
+    return;
+  }
+  if (!o.driver.empty()) {
+    v1::DriverRig* rig = req.mutable_rig()->mutable_driver();
+    rig->set_camera(o.driver);
+    rig->set_arm(o.arm);
+    for (const std::string& p : o.driver_params) {
+      const size_t eq = p.find('=');
+      if (eq == 0 || eq == std::string::npos)
+        throw CLI::ValidationError("--driver-param", "takes key=value, not '" + p + "'");
+      (*rig->mutable_settings())[p.substr(0, eq)] = p.substr(eq + 1);
+    }
+    *rig->mutable_table() = table_of(o, "a driver's boxes");
+    req.mutable_rig()->set_refine_poses(o.refine_poses);
     return;
   }
   v1::SimulatedRig* rig = req.mutable_rig()->mutable_simulated();
@@ -57,9 +78,12 @@ v1::Knowledge knowledge_of(const Options& o) {
 
 v1::CreateSessionRequest create_request(const Options& o) {
   v1::CreateSessionRequest req;
+  if (o.backend != "hardware" && (!o.driver.empty() || !o.recording.empty()))
+    throw CLI::ValidationError(o.driver.empty() ? "--recording" : "--driver",
+                               "is for --backend hardware");
   if (o.backend == "hardware") set_rig(req, o);
-  if (!o.recording.empty()) {
-    // the recording is the pile
+  if (!o.recording.empty() || !o.driver.empty()) {
+    // the recording, or the driver's camera, is the pile
   } else if (!o.scene_path.empty()) {
     auto scene = load_scene(o.scene_path);
     if (!scene) throw std::runtime_error(scene.error());

@@ -21,6 +21,8 @@ struct Options {
   bool refine_poses = false;
   bool hidden_contacts_known = false;
   std::string backend = "simulated", recording, table_path, frames_dir, gltf_path;
+  std::string driver, arm = "replay";      // hardware: driver plug-ins' camera and arm
+  std::vector<std::string> driver_params;  // "key=value", passed to both drivers
   double depth_noise = 0.0;
   uint64_t seed = 1;
   int objects = 0, object = 0, max_steps = 1000;

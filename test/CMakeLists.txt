@@ -83,8 +83,16 @@ set_tests_properties(fuzz_scene_brief PROPERTIES TIMEOUT 1200 PASS_REGULAR_EXPRE
 add_test(NAME examples_clear_pile
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples_test.sh $<TARGET_FILE:adom_server>
                  $<TARGET_FILE:adom_client> $<TARGET_FILE:adom_example_clear_pile>
-                 ${PROJECT_BINARY_DIR}/python ${PROJECT_SOURCE_DIR}/examples)
+                 ${PROJECT_BINARY_DIR}/python ${PROJECT_SOURCE_DIR}/examples ${CMAKE_BINARY_DIR}/plugins)
 set_tests_properties(examples_clear_pile PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "examples: both clients")
+
+# The adom Python package installed into a fresh venv (with the system's grpcio and protobuf)
+# clears a pile with the example.
+add_test(NAME python_package_clears_a_pile
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_package_test.sh $<TARGET_FILE:adom_server>
+                 ${PROJECT_BINARY_DIR}/python ${PROJECT_SOURCE_DIR}/examples)
+set_tests_properties(python_package_clears_a_pile PROPERTIES TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "python package: ")
 
 # The container's runtime stage installs the packages of every library the binaries need.
 add_test(NAME runtime_packages

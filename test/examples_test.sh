@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # Runs the scripted-client examples end to end against a fresh adom-server:
-#   examples_test.sh ADOM_SERVER ADOM_CLIENT CPP_EXAMPLE PYTHON_STUBS_DIR EXAMPLES_DIR
+#   examples_test.sh ADOM_SERVER ADOM_CLIENT CPP_EXAMPLE PYTHON_STUBS_DIR EXAMPLES_DIR PLUGIN_DIR
 # Both examples clear the same seeded pile; they must remove every box, report the same steps
 # (the server is deterministic, so two clients of one pile agree line for line) and leave no
 # session behind.
 set -euo pipefail
-server=$1 client=$2 cpp_example=$3 stubs=$4 examples=$5
+server=$1 client=$2 cpp_example=$3 stubs=$4 examples=$5 plugins=$6
 work=$(mktemp -d)
-"$server" --listen 127.0.0.1:0 --log-level warn --engine mujoco >"$work/server.txt" &
+"$server" --listen 127.0.0.1:0 --log-level warn --engine mujoco --plugin-dir "$plugins" >"$work/server.txt" &
 pid=$!
 trap 'kill "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true; rm -rf "$work"' EXIT
 for _ in $(seq 200); do
@@ -49,7 +49,7 @@ grep -q 'SelectObject failed: NOT_FOUND' "$work/err.txt" || { cat "$work/err.txt
 if "$client" --server "127.0.0.1:$port" clear --seed 1 --objects 10 --selector nope 2>"$work/err.txt"; then
   echo "adom-client clear accepted an unknown selector"; exit 1
 fi
-grep -q "no selector named 'nope' (known: cha, dba, kba, okba, sea, osea; plug-ins" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
+grep -q "no selector named 'nope' (known: cha, dba, kba, okba, sea, osea, top; plug-ins" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
 sessions=$("$client" --server "127.0.0.1:$port" sessions)
 if grep -q sessionId <<<"$sessions"; then echo "a failed run left a session: $sessions"; exit 1; fi
 # A negative seed is bad input (exit 2), in both examples.
@@ -89,6 +89,27 @@ sort -c -s -g -t= -k2,2 <(sed 's/^[A-Z]* //' "$work/watch.txt") ||
   { echo "sim_time ran back"; cat "$work/watch.txt"; exit 1; }
 grep -Eq '^SETTLED sim_time=[0-9.]+ object=1 boxes=4 max_du=[-0-9.e]+ sum_du=[-0-9.e]+ rest=(true|false)$' \
   "$work/watch.txt" || { cat "$work/watch.txt"; exit 1; }
+# Drivers from the client: the one_box camera plug-in (a 0.4 x 0.3 x 0.2 m box, marker colour 0
+# on +x) with the replay arm; `info` lists it; an unknown driver is refused, exit 2.
+cat >"$work/one_box.json" <<'TABLE'
+{"markers": [{"id": 1, "colour": "#ff0000", "size": {"x": 0.4, "y": 0.3, "z": 0.2}, "face": "+x", "density": 2300}]}
+TABLE
+"$client" --server "127.0.0.1:$port" info | grep -q '"one_box"' || { echo "info does not list one_box"; exit 1; }
+id=$("$client" --server "127.0.0.1:$port" create --backend hardware --driver one_box --table "$work/one_box.json")
+"$client" --server "127.0.0.1:$port" observe --session "$id" | grep -c '"visibleVertices"' | grep -qx 1 ||
+  { echo "the one_box camera's session does not see one box"; exit 1; }
+"$client" --server "127.0.0.1:$port" close --session "$id"
+set +e
+"$client" --server "127.0.0.1:$port" create --backend hardware --driver webcam --table "$work/one_box.json" 2>"$work/err.txt"
+code=$?
+"$client" --server "127.0.0.1:$port" create --backend hardware --driver one_box --driver-param device \
+  --table "$work/one_box.json" 2>"$work/err2.txt"
+code2=$?
+set -e
+[[ $code == 2 ]] && grep -q "no camera driver 'webcam' (this server has: one_box)" "$work/err.txt" ||
+  { echo "an unknown driver gave $code"; cat "$work/err.txt"; exit 1; }
+[[ $code2 == 2 ]] && grep -q "takes key=value" "$work/err2.txt" || { echo "--driver-param device gave $code2"; cat "$work/err2.txt"; exit 1; }
+
 # The clearing loop recovers from a refused lift (docs/hardware.md, "Clearing"): on seed 4's
 # pile the arm cannot lift KBA's third pick; stopping there is "not cleared", exit 3; trying the
 # pick straight up and then the next-ranked boxes clears it. Both say what was refused.
