@@ -44,3 +44,7 @@ add_custom_command(
   DEPENDS ${ADOM_PROTOS} adom/v1/pile_service.proto
   COMMENT "Generating the Python stubs in ${ADOM_PYTHON_OUT}")
 add_custom_target(adom_python ALL DEPENDS ${ADOM_PYTHON_STUBS})
+# The installable adom package around the stubs (`pip install build/python`): the small client
+# class and the project file, at the project's version.
+configure_file(${PROJECT_SOURCE_DIR}/python/pyproject.toml.in ${ADOM_PYTHON_OUT}/pyproject.toml @ONLY)
+configure_file(${PROJECT_SOURCE_DIR}/python/adom/client.py ${ADOM_PYTHON_OUT}/adom/client.py COPYONLY)

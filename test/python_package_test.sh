@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
+# The adom Python package as a user installs it: a fresh venv seeing the system's packages
+# (Debian's grpcio and protobuf), `pip install` of the build's package with no network, and the
+# example run from outside the checkout (so only the installed package can serve it) clearing a
+# pile on a fresh adom-server.
+#   python_package_test.sh ADOM_SERVER BUILD_PYTHON_DIR EXAMPLES_DIR
+set -euo pipefail
+server=$1 package=$2 examples=$3
+work=$(mktemp -d)
+"$server" --listen 127.0.0.1:0 --log-level warn --engine mujoco >"$work/server.txt" &
+pid=$!
+trap 'kill "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true; rm -rf "$work"' EXIT
+/usr/bin/python3 -m venv --system-site-packages "$work/venv"
+cp -r "$package" "$work/package"  # pip builds in place: not in the build tree
+"$work/venv/bin/pip" install --quiet --no-index --no-build-isolation "$work/package"
+"$work/venv/bin/pip" show adom | grep -q '^Version: [0-9]' || { echo "adom is not installed"; exit 1; }
+cp "$examples/python/clear_pile.py" "$work/"
+for _ in $(seq 200); do grep -q '^listening on' "$work/server.txt" && break; sleep 0.05; done
+port=$(sed -n 's/^listening on .*:\([0-9][0-9]*\)$/\1/p' "$work/server.txt")
+cd "$work"
+"$work/venv/bin/python" -c 'import adom.client, sys; assert adom.client.__file__.startswith(sys.prefix), adom.client.__file__'
+"$work/venv/bin/python" clear_pile.py --server "127.0.0.1:$port" --seed 1 --objects 6 | tee "$work/out.txt"
+grep -q '^cleared in 6 removals' "$work/out.txt" || { echo "the pile was not cleared"; exit 1; }
+# --help is whole: the docstring's last sentence is in it.
+"$work/venv/bin/python" clear_pile.py --help | grep -q 'needs --system-site-packages to see them' ||
+  { echo "--help is cut off"; exit 1; }
+# A Python without grpc is told which interpreter it ran under.
+/usr/bin/python3 -m venv --without-pip "$work/bare"
+if "$work/bare/bin/python" clear_pile.py 2>"$work/err.txt"; then echo "ran without grpc"; exit 1; fi
+grep -q "the Python at $work/bare/bin/python has no grpc module" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
+echo "python package: installed into a venv, cleared a pile"
