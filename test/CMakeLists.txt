@@ -13,6 +13,7 @@ add_executable(adom_tests
   selectors_test.cc
   selector_conformance_test.cc
   perception_test.cc
+  picture_test.cc
   rig_cli_test.cc
   rig_conformance_test.cc
   statics_test.cc

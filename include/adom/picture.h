@@ -4,6 +4,7 @@
 // at its centre and, optionally, an arrow along a removal direction from one box.
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "adom/camera.h"
@@ -18,10 +19,12 @@ struct PictureArrow {
 };
 
 /// The frame's colours (RGB) with the arrow and the ids drawn over them, each id at the centre of
-/// the pixels where `ids` (render_ids) shows its box; hidden boxes get no label.
+/// the pixels where `ids` (render_ids) shows its box; hidden boxes get no label. A caption, when
+/// not empty, goes on a pale strip along the bottom edge.
 std::vector<uint8_t> annotated_picture(const Frame& frame, const std::vector<int>& ids,
                                        const CameraModel& camera, const Scene& scene,
-                                       const std::optional<PictureArrow>& arrow);
+                                       const std::optional<PictureArrow>& arrow,
+                                       const std::string& caption = "");
 
 /// Tints `rgb` (the picture of `camera`, RGB) where unknown cells (centres, edge `resolution`)
 /// lie along a pixel's ray, seen through the boxes: violet, more opaque (up to 60%) the more
@@ -29,8 +32,9 @@ std::vector<uint8_t> annotated_picture(const Frame& frame, const std::vector<int
 void draw_unknown(std::vector<uint8_t>& rgb, const CameraModel& camera,
                   const std::vector<Eigen::Vector3d>& cells, double resolution);
 
-/// `camera` with its focal lengths scaled so that the scene's boxes fill about `fill` of the
-/// image (the principal point kept).
+/// `camera` with its focal lengths scaled and its principal point moved so that the scene's boxes
+/// and their shadows straight below fill about `fill` of the image, centred in it (no empty band
+/// on one side).
 CameraModel framing(const CameraModel& camera, const Scene& scene, double fill = 0.8);
 
 }  // namespace adom

@@ -13,6 +13,7 @@
 #include "adom/picture.h"
 #include "adom/render.h"
 #include "adom/scene_io.h"
+#include "adom/selector_registry.h"
 #include "adom/v1/rig.pb.h"
 #include "cli/bad_input.h"
 #include "cli/input_warning.h"
@@ -25,6 +26,18 @@ void write_rgb(const std::string& path, const Frame& frame, std::vector<uint8_t>
   need(io::write_png(path, io::Image<uint8_t>{frame.width, frame.height, 3, std::move(rgb)}));
 }
 
+// "box 7, lifted along (0.00, 0.00, 1.00)".
+std::string described(int box, const std::optional<Eigen::Vector3d>& direction) {
+  std::string text = "box " + std::to_string(box);
+  if (direction) {
+    const Eigen::Vector3d d = direction->normalized();
+    char buf[64];
+    std::snprintf(buf, sizeof buf, ", lifted along (%.2f, %.2f, %.2f)", d.x(), d.y(), d.z());
+    text += buf;
+  }
+  return text;
+}
+
 int render(const RigCommands& c, const Scene& scene) {
   Intrinsics k;
   if (c.width < 64 || c.width > 4096) throw BadInput{"--width must be 64-4096 pixels"};
@@ -33,21 +46,35 @@ int render(const RigCommands& c, const Scene& scene) {
        525.0 * zoom, (c.width - 1) / 2.0, (c.width * 3 / 4 - 1) / 2.0};
   const CameraModel camera =
       framing(need(scene_camera(scene, vector_option(c.viewpoint, "--viewpoint"), k)), scene);
-  if (c.highlight && !scene.find(*c.highlight))
-    throw BadInput{"--highlight: the scene has no box " + std::to_string(*c.highlight)};
-  std::optional<PictureArrow> arrow;
-  if (auto d = vector_option(c.direction, "--direction")) {
-    if (!c.highlight) throw BadInput{"--direction needs --highlight (the box it starts from)"};
-    if (!d->allFinite() || d->norm() < 1e-9)
-      throw BadInput{"--direction must be a non-zero vector"};
-    arrow = PictureArrow{*c.highlight, d->normalized()};
+  std::optional<int> highlight = c.highlight;
+  std::optional<Eigen::Vector3d> direction = vector_option(c.direction, "--direction");
+  if (highlight && !scene.find(*highlight))
+    throw BadInput{"--highlight: the scene has no box " + std::to_string(*highlight)};
+  if (direction && !highlight)
+    throw BadInput{"--direction needs --highlight (the box it starts from)"};
+  if (direction && (!direction->allFinite() || direction->norm() < 1e-9))
+    throw BadInput{"--direction must be a non-zero vector"};
+  // A selector's pick is highlighted with its direction, and the caption says whose it is.
+  std::string said = highlight ? described(*highlight, direction) : "";
+  if (!c.selector.empty()) {
+    if (highlight) throw BadInput{"--selector chooses the highlighted box: drop --highlight"};
+    const auto selector = need(default_registry().create(c.selector, {}));
+    ObserveOptions observing;
+    observing.knowledge = need(knowledge_from_string(c.knowledge));
+    const Selection s = selector->rank(need(observe(scene, observing)), {});
+    highlight = s.selected, direction = s.direction;
+    said = c.selector + ", " + c.knowledge +
+           " knowledge: " + (highlight ? described(*highlight, direction) : "no safe box");
   }
+  const std::string caption = c.caption.empty() ? said : c.caption;
+  std::optional<PictureArrow> arrow;
+  if (highlight && direction) arrow = PictureArrow{*highlight, direction->normalized()};
   RenderOptions options;
   options.illustration = true;
-  options.highlight = c.highlight;
+  options.highlight = highlight;
   const Frame frame = render_frame(scene, camera, nullptr, options);
   std::vector<uint8_t> picture =
-      annotated_picture(frame, render_ids(scene, camera), camera, scene, arrow);
+      annotated_picture(frame, render_ids(scene, camera), camera, scene, arrow, caption);
   if (!c.unknown.empty()) {
     // What a camera at the default viewpoint has not seen, drawn over this picture.
     ObserveOptions observing;
@@ -115,7 +142,15 @@ void add_rig_commands(CLI::App& app, RigCommands& c) {
   c.render = app.add_subcommand("render", "draw a pile as a PNG picture (ids, a highlighted box)");
   c.render->add_option("--scene", c.scene, "scene file")->required();
   c.render->add_option("--out", c.out, "PNG file to write")->required();
-  c.render->add_option("--highlight", c.highlight, "id of a box to draw in red");
+  c.render->add_option("--highlight", c.highlight,
+                       "id of a box to draw striped red and black (no palette box is)");
+  c.render->add_option("--selector", c.selector,
+                       "highlight this selector's pick with its direction, and say so in the "
+                       "caption");
+  c.render->add_option("--knowledge", c.knowledge, "--selector's knowledge: full|partial|perceived")
+      ->capture_default_str();
+  c.render->add_option("--caption", c.caption,
+                       "the caption (default: the selector, knowledge, box and direction)");
   c.render
       ->add_option("--direction", c.direction,
                    "x,y,z: an arrow from the highlighted box (KBA's removal direction)")

@@ -24,6 +24,7 @@ struct RigCommands {
   double inflate = 1.0;
   std::string unknown;  // render: draw the unknown space of this knowledge mode
   bool strict = false;  // the global --strict: refuse a scene that is not at rest
+  std::string selector, knowledge = "full", caption;  // render: the pick of a selector; a caption
 
   bool parsed() const { return render->parsed() || perceive->parsed() || exporter->parsed(); }
 };

@@ -14,6 +14,12 @@ constexpr double kNear = 1e-3;  // m: nothing closer to the camera is drawn
 constexpr Rgb kBoxGrey{200, 200, 200};
 constexpr Rgb kGroundGrey{110, 110, 110};
 constexpr Rgb kWallGrey{150, 150, 150};
+// Illustrations: the highlight's stripes take colours no pale palette box can (every channel of
+// those is >= 140), the ground a 0.5 m checker, what nothing covers a pale sky.
+constexpr Rgb kHighlightRed{235, 25, 25}, kHighlightDark{40, 20, 20};
+constexpr Rgb kGroundLight{150, 146, 138}, kGroundDark{128, 124, 116};
+constexpr Rgb kSky{236, 240, 245};
+constexpr double kShadow = 0.55;  // the ground's brightness under a box
 
 struct Hit {
   double depth = std::numeric_limits<double>::infinity();
@@ -88,8 +94,9 @@ bool intersect(const BoxInCamera& p, double u, double v, double best, double& de
 
 Rgb box_colour(const BoxInCamera& p, size_t index, int face, const Eigen::Vector3d& point,
                const DimensionTable* markers, const RenderOptions& options) {
-  if (options.illustration)
-    return options.highlight == p.box->id ? Rgb{235, 25, 25} : illustration_colour(index);
+  if (options.illustration && options.highlight == p.box->id)  // diagonal stripes, 4 cm
+    return std::fmod(std::abs(point.sum()), 0.08) < 0.04 ? kHighlightRed : kHighlightDark;
+  if (options.illustration) return illustration_colour(index);
   const MarkerCode* code = markers ? markers->find(p.box->id) : nullptr;
   if (!code || code->face != face) return kBoxGrey;
   const int axis = face_axis(face);
@@ -105,6 +112,61 @@ double gaussian(Rng& rng) {
   return s * 1.7320508075688772;  // sqrt(3): the sum's variance is 1/3
 }
 
+// Where each box's straight-down shadow falls: the convex hull of its corners on the ground.
+struct Footprint {
+  std::vector<Eigen::Vector2d> hull;  // counter-clockwise
+  Eigen::Vector2d lo, hi;
+  bool covers(const Eigen::Vector2d& q) const {
+    if ((q.array() < lo.array()).any() || (q.array() > hi.array()).any()) return false;
+    for (size_t i = 0; i < hull.size(); ++i) {
+      const Eigen::Vector2d a = hull[i], b = hull[(i + 1) % hull.size()];
+      if ((b - a).x() * (q - a).y() - (b - a).y() * (q - a).x() < 0) return false;
+    }
+    return true;
+  }
+};
+
+Footprint footprint(const Box& box) {
+  std::vector<Eigen::Vector2d> p;
+  for (const Eigen::Vector3d& c : box.corners()) p.push_back(c.head<2>());
+  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  Footprint f;  // Andrew's monotone chain
+  for (int pass = 0; pass < 2; ++pass) {
+    const size_t start = f.hull.size();
+    for (const Eigen::Vector2d& q : p) {
+      while (f.hull.size() >= start + 2 && cross(f.hull[f.hull.size() - 2], f.hull.back(), q) <= 0)
+        f.hull.pop_back();
+      f.hull.push_back(q);
+    }
+    f.hull.pop_back();
+    std::reverse(p.begin(), p.end());
+  }
+  f.lo = f.hi = p.front();
+  for (const Eigen::Vector2d& q : p) f.lo = f.lo.cwiseMin(q), f.hi = f.hi.cwiseMax(q);
+  return f;
+}
+
+// The illustration's ground at `q`: the checker, darker where a box is straight above.
+Rgb ground_colour(const Eigen::Vector3d& q, const std::vector<Footprint>& shadows) {
+  const bool light =
+      (static_cast<long>(std::floor(q.x() / 0.5)) + static_cast<long>(std::floor(q.y() / 0.5))) %
+          2 ==
+      0;
+  Rgb c = light ? kGroundLight : kGroundDark;
+  for (const Footprint& f : shadows)
+    if (f.covers(q.head<2>())) {
+      for (uint8_t& channel : c) channel = static_cast<uint8_t>(channel * kShadow);
+      break;
+    }
+  return c;
+}
+
 // The nearest surface along every pixel's ray.
 std::vector<Hit> cast(const Scene& scene, const CameraModel& camera, const DimensionTable* markers,
                       const RenderOptions& options) {
@@ -115,6 +177,9 @@ std::vector<Hit> cast(const Scene& scene, const CameraModel& camera, const Dimen
   // The ground and the walls: every pixel may see them.
   const Eigen::Vector3d eye = camera.position();
   const std::vector<Plane> planes = scene.supports();
+  std::vector<Footprint> shadows;
+  if (options.illustration)
+    for (const Box& b : scene.boxes) shadows.push_back(footprint(b));
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
       const Eigen::Vector3d d = camera.X_WC.linear() * camera.ray(u, v);
@@ -124,7 +189,11 @@ std::vector<Hit> cast(const Scene& scene, const CameraModel& camera, const Dimen
         if (nd >= 0) continue;
         const double t = (planes[i].offset - planes[i].normal.dot(eye)) / nd;
         if (t > kNear && t < hit.depth)
-          hit = {t, planes[i].normal, i == 0 ? kGroundGrey : kWallGrey, 0};
+          hit = {t, planes[i].normal,
+                 i > 0                  ? kWallGrey
+                 : options.illustration ? ground_colour(eye + t * d, shadows)
+                                        : kGroundGrey,
+                 0};
       }
     }
   for (size_t i = 0; i < scene.boxes.size(); ++i) {
@@ -176,8 +245,11 @@ Frame render_frame(const Scene& scene, const CameraModel& camera, const Dimensio
     for (int u = 0; u < w; ++u) {
       const size_t i = static_cast<size_t>(v) * w + u;
       const Hit& hit = hits[i];
-      // Nothing hit, or out of range: black, no return.
-      if (!std::isfinite(hit.depth) || hit.depth > options.max_range) continue;
+      // Nothing hit, or out of range: no return (black; the sky in an illustration).
+      if (!std::isfinite(hit.depth) || hit.depth > options.max_range) {
+        if (options.illustration) std::copy(kSky.begin(), kSky.end(), &frame.rgb[3 * i]);
+        continue;
+      }
       // A headlight: faces turned towards the camera are brighter.
       const Eigen::Vector3d d = (camera.X_WC.linear() * camera.ray(u, v)).normalized();
       const double shade = 0.35 + 0.65 * std::max(0.0, -hit.normal.dot(d));
