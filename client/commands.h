@@ -24,6 +24,8 @@ inline constexpr int kNotCleared = 3;
 int clear(Connection& c, const Options& o);
 /// The session's events, one line each, until it closes.
 int watch(Connection& c, const Options& o);
+/// The session's pile as adom view's 3-D page (with a selector's ranks when one is named).
+int view(Connection& c, const Options& o);
 /// The gRPC health service: 0 when SERVING.
 int health(Connection& c);
 

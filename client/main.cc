@@ -142,6 +142,12 @@ int main(int argc, char** argv) {
   auto* scene_cmd = app.add_subcommand("scene", "the session's pile now");
   add_session(scene_cmd);
   scene_cmd->add_option("--gltf", o.gltf_path, "also save the pile as binary glTF (.glb) here");
+  auto* view_cmd = app.add_subcommand(
+      "view", "the session's pile as a 3-D page that opens offline (docs/view.md)");
+  add_session(view_cmd);
+  view_cmd->add_option("--out", o.view_out, "HTML file to write")->required();
+  view_cmd->add_option("--selector", o.view_selector, "colour the boxes by this selector's ranks");
+  add_knowledge(view_cmd);
   auto* close_cmd = app.add_subcommand("close", "close a session");
   add_session(close_cmd);
   auto* sessions_cmd = app.add_subcommand("sessions", "list the server's sessions");
@@ -159,6 +165,7 @@ int main(int argc, char** argv) {
     if (create_cmd->parsed()) std::printf("%s\n", create(c, o).c_str());
     if (clear_cmd->parsed()) return clear(c, o);
     if (watch_cmd->parsed()) return watch(c, o);
+    if (view_cmd->parsed()) return view(c, o);
     if (observe_cmd->parsed()) {
       ObserveRequest req;
       req.set_session_id(o.session);

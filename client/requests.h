@@ -23,6 +23,7 @@ struct Options {
   std::string backend = "simulated", recording, table_path, frames_dir, gltf_path;
   std::string driver, arm = "replay";      // hardware: driver plug-ins' camera and arm
   std::vector<std::string> driver_params;  // "key=value", passed to both drivers
+  std::string view_out, view_selector;     // view: the page and the selector whose ranks it shows
   double depth_noise = 0.0;
   uint64_t seed = 1;
   int objects = 0, object = 0, max_steps = 1000;

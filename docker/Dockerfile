@@ -10,6 +10,8 @@ FROM ${BUILD_BASE} AS build
 COPY scripts/setup /src/scripts/setup
 RUN bash /src/scripts/setup && apt-get clean && rm -rf /var/lib/apt/lists/*
 COPY . /src
+# The second run installs src/view's npm packages (three.js, embedded into adom view's page).
+RUN bash /src/scripts/setup
 RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DADOM_BENCH=OFF \
  && cmake --build /build --target adom_cli adom_server adom_client adom_plugin_top_first \
  && install -D -m 755 /build/src/adom /out/bin/adom \

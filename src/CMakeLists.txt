@@ -52,7 +52,28 @@ find_package(octomap REQUIRED)
 find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
 find_library(GLPK_LIBRARY glpk REQUIRED)
 
+# adom view's page (docs/view.md): the template and three.js from npm embedded as strings.
+# scripts/setup runs `npm ci` in src/view.
+set(ADOM_VIEW_MODULES ${CMAKE_CURRENT_SOURCE_DIR}/view/node_modules/three)
+if(NOT EXISTS ${ADOM_VIEW_MODULES}/build/three.module.min.js)
+  message(FATAL_ERROR "three.js is missing from src/view/node_modules: run scripts/setup "
+                      "(it runs npm ci in src/view)")
+endif()
+set(ADOM_VIEW_ASSETS ${CMAKE_CURRENT_BINARY_DIR}/view_assets.cc)
+add_custom_command(
+  OUTPUT ${ADOM_VIEW_ASSETS}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${ADOM_VIEW_ASSETS} -DPAGE=${CMAKE_CURRENT_SOURCE_DIR}/view/page.html
+          -DTHREE=${ADOM_VIEW_MODULES}/build/three.module.min.js
+          -DORBIT=${ADOM_VIEW_MODULES}/examples/jsm/controls/OrbitControls.js
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/view/embed_assets.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/view/page.html ${CMAKE_CURRENT_SOURCE_DIR}/view/embed_assets.cmake
+          ${ADOM_VIEW_MODULES}/build/three.module.min.js
+          ${ADOM_VIEW_MODULES}/examples/jsm/controls/OrbitControls.js
+  COMMENT "Embedding adom view's page and three.js")
+
 add_library(adom
+  view/view_page.cc
+  ${ADOM_VIEW_ASSETS}
   scene/scene.cc
   geometry/box_collision.cc
   physics/contact_forces.cc
@@ -128,7 +149,8 @@ add_library(adom_physics_options STATIC cli/physics_options.cc)
 target_include_directories(adom_physics_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adom_physics_options PUBLIC adom CLI11::CLI11)
 
-add_executable(adom_cli cli/main.cc cli/experiment_command.cc cli/rig_commands.cc)
+add_executable(adom_cli cli/main.cc cli/experiment_command.cc cli/rig_commands.cc
+                        cli/view_command.cc)
 set_target_properties(adom_cli PROPERTIES OUTPUT_NAME adom)
 target_link_libraries(adom_cli PRIVATE adom adom_physics_options CLI11::CLI11 nlohmann_json::nlohmann_json)
 # Selector plug-ins (--plugin-dir) resolve the selector API from the adom binary, as from the server.

@@ -95,6 +95,12 @@ add_test(NAME python_package_clears_a_pile
 set_tests_properties(python_package_clears_a_pile PROPERTIES TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "python package: ")
 
+# adom view's page in headless chromium (puppeteer-core from src/view's npm packages).
+add_test(NAME view_page_in_a_browser
+         COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/view_page_test.mjs $<TARGET_FILE:adom_cli>
+                 ${PROJECT_SOURCE_DIR}/src/view)
+set_tests_properties(view_page_in_a_browser PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "view page: box")
+
 # The container's runtime stage installs the packages of every library the binaries need.
 add_test(NAME runtime_packages
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runtime_packages_test.sh ${PROJECT_SOURCE_DIR}

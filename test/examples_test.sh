@@ -69,6 +69,13 @@ for _ in $(seq 200); do
   grep -q '^WATCHING' "$work/watch.txt" && break
   sleep 0.05
 done
+# adom-client view writes the live session's pile as the 3-D page, KBA's ranks on its 5 boxes
+# (the page itself is tested in a browser: view_page_test.mjs).
+"$client" --server "127.0.0.1:$port" view --session "$id" --selector kba --out "$work/session.html"
+[[ $(grep -o '"id":[0-9]*,"p"' "$work/session.html" | wc -l) == 5 ]] &&
+  grep -q '"ranks":{"1":' "$work/session.html" && grep -q '"selected":[0-9]' "$work/session.html" ||
+  { echo "adom-client view: not the session's 5 boxes with KBA's ranks"; exit 1; }
+
 # A box the pile lacks: NOT_FOUND is bad input, exit 2 (as adom's), and watchers hear FAILED.
 set +e
 "$client" --server "127.0.0.1:$port" remove --session "$id" --object 99 2>"$work/err.txt"

@@ -26,6 +26,7 @@
 #include "cli/physics_options.h"
 #include "cli/progress.h"
 #include "cli/rig_commands.h"
+#include "cli/view_command.h"
 
 namespace {
 
@@ -184,6 +185,10 @@ int main(int argc, char** argv) {
   rem->add_option("--scene", scene_path, "scene file")->required();
   rem->add_option("--object", object, "id of the box to remove")->required();
   rem->add_option("--out", out_path, "scene file to write the pile after removal to");
+  std::string record_poses;
+  rem->add_option("--record-poses", record_poses,
+                  "write the boxes' poses while the pile settles (every 50 ms simulated) to this "
+                  "file, for adom view --poses");
   add_physics_options(rem, physics_options);
 
   auto* con = app.add_subcommand("contacts", "list every box's contacts in a scene as given");
@@ -234,6 +239,8 @@ int main(int argc, char** argv) {
   adom::cli::add_experiment_command(app, experiment);
   adom::cli::RigCommands rig;
   adom::cli::add_rig_commands(app, rig);
+  adom::cli::ViewCommand view;
+  adom::cli::add_view_command(app, view);
 
   try {
     app.parse(argc, argv);
@@ -255,6 +262,7 @@ int main(int argc, char** argv) {
     const adom::PhysicsParams physics = adom::cli::physics_from(physics_options);
     if (gen->parsed() || set->parsed() || rem->parsed())
       adom::cli::check_writable(out_path, "--out");
+    if (rem->parsed()) adom::cli::check_writable(record_poses, "--record-poses");
     if (gen->parsed() || run->parsed()) {
       const auto pile =
           need(adom::generate_pile(spec, physics, adom::cli::certify_policy_from(certify_engines),
@@ -285,8 +293,29 @@ int main(int argc, char** argv) {
       if (!scene.find(object))
         throw BadInput{"no box with id " + std::to_string(object) + " in the scene"};
       const bool at_rest = adom::cli::accept_input(adom::check_input(scene, physics), strict);
-      const auto removal = need(adom::remove_box(scene, object, physics));
+      adom::v1::PoseRecording recording;
+      recording.set_removed(object);
+      adom::GenerationClock clock;  // the settle and its certificate, one after the other
+      double next = 0.0;
+      const auto record = [&](const adom::Simulation& sim) {
+        if (const double t = clock(sim); !record_poses.empty() && t >= next) {
+          next = t + 0.05;
+          adom::v1::PoseFrame* frame = recording.add_frames();
+          frame->set_sim_time(t);
+          *frame->mutable_scene() = adom::io::to_proto(sim.scene());
+        }
+        return true;
+      };
+      const auto removal = need(adom::remove_box(scene, object, physics, record));
       if (!out_path.empty()) write_or_print(out_path, adom::scene_to_json(removal.after));
+      if (!record_poses.empty()) {
+        adom::v1::PoseFrame* last = recording.add_frames();  // where the pile came to rest
+        double simulated = 0.0;
+        for (const adom::PhysicsPhase& p : removal.phases) simulated += p.time;
+        last->set_sim_time(simulated);
+        *last->mutable_scene() = adom::io::to_proto(removal.after);
+        need(adom::write_text_file(record_poses, adom::io::to_json(recording)));
+      }
       adom::v1::RemoveResult result = adom::io::to_proto(removal);
       result.set_input_at_rest(at_rest);
       write_or_print("", adom::io::to_json(result));
@@ -305,6 +334,9 @@ int main(int argc, char** argv) {
           adom::io::to_proto(selector_name, looked.observation, looked.selection, unknown_cells);
       result.set_input_at_rest(at_rest);
       write_or_print("", select_json(result));
+    } else if (view.run->parsed()) {
+      view.strict = strict;
+      return adom::cli::run_view_command(view, physics);
     } else if (rig.parsed()) {
       rig.strict = strict;
       return adom::cli::run_rig_command(rig);

@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// `adom view`: a pile as a self-contained 3-D page (adom/view_page.h, docs/view.md).
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "adom/physics.h"
+#include "adom/v1/results.pb.h"
+#include "adom/view_page.h"
+
+namespace adom::cli {
+
+struct ViewCommand {
+  CLI::App* run = nullptr;
+  std::string scene, out, selector, knowledge = "full", poses;
+  std::vector<double> viewpoint;
+  bool strict = false;  // the global --strict
+};
+
+void add_view_command(CLI::App& app, ViewCommand& c);
+int run_view_command(const ViewCommand& c, const PhysicsParams& physics);
+
+/// A removal's recorded poses (`adom remove --record-poses`) as the page plays them.
+Result<std::pair<int, std::vector<PoseFrame>>> pose_frames(const v1::PoseRecording& recording);
+
+}  // namespace adom::cli

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: Apache-2.0
+// adom view's page in a real browser: Debian's chromium, headless, driven by puppeteer-core
+// (src/view/package.json). A hand-built pile (a support, a box on it, a lone box) is removed
+// with its poses recorded, viewed with KBA's ranks, and the page loaded from its file with no
+// network: the pick's pixel on the canvas is the highlight red, and playing the removal to its
+// end leaves every box where the recording's last frame has it.
+//   node view_page_test.mjs ADOM_CLI SRC_VIEW_DIR
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+
+const [adom, viewDir] = process.argv.slice(2);
+const puppeteer = createRequire(join(viewDir, 'package.json'))('puppeteer-core');
+const work = mkdtempSync(join(tmpdir(), 'adom-view-'));
+const box = (id, [x, y, z], bottom) => ({
+  id, density: 2300, size: { x, y, z },
+  pose: { position: { x: id === 3 ? 1 : 0, y: 0, z: bottom + z / 2 }, orientation: { w: 1, x: 0, y: 0, z: 0 } },
+});
+const scene = { objects: [box(1, [0.4, 0.4, 0.4], 0), box(2, [0.3, 0.3, 0.2], 0.4), box(3, [0.3, 0.3, 0.3], 0)] };
+writeFileSync(join(work, 'pile.json'), JSON.stringify(scene));
+const run = (...args) => execFileSync(adom, args, { stdio: ['ignore', 'pipe', 'inherit'] });
+run('remove', '--engine', 'mujoco', '--scene', join(work, 'pile.json'), '--object', '1',
+    '--record-poses', join(work, 'poses.json'));
+run('view', '--scene', join(work, 'pile.json'), '--selector', 'kba', '--poses', join(work, 'poses.json'),
+    '--out', join(work, 'pile.html'));
+const recording = JSON.parse(readFileSync(join(work, 'poses.json'), 'utf8'));
+
+function fail(message) {
+  console.error('view page: FAILED: ' + message);
+  process.exit(1);
+}
+
+const browser = await puppeteer.launch({
+  executablePath: '/usr/bin/chromium',
+  headless: 'new',
+  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+         '--window-size=800,600'],
+});
+try {
+  const page = await browser.newPage();
+  await page.setViewport({ width: 800, height: 600 });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  // Offline: any request but the file itself fails the test.
+  await page.setRequestInterception(true);
+  page.on('request', (r) => (r.url().startsWith('file:') || r.url().startsWith('data:')
+    ? r.continue() : (errors.push('fetched ' + r.url()), r.abort())));
+  await page.goto('file://' + join(work, 'pile.html'));
+  await page.waitForFunction('window.adom && window.adom.ready', { timeout: 30000 });
+  if (errors.length) fail(errors.join('; '));
+
+  const picked = await page.evaluate(() => window.adom.data.selected);
+  if (picked !== 2 && picked !== 3) fail(`KBA picked box ${picked}, not 2 or 3`);
+  const rgb = await page.evaluate((id) => { const p = window.adom.project(id); return window.adom.pixel(p.x, p.y); }, picked);
+  // Red whatever the lighting: no palette colour (all channels >= 140) nor the rank ramp (dark
+  // violet, teal, yellow) is three times as red as green and blue.
+  const red = (c) => c[0] > 60 && c[0] > 3 * c[1] && c[0] > 3 * c[2];
+  if (!red(rgb)) fail(`the pick's pixel is ${rgb}, not the highlight red`);
+  const other = picked === 2 ? 3 : 2;
+  const rgbOther = await page.evaluate((id) => { const p = window.adom.project(id); return window.adom.pixel(p.x, p.y); }, other);
+  if (red(rgbOther)) fail(`box ${other} is red too: ${rgbOther}`);
+
+  await page.evaluate(() => window.adom.seek(1));
+  const positions = await page.evaluate(() => window.adom.positions());
+  const last = recording.frames[recording.frames.length - 1].scene.objects;
+  if ('1' in positions) fail('the removed box is still shown at the end');
+  for (const o of last) {
+    const p = positions[o.id], q = o.pose.position;
+    if (!p) fail(`box ${o.id} is not shown at the end`);
+    const d = Math.hypot(p[0] - (q.x ?? 0), p[1] - (q.y ?? 0), p[2] - (q.z ?? 0));
+    if (d > 1e-6) fail(`box ${o.id} ends ${d} m from the recording's last pose`);
+  }
+  console.log(`view page: box ${picked} drawn red at its pixel (${rgb}), ${last.length} boxes end at the recorded poses`);
+} finally {
+  await browser.close();
+}
