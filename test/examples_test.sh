@@ -101,9 +101,9 @@ grep -Eq '^SETTLED sim_time=[0-9.]+ object=1 boxes=4 max_du=[-0-9.e]+ sum_du=[-0
 cat >"$work/one_box.json" <<'TABLE'
 {"markers": [{"id": 1, "colour": "#ff0000", "size": {"x": 0.4, "y": 0.3, "z": 0.2}, "face": "+x", "density": 2300}]}
 TABLE
-"$client" --server "127.0.0.1:$port" info | grep -q '"one_box"' || { echo "info does not list one_box"; exit 1; }
+grep -q '"one_box"' <<<"$("$client" --server "127.0.0.1:$port" info)" || { echo "info does not list one_box"; exit 1; }
 id=$("$client" --server "127.0.0.1:$port" create --backend hardware --driver one_box --table "$work/one_box.json")
-"$client" --server "127.0.0.1:$port" observe --session "$id" | grep -c '"visibleVertices"' | grep -qx 1 ||
+[[ $(grep -c '"visibleVertices"' <<<"$("$client" --server "127.0.0.1:$port" observe --session "$id")") == 1 ]] ||
   { echo "the one_box camera's session does not see one box"; exit 1; }
 "$client" --server "127.0.0.1:$port" close --session "$id"
 set +e

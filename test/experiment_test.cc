@@ -327,12 +327,24 @@ TEST_F(Experiment, EveryLegendEntryIsPlottedInOneColourPerSelector) {
     EXPECT_NE(full.substr(full.find(" dt")), partial.substr(partial.find(" dt"))) << sel;
     colours.insert(colour);
     for (const std::string mode : {"full", "partial"}) {
+      // Fig. 7: the selector's colour, solid, with a marker of its own in the legend.
       const auto fig7 = plotted_styles(script, "fig7-" + mode + ".dat", fixture());
       EXPECT_EQ(fig7.size(), 3u);
-      EXPECT_EQ(fig7.at(sel + " " + mode), fig6.at(sel + " " + mode)) << sel << " " << mode;
+      EXPECT_EQ(fig7.at(sel + " " + mode), colour) << sel << " " << mode;
     }
   }
   EXPECT_EQ(colours.size(), 3u);
+  for (const std::string mode : {"full", "partial"}) {
+    const size_t at = script.find("plot 'fig7-" + mode + ".dat'");
+    const std::string line = script.substr(at, script.find('\n', at) - at);
+    std::set<std::string> markers;
+    for (size_t p = line.find(" pt "); p != std::string::npos; p = line.find(" pt ", p + 1))
+      markers.insert(line.substr(p, line.find(' ', p + 4) - p));
+    EXPECT_EQ(markers.size(), 3u) << line;                     // one marker per selector
+    EXPECT_EQ(line.find(" dt 2"), std::string::npos) << line;  // no dashes within one mode
+    // The x range is the bins filled: it starts at the first bin (the boxes that did not move).
+    EXPECT_NE(script.find("set xrange [1e-06:"), std::string::npos);
+  }
   // Fig. 7's data closes its last bin: one edge row more than bins, the last one empty.
   std::istringstream bins(read(fixture() + "/fig7-full.dat"));
   std::vector<std::string> lines;

@@ -97,6 +97,30 @@ TEST(Picture, TheFramedPileIsCentredWithNoDeadBand) {
   EXPECT_LT(filled, 0.85);
 }
 
+// The depth picture for people: the nearest return bluest, the farthest reddest, no return
+// black (the sky above the horizon, beyond the 10 m range).
+TEST(Picture, TheDepthPictureRunsBlueNearToRedFarAndBlackWhereNothingReturns) {
+  const Scene s = testing::fig10b_scene();
+  const CameraModel camera = *scene_camera(s, Eigen::Vector3d(3, 1.5, 1.5));
+  const Frame f = render_frame(s, camera, nullptr);
+  const std::vector<uint8_t> rgb = depth_picture(f);
+  ASSERT_EQ(rgb.size(), f.depth.size() * 3);
+  size_t near = 0, far = 0, none = 0;
+  bool any_none = false;
+  for (size_t i = 0; i < f.depth.size(); ++i) {
+    if (!(f.depth[i] > 0)) {
+      none = i, any_none = true;
+      continue;
+    }
+    if (f.depth[i] < f.depth[near] || !(f.depth[near] > 0)) near = i;
+    if (f.depth[i] > f.depth[far]) far = i;
+  }
+  ASSERT_TRUE(any_none);
+  EXPECT_EQ(rgb[3 * none] + rgb[3 * none + 1] + rgb[3 * none + 2], 0);
+  EXPECT_GT(rgb[3 * near + 2], rgb[3 * near]);  // blue over red
+  EXPECT_GT(rgb[3 * far], rgb[3 * far + 2]);    // red over blue
+}
+
 // adom render --selector: the selector's pick is drawn striped (both stripe colours on it) and a
 // caption strip, pale with dark text, runs along the bottom.
 TEST(Picture, RenderWithASelectorStripesItsPickAndCaptionsIt) {

@@ -14,7 +14,8 @@ trap 'kill "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true; rm -rf "
 /usr/bin/python3 -m venv --system-site-packages "$work/venv"
 cp -r "$package" "$work/package"  # pip builds in place: not in the build tree
 "$work/venv/bin/pip" install --quiet --no-index --no-build-isolation "$work/package"
-"$work/venv/bin/pip" show adom | grep -q '^Version: [0-9]' || { echo "adom is not installed"; exit 1; }
+"$work/venv/bin/pip" show adom >"$work/show.txt"
+grep -q '^Version: [0-9]' "$work/show.txt" || { echo "adom is not installed"; cat "$work/show.txt"; exit 1; }
 cp "$examples/python/clear_pile.py" "$work/"
 for _ in $(seq 200); do grep -q '^listening on' "$work/server.txt" && break; sleep 0.05; done
 port=$(sed -n 's/^listening on .*:\([0-9][0-9]*\)$/\1/p' "$work/server.txt")
@@ -23,7 +24,7 @@ cd "$work"
 "$work/venv/bin/python" clear_pile.py --server "127.0.0.1:$port" --seed 1 --objects 6 | tee "$work/out.txt"
 grep -q '^cleared in 6 removals' "$work/out.txt" || { echo "the pile was not cleared"; exit 1; }
 # --help is whole: the docstring's last sentence is in it.
-"$work/venv/bin/python" clear_pile.py --help | grep -q 'needs --system-site-packages to see them' ||
+grep -q 'needs --system-site-packages to see them' <<<"$("$work/venv/bin/python" clear_pile.py --help)" ||
   { echo "--help is cut off"; exit 1; }
 # A Python without grpc is told which interpreter it ran under.
 /usr/bin/python3 -m venv --without-pip "$work/bare"

@@ -50,6 +50,7 @@ TEST(RigCli, PerceiveWritesTheFramesAndReportsErrorsAgainstTheTruth) {
   const double expected = (c - eye).norm() * 1.5 / (1.5 - c.z()) * 5000;
   EXPECT_NEAR(depth->data[240 * 640 + 320], expected, 0.01 * expected);
   EXPECT_TRUE(io::read_rgb_png((dir / "segmentation.png").string()));
+  EXPECT_TRUE(io::read_rgb_png((dir / "depth_colour.png").string()));
   EXPECT_TRUE(std::filesystem::exists(dir / "camera.json"));
   EXPECT_TRUE(std::filesystem::exists(dir / "markers.json"));
 }

@@ -32,6 +32,10 @@ std::vector<uint8_t> annotated_picture(const Frame& frame, const std::vector<int
 void draw_unknown(std::vector<uint8_t>& rgb, const CameraModel& camera,
                   const std::vector<Eigen::Vector3d>& cells, double resolution);
 
+/// The depth frame for a person (RGB): near blue through green and yellow to far red (OpenCV's
+/// turbo map over the frame's nearest to farthest return), no return black.
+std::vector<uint8_t> depth_picture(const Frame& frame);
+
 /// `camera` with its focal lengths scaled and its principal point moved so that the scene's boxes
 /// and their shadows straight below fill about `fill` of the image, centred in it (no empty band
 /// on one side).

@@ -116,6 +116,7 @@ int perceive(const RigCommands& c, const Scene& scene) {
   need(io::write_png(
       (dir / "depth.png").string(),
       io::Image<uint16_t>{frame.width, frame.height, 1, io::depth_to_tum(frame.depth)}));
+  write_rgb((dir / "depth_colour.png").string(), frame, depth_picture(frame));
   write_rgb((dir / "segmentation.png").string(), frame,
             segmentation_overlay(frame, camera, table, perception));
   need(write_text_file((dir / "camera.json").string(), io::to_json(io::to_proto(camera))));
@@ -172,7 +173,8 @@ void add_rig_commands(CLI::App& app, RigCommands& c) {
   c.perceive->add_option("--scene", c.scene, "scene file (the truth)")->required();
   c.perceive
       ->add_option("--out", c.out,
-                   "folder for colour.png, depth.png (16-bit, 5000/m), segmentation.png, "
+                   "folder for colour.png, depth.png (16-bit, 5000/m), depth_colour.png (for "
+                   "people), segmentation.png, "
                    "camera.json and markers.json")
       ->required();
   c.perceive->add_option("--noise", c.noise, "depth noise: 0 exact, 1 Kinect-like (1.425e-3 z^2)")

@@ -67,16 +67,32 @@ constexpr int kBinsPerDecade = 4, kDecades = 10;
 
 double bin_edge(int b) { return kLowest * std::pow(10.0, static_cast<double>(b) / kBinsPerDecade); }
 
-std::string fig7_data(const std::vector<ResultRow>& rows, const ExperimentSpec& spec,
+constexpr int kBins = kBinsPerDecade * kDecades + 1;
+using BinCounts = std::map<std::string, std::vector<long>>;  // per selector, per bin
+
+BinCounts fig7_counts(const std::vector<ResultRow>& rows, const ExperimentSpec& spec,
                       Knowledge mode) {
-  constexpr int kBins = kBinsPerDecade * kDecades + 1;
-  std::map<std::string, std::vector<long>> counts;
+  BinCounts counts;
   for (const SelectorChoice& s : spec.selectors) counts[s.name].assign(kBins + 1, 0);
   for (const ResultRow& r : rows) {
     if (!r.object || r.knowledge != mode || !counts.count(r.selector)) continue;
     const double bins = std::floor(std::log10(std::max(r.dU, kLowest) / kLowest) * kBinsPerDecade);
     counts[r.selector][static_cast<size_t>(std::min<double>(bins, kBins - 1))]++;
   }
+  return counts;
+}
+
+// The x range Fig. 7 shows: from the lowest to the highest bin any selector filled.
+std::pair<double, double> fig7_range(const BinCounts& counts) {
+  int lo = kBins, hi = 0;
+  for (const auto& [name, bins] : counts)
+    for (int b = 0; b < kBins; ++b)
+      if (bins[static_cast<size_t>(b)] > 0) lo = std::min(lo, b), hi = std::max(hi, b);
+  if (lo > hi) lo = 0, hi = kBins - 1;
+  return {bin_edge(lo), bin_edge(hi + 1)};
+}
+
+std::string fig7_data(const BinCounts& counts, const ExperimentSpec& spec, Knowledge mode) {
   std::string out = "dU_bin_J";
   for (const SelectorChoice& s : spec.selectors) out += "\t\"" + series_name(s.name, mode) + "\"";
   out += "\n";
@@ -84,7 +100,8 @@ std::string fig7_data(const std::vector<ResultRow>& rows, const ExperimentSpec& 
     char buf[40];
     std::snprintf(buf, sizeof buf, "%.6g", bin_edge(b));
     out += buf;
-    for (const SelectorChoice& s : spec.selectors) out += "\t" + std::to_string(counts[s.name][b]);
+    for (const SelectorChoice& s : spec.selectors)
+      out += "\t" + std::to_string(counts.at(s.name)[static_cast<size_t>(b)]);
     out += "\n";
   }
   return out;
@@ -92,9 +109,10 @@ std::string fig7_data(const std::vector<ResultRow>& rows, const ExperimentSpec& 
 
 // One colour per selector (its place in the experiment) in every figure, one dash pattern per
 // knowledge mode: solid full, dashed partial, dotted perceived.
+constexpr const char* kColours[] = {"#1b9e77", "#d95f02", "#7570b3",
+                                    "#e7298a", "#66a61e", "#a6761d"};
+
 std::string series_style(size_t selector, Knowledge k) {
-  static constexpr const char* kColours[] = {"#1b9e77", "#d95f02", "#7570b3",
-                                             "#e7298a", "#66a61e", "#a6761d"};
   const int dash = k == Knowledge::kFull ? 1 : k == Knowledge::kPartial ? 2 : 3;
   return std::string("lw 2 lc rgb '") + kColours[selector % std::size(kColours)] + "' dt " +
          std::to_string(dash);
@@ -117,7 +135,30 @@ std::string plot_command(const std::string& file, const std::string& y_of_column
   return s + "\n";
 }
 
-std::string script(const ExperimentSpec& spec, double fig6_floor) {
+// Fig. 7, one knowledge mode: each selector's histogram as solid steps in its colour, and a
+// marker of its own at the centre of every bin it filled (the legend shows the markers), so
+// that overlapping histograms stay apart.
+std::string fig7_plot(const std::string& file, const std::vector<size_t>& selectors) {
+  static constexpr int kMarkers[] = {7, 5, 9, 11, 13, 15};  // disc, square, triangles, diamond...
+  const double centre = std::pow(10.0, 0.5 / kBinsPerDecade);  // a log bin's middle
+  std::string s = "plot";
+  for (size_t i = 0; i < selectors.size(); ++i) {
+    const std::string col = std::to_string(i + 2);
+    const std::string colour =
+        std::string("lc rgb '") + kColours[selectors[i] % std::size(kColours)] + "'";
+    char x[32];
+    std::snprintf(x, sizeof x, "($1*%.6g)", centre);
+    s += std::string(i ? ", ''" : " '" + file + "'") + " using 1:(column(" + col +
+         ") > 0 ? column(" + col + ") : 0.5) notitle with steps lw 2 " + colour + " dt 1, ''" +
+         " using " + x + ":(column(" + col + ") > 0 ? column(" + col +
+         ") : 1/0) title columnhead(" + col + ") with points pt " +
+         std::to_string(kMarkers[selectors[i] % std::size(kMarkers)]) + " ps 1.3 " + colour;
+  }
+  return s + "\n";
+}
+
+std::string script(const ExperimentSpec& spec, double fig6_floor,
+                   const std::map<Knowledge, std::pair<double, double>>& fig7_ranges) {
   std::vector<std::pair<size_t, Knowledge>> fig6_series;
   for (size_t s = 0; s < spec.selectors.size(); ++s)
     for (Knowledge k : spec.knowledge) fig6_series.emplace_back(s, k);
@@ -139,8 +180,8 @@ std::string script(const ExperimentSpec& spec, double fig6_floor) {
       s += plot_command("fig6.dat", "#", "lines", fig6_series);
     }
     for (Knowledge k : spec.knowledge) {
-      std::vector<std::pair<size_t, Knowledge>> fig7_series;
-      for (size_t i = 0; i < spec.selectors.size(); ++i) fig7_series.emplace_back(i, k);
+      std::vector<size_t> fig7_series;
+      for (size_t i = 0; i < spec.selectors.size(); ++i) fig7_series.push_back(i);
       const std::string name = to_string(k);
       s += "set output 'fig7-" + name + "." + format + "'\n";
       s += "set title 'Fig. 7: individual dU after one removal, " + name + " knowledge'\n";
@@ -149,9 +190,13 @@ std::string script(const ExperimentSpec& spec, double fig6_floor) {
                     "set xlabel 'dU (J), log bins (first bin: dU < %.3g J)'\n", bin_edge(1));
       s += std::string(xlabel) + "set ylabel 'boxes'\n";
       // Empty bins sit on the axis's bottom (0.5 on a log axis), so a bin of 1 stands above it.
-      s += "set logscale xy\nset yrange [0.5:*]\nset format x '10^{%L}'\nset format y '%g'\n";
-      s += plot_command("fig7-" + name + ".dat", "(column(#) > 0 ? column(#) : 0.5)", "steps",
-                        fig7_series);
+      char xrange[64];  // the bins filled, not the binning's ten decades
+      std::snprintf(xrange, sizeof xrange, "set xrange [%g:%g]\n", fig7_ranges.at(k).first,
+                    fig7_ranges.at(k).second);
+      s += "set logscale xy\nset yrange [0.5:*]\nset format x '10^{%L}'\nset format y '%g'\n" +
+           std::string(xrange);
+      s += fig7_plot("fig7-" + name + ".dat", fig7_series);
+      s += "set xrange [*:*]\n";
     }
   }
   return s;
@@ -163,11 +208,17 @@ Result<bool> write_plots(const std::string& dir, const std::vector<ResultRow>& r
                          const ExperimentSpec& spec) {
   double fig6_floor = 0;
   if (auto w = write_text_file(dir + "/fig6.dat", fig6_data(rows, spec, fig6_floor)); !w) return w;
-  for (Knowledge k : spec.knowledge)
-    if (auto w = write_text_file(dir + "/fig7-" + to_string(k) + ".dat", fig7_data(rows, spec, k));
+  std::map<Knowledge, std::pair<double, double>> fig7_ranges;
+  for (Knowledge k : spec.knowledge) {
+    const BinCounts counts = fig7_counts(rows, spec, k);
+    fig7_ranges[k] = fig7_range(counts);
+    if (auto w =
+            write_text_file(dir + "/fig7-" + to_string(k) + ".dat", fig7_data(counts, spec, k));
         !w)
       return w;
-  if (auto w = write_text_file(dir + "/plots.gp", script(spec, fig6_floor)); !w) return w;
+  }
+  if (auto w = write_text_file(dir + "/plots.gp", script(spec, fig6_floor, fig7_ranges)); !w)
+    return w;
   const std::string command = "cd '" + dir + "' && gnuplot plots.gp 2> gnuplot.log";
   if (std::system(command.c_str()) != 0)
     return Error{"gnuplot failed drawing the plots (see " + dir +

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "adom/perception.h"
+#include "labels.h"
 
 namespace adom {
 namespace {
@@ -192,16 +193,19 @@ std::vector<uint8_t> segmentation_overlay(const Frame& frame, const CameraModel&
     for (int c = 0; c < 3; ++c)
       out.data[3 * i + c] = k >= 0 ? table.codes[k].colour[c] : frame.rgb[3 * i + c] / 3;
   }
-  const Eigen::Isometry3d X_CW = camera.X_WC.inverse();
-  for (const PerceivedBox& b : perception.boxes) {
-    const Eigen::Vector3d q = X_CW * b.box.position;
-    if (q.z() <= 0) continue;
-    const cv::Point at(
-        static_cast<int>(camera.intrinsics.fx * q.x() / q.z() + camera.intrinsics.cx),
-        static_cast<int>(camera.intrinsics.fy * q.y() / q.z() + camera.intrinsics.cy));
-    cv::putText(out, std::to_string(b.box.id), at, cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-  }
+  // Each id at the centre of its own marker's pixels (not at the perceived box's centre, which
+  // can fall on another marker); the boxes of the table not seen are listed at the bottom.
+  std::map<int, labels::PixelSum> seen;
+  for (int v = 0; v < frame.height; ++v)
+    for (int u = 0; u < frame.width; ++u)
+      if (const int16_t k = perception.label[static_cast<size_t>(v) * frame.width + u]; k >= 0)
+        seen[table.codes[k].id].add(u, v);
+  const double scale = std::max(0.4, frame.width / 1280.0);
+  labels::place(out, seen, scale, 1);
+  std::string unseen;
+  for (const int id : perception.unseen)
+    unseen += (unseen.empty() ? "" : ", ") + std::to_string(id);
+  labels::caption(out, unseen.empty() ? "every box seen" : "not seen: " + unseen, scale);
   return {out.data, out.data + out.total() * 3};
 }
 

@@ -3,9 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "labels.h"
 
 namespace adom {
 namespace {
@@ -35,57 +38,32 @@ std::vector<uint8_t> annotated_picture(const Frame& frame, const std::vector<int
                         std::max(2, frame.width / 320), cv::LINE_AA, 0, 0.2);
     }
   }
-  struct Sum {
-    double u = 0, v = 0;
-    int n = 0;
-  };
-  std::map<int, Sum> seen;
+  std::map<int, labels::PixelSum> seen;
   for (int v = 0; v < frame.height; ++v)
     for (int u = 0; u < frame.width; ++u)
-      if (const int id = ids[static_cast<size_t>(v) * frame.width + u]; id > 0) {
-        Sum& s = seen[id];
-        s.u += u, s.v += v, ++s.n;
-      }
+      if (const int id = ids[static_cast<size_t>(v) * frame.width + u]; id > 0) seen[id].add(u, v);
   const double scale = std::max(0.4, frame.width / 1280.0);
-  // Labels of the most visible boxes first; one that would cover a placed label moves up or down
-  // by a line or two (the first place free), so that no id lands on another's.
-  std::vector<std::pair<int, Sum>> order(seen.begin(), seen.end());
-  std::stable_sort(order.begin(), order.end(),
-                   [](const auto& a, const auto& b) { return a.second.n > b.second.n; });
-  std::vector<cv::Rect> placed;
-  for (const auto& [id, s] : order) {
-    if (s.n < 20) continue;
-    const std::string text = std::to_string(id);
-    int baseline = 0;
-    const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline);
-    cv::Point origin(static_cast<int>(s.u / s.n - size.width / 2.0),
-                     static_cast<int>(s.v / s.n + size.height / 2.0));
-    for (const int shift : {0, 1, -1, 2, -2}) {
-      const cv::Point at = origin + cv::Point(0, shift * (size.height + 4));
-      const cv::Rect box(at.x - 2, at.y - size.height - 2, size.width + 4, size.height + 4);
-      if (std::none_of(placed.begin(), placed.end(),
-                       [&](const cv::Rect& r) { return (r & box).area() > 0; })) {
-        origin = at;
-        break;
-      }
-    }
-    placed.emplace_back(origin.x - 2, origin.y - size.height - 2, size.width + 4, size.height + 4);
-    cv::putText(image, text, origin, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3,
-                cv::LINE_AA);
-    cv::putText(image, text, origin, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255, 255, 255), 1,
-                cv::LINE_AA);
-  }
-  if (!caption.empty()) {
-    int baseline = 0;
-    const cv::Size size = cv::getTextSize(caption, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline);
-    const int strip = size.height + baseline + 12;
-    cv::Mat band = image(cv::Rect(0, frame.height - strip, frame.width, strip));
-    cv::addWeighted(band, 0.25, cv::Mat(band.size(), band.type(), cv::Scalar(250, 250, 250)), 0.75,
-                    0, band);
-    cv::putText(image, caption, cv::Point(8, frame.height - baseline - 6), cv::FONT_HERSHEY_SIMPLEX,
-                scale, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
-  }
+  labels::place(image, seen, scale);
+  if (!caption.empty()) labels::caption(image, caption, scale);
   return {image.data, image.data + image.total() * 3};
+}
+
+std::vector<uint8_t> depth_picture(const Frame& frame) {
+  float near = std::numeric_limits<float>::infinity(), far = 0.0f;
+  for (const float z : frame.depth)
+    if (z > 0) near = std::min(near, z), far = std::max(far, z);
+  cv::Mat grey(frame.height, frame.width, CV_8UC1, cv::Scalar(0));
+  for (size_t i = 0; i < frame.depth.size(); ++i)
+    if (frame.depth[i] > 0)
+      grey.data[i] = static_cast<uint8_t>(
+          std::lround(255.0 * (frame.depth[i] - near) / std::max(far - near, 1e-6f)));
+  cv::Mat colour;
+  cv::applyColorMap(grey, colour, cv::COLORMAP_TURBO);  // BGR
+  cv::cvtColor(colour, colour, cv::COLOR_BGR2RGB);
+  for (size_t i = 0; i < frame.depth.size(); ++i)
+    if (!(frame.depth[i] > 0))
+      colour.data[3 * i] = colour.data[3 * i + 1] = colour.data[3 * i + 2] = 0;
+  return {colour.data, colour.data + colour.total() * 3};
 }
 
 CameraModel framing(const CameraModel& camera, const Scene& scene, double fill) {
