@@ -139,6 +139,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000));
   auto* watch_cmd = app.add_subcommand("watch", "print the session's events until it closes");
   add_session(watch_cmd);
+  watch_cmd->add_option("--record-poses", o.poses,
+                        "record the next removal's poses to this file and stop (for view --poses)");
   auto* scene_cmd = app.add_subcommand("scene", "the session's pile now");
   add_session(scene_cmd);
   scene_cmd->add_option("--gltf", o.gltf_path, "also save the pile as binary glTF (.glb) here");
@@ -147,6 +149,9 @@ int main(int argc, char** argv) {
   add_session(view_cmd);
   view_cmd->add_option("--out", o.view_out, "HTML file to write")->required();
   view_cmd->add_option("--selector", o.view_selector, "colour the boxes by this selector's ranks");
+  view_cmd->add_option("--poses", o.poses,
+                       "play back a removal `watch --record-poses` recorded (the page shows the "
+                       "pile before it)");
   add_knowledge(view_cmd);
   auto* close_cmd = app.add_subcommand("close", "close a session");
   add_session(close_cmd);

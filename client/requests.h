@@ -24,6 +24,7 @@ struct Options {
   std::string driver, arm = "replay";      // hardware: driver plug-ins' camera and arm
   std::vector<std::string> driver_params;  // "key=value", passed to both drivers
   std::string view_out, view_selector;     // view: the page and the selector whose ranks it shows
+  std::string poses;  // watch: record the next removal's poses here; view: play them back
   double depth_noise = 0.0;
   uint64_t seed = 1;
   int objects = 0, object = 0, max_steps = 1000;

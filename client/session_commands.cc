@@ -3,7 +3,10 @@
 // stream or another service (watch, health).
 
 #include <cstdio>
+#include <stdexcept>
 
+#include "adom/io/proto.h"
+#include "adom/scene_io.h"
 #include "commands.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
@@ -34,7 +37,26 @@ int watch(Connection& c, const Options& o) {
   req.set_session_id(o.session);
   auto reader = c.stub().WatchSession(&ctx, req);
   v1::WatchSessionResponse event;
+  // --record-poses: the next removal, from REMOVING (the pile before it) to SETTLED, on the
+  // removal's own clock; written when it settles, and then the watch ends.
+  v1::PoseRecording recording;
+  double started = -1.0;
   while (reader->Read(&event)) {
+    if (!o.poses.empty()) {
+      const auto kind = event.kind();
+      if (kind == v1::SESSION_EVENT_KIND_REMOVING && started < 0) {
+        started = event.sim_time();
+        recording.set_removed(event.object_id());
+        *recording.mutable_before() = event.scene();
+      } else if (started >= 0 &&
+                 (kind == v1::SESSION_EVENT_KIND_POSES || kind == v1::SESSION_EVENT_KIND_SETTLED)) {
+        v1::PoseFrame* frame = recording.add_frames();
+        frame->set_sim_time(event.sim_time() - started);
+        *frame->mutable_scene() = event.scene();
+      } else if (started >= 0 && kind == v1::SESSION_EVENT_KIND_FAILED) {
+        started = -1.0, recording.Clear();  // nothing moved: wait for the next removal
+      }
+    }
     // One line per event (README): the kind without its prefix, then what it carries.
     std::string kind = v1::SessionEventKind_Name(event.kind());
     kind = kind.substr(std::string("SESSION_EVENT_KIND_").size());
@@ -46,6 +68,12 @@ int watch(Connection& c, const Options& o) {
     if (!event.error().empty()) std::printf(" error=\"%s\"", event.error().c_str());
     std::printf("\n");
     std::fflush(stdout);
+    if (!o.poses.empty() && started >= 0 && event.kind() == v1::SESSION_EVENT_KIND_SETTLED) {
+      if (auto w = write_text_file(o.poses, io::to_json(recording)); !w)
+        throw std::runtime_error(w.error());
+      ctx.TryCancel();
+      return 0;
+    }
   }
   const grpc::Status s = reader->Finish();
   if (!s.ok() && s.error_code() != grpc::StatusCode::DEADLINE_EXCEEDED)

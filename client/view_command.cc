@@ -21,6 +21,22 @@ int view(Connection& c, const Options& o) {
   if (!scene) throw std::runtime_error("the server's scene: " + scene.error());
   page.scene = std::move(scene).value();
   page.title = "session " + o.session;
+  if (!o.poses.empty() && !o.view_selector.empty())
+    throw std::invalid_argument(
+        "--poses shows the pile before the recorded removal and --selector ranks the pile now: "
+        "give one of them");
+  if (!o.poses.empty()) {  // a removal recorded by `watch --record-poses`, played back
+    auto text = read_text_file(o.poses);
+    if (!text) throw std::invalid_argument(text.error());
+    v1::PoseRecording recording;
+    if (auto parsed = io::parse_json(*text, recording); !parsed)
+      throw std::invalid_argument("--poses: " + parsed.error());
+    auto playback = io::from_proto(recording);
+    if (!playback) throw std::invalid_argument("--poses: " + playback.error());
+    page.scene = std::move(playback->before);
+    page.removed = playback->removed;
+    page.frames = std::move(playback->frames);
+  }
   if (!o.view_selector.empty()) {
     Options chosen = o;
     chosen.selector = o.view_selector;

@@ -8,10 +8,11 @@ ARG RUNTIME_BASE=debian:bookworm-slim
 FROM ${BUILD_BASE} AS build
 # scripts/setup first, alone, so the package layer is cached across source changes.
 COPY scripts/setup /src/scripts/setup
-RUN bash /src/scripts/setup && apt-get clean && rm -rf /var/lib/apt/lists/*
+RUN bash /src/scripts/setup --for-image && apt-get clean && rm -rf /var/lib/apt/lists/*
 COPY . /src
-# The second run installs src/view's npm packages (three.js, embedded into adom view's page).
-RUN bash /src/scripts/setup
+# The second run checks src/view's npm packages (three.js, embedded into adom view's page),
+# which scripts/build-image put into the build context; npm ci only where they are missing.
+RUN bash /src/scripts/setup --for-image
 RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DADOM_BENCH=OFF \
  && cmake --build /build --target adom_cli adom_server adom_client adom_plugin_top_first \
  && install -D -m 755 /build/src/adom /out/bin/adom \

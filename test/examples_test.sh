@@ -65,8 +65,11 @@ done
 id=$("$client" --server "127.0.0.1:$port" create --seed 3 --objects 5 --engine mujoco)
 "$client" --server "127.0.0.1:$port" watch --session "$id" >"$work/watch.txt" &
 watcher=$!
+# A second watcher records the next removal that happens (the failed one records nothing).
+"$client" --server "127.0.0.1:$port" watch --session "$id" --record-poses "$work/removal.json" >"$work/recorder.txt" &
+recorder=$!
 for _ in $(seq 200); do
-  grep -q '^WATCHING' "$work/watch.txt" && break
+  grep -q '^WATCHING' "$work/watch.txt" && grep -q '^WATCHING' "$work/recorder.txt" && break
   sleep 0.05
 done
 # adom-client view writes the live session's pile as the 3-D page, KBA's ranks on its 5 boxes
@@ -84,6 +87,11 @@ set -e
 [[ $code == 2 ]] && grep -q 'RemoveObject failed: .*no box 99 (NOT_FOUND)' "$work/err.txt" ||
   { echo "remove --object 99 gave $code"; cat "$work/err.txt"; exit 1; }
 "$client" --server "127.0.0.1:$port" remove --session "$id" --object 1 >/dev/null
+wait "$recorder"
+"$client" --server "127.0.0.1:$port" view --session "$id" --poses "$work/removal.json" --out "$work/replay.html"
+grep -q '"removed":1,"frames":\[{"t":' "$work/replay.html" &&
+  [[ $(grep -o '"id":[0-9]*,"p".\{0,120\}"size"' "$work/replay.html" | wc -l) == 5 ]] ||
+  { echo "adom-client view --poses: not the recorded removal of box 1 from 5 boxes"; exit 1; }
 "$client" --server "127.0.0.1:$port" close --session "$id"
 wait "$watcher"
 kinds=$(cut -d' ' -f1 "$work/watch.txt" | uniq | tr '\n' ' ')

@@ -20,6 +20,13 @@ struct PoseFrame {
   std::vector<Box> boxes;
 };
 
+/// A recorded removal (`adom remove --record-poses`, `adom-client watch --record-poses`).
+struct RemovalPlayback {
+  int removed = 0;
+  Scene before;
+  std::vector<PoseFrame> frames;
+};
+
 struct PageContent {
   Scene scene;        // as it stands (before the played-back removal)
   std::string title;  // shown in the corner and the window's title

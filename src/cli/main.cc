@@ -295,6 +295,7 @@ int main(int argc, char** argv) {
       const bool at_rest = adom::cli::accept_input(adom::check_input(scene, physics), strict);
       adom::v1::PoseRecording recording;
       recording.set_removed(object);
+      *recording.mutable_before() = adom::io::to_proto(scene);
       adom::GenerationClock clock;  // the settle and its certificate, one after the other
       double next = 0.0;
       const auto record = [&](const adom::Simulation& sim) {

@@ -10,17 +10,6 @@
 
 namespace adom::cli {
 
-Result<std::pair<int, std::vector<PoseFrame>>> pose_frames(const v1::PoseRecording& recording) {
-  std::vector<PoseFrame> frames;
-  for (const v1::PoseFrame& f : recording.frames()) {
-    auto scene = io::from_proto(f.scene());
-    if (!scene)
-      return Error{"--poses: frame at " + std::to_string(f.sim_time()) + " s: " + scene.error()};
-    frames.push_back({f.sim_time(), std::move(scene->boxes)});
-  }
-  return std::pair{recording.removed(), std::move(frames)};
-}
-
 void add_view_command(CLI::App& app, ViewCommand& c) {
   c.run = app.add_subcommand(
       "view", "write a pile as a 3-D page that opens offline in a browser (docs/view.md)");
@@ -66,12 +55,12 @@ int run_view_command(const ViewCommand& c, const PhysicsParams& physics) {
   if (!c.poses.empty()) {
     v1::PoseRecording recording;
     need(io::parse_json(need(read_text_file(c.poses)), recording));
-    auto [removed, frames] = need(pose_frames(recording));
-    if (!page.scene.find(removed))
-      throw BadInput{"--poses: the recording removes box " + std::to_string(removed) +
+    RemovalPlayback playback = need(io::from_proto(recording));
+    if (!page.scene.find(playback.removed))
+      throw BadInput{"--poses: the recording removes box " + std::to_string(playback.removed) +
                      ", which the scene does not have"};
-    page.removed = removed;
-    page.frames = std::move(frames);
+    page.removed = playback.removed;
+    page.frames = std::move(playback.frames);
   }
   need(write_text_file(c.out, view_page(page)));
   return 0;

@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "adom/physics.h"
-#include "adom/v1/results.pb.h"
 #include "adom/view_page.h"
 
 namespace adom::cli {
@@ -21,8 +20,5 @@ struct ViewCommand {
 
 void add_view_command(CLI::App& app, ViewCommand& c);
 int run_view_command(const ViewCommand& c, const PhysicsParams& physics);
-
-/// A removal's recorded poses (`adom remove --record-poses`) as the page plays them.
-Result<std::pair<int, std::vector<PoseFrame>>> pose_frames(const v1::PoseRecording& recording);
 
 }  // namespace adom::cli

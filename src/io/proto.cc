@@ -283,4 +283,20 @@ Result<bool> parse_json(std::string_view json, google::protobuf::Message& msg) {
   return true;
 }
 
+Result<RemovalPlayback> from_proto(const v1::PoseRecording& msg) {
+  RemovalPlayback out;
+  out.removed = msg.removed();
+  auto before = from_proto(msg.before());
+  if (!before) return Error{"the recording's pile before the removal: " + before.error()};
+  out.before = std::move(before).value();
+  for (const v1::PoseFrame& f : msg.frames()) {
+    auto scene = from_proto(f.scene());
+    if (!scene)
+      return Error{"the recording's frame at " + std::to_string(f.sim_time()) +
+                   " s: " + scene.error()};
+    out.frames.push_back({f.sim_time(), std::move(scene->boxes)});
+  }
+  return out;
+}
+
 }  // namespace adom::io

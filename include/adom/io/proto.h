@@ -17,11 +17,14 @@
 #include "adom/selector_registry.h"
 #include "adom/v1/results.pb.h"
 #include "adom/v1/scene.pb.h"
+#include "adom/view_page.h"
 
 namespace adom::io {
 
 /// Reports the first missing field; does not check physics (see invalid_scene_reason).
 Result<Scene> from_proto(const v1::Scene& msg);
+/// A recorded removal as adom view plays it; fails on a frame that is not a scene.
+Result<RemovalPlayback> from_proto(const v1::PoseRecording& msg);
 /// from_proto, then every rule of a scene file (scene_io.h): the one way a Scene enters.
 Result<Scene> validated_scene(const v1::Scene& msg, const SceneLimits& limits = {});
 v1::Scene to_proto(const Scene& scene);
