@@ -125,6 +125,19 @@ set -e
   { echo "an unknown driver gave $code"; cat "$work/err.txt"; exit 1; }
 [[ $code2 == 2 ]] && grep -q "takes key=value" "$work/err2.txt" || { echo "--driver-param device gave $code2"; cat "$work/err2.txt"; exit 1; }
 
+# adom-client's exit code per status: INVALID_ARGUMENT from the server is bad input, 2 (the
+# issue's own example); a server that is not there is UNAVAILABLE, 1.
+set +e
+"$client" --server "127.0.0.1:$port" create --backend hardware --seed 3 --objects 5 --depth-noise -1 2>"$work/err.txt"
+invalid=$?
+"$client" --server "127.0.0.1:1" --timeout 2 sessions 2>"$work/err2.txt"
+unavailable=$?
+set -e
+[[ $invalid == 2 ]] && grep -q '(INVALID_ARGUMENT)$' "$work/err.txt" ||
+  { echo "--depth-noise -1 gave $invalid"; cat "$work/err.txt"; exit 1; }
+[[ $unavailable == 1 ]] && grep -q '(UNAVAILABLE)$\|(DEADLINE_EXCEEDED)$' "$work/err2.txt" ||
+  { echo "a missing server gave $unavailable"; cat "$work/err2.txt"; exit 1; }
+
 # The clearing loop recovers from a refused lift (docs/hardware.md, "Clearing"): on seed 4's
 # pile the arm cannot lift KBA's third pick; stopping there is "not cleared", exit 3; trying the
 # pick straight up and then the next-ranked boxes clears it. Both say what was refused.
