@@ -283,9 +283,13 @@ int main(int argc, char** argv) {
         write_or_print("", adom::io::to_json(summary_of(pile, physics.engine)));
     } else if (set->parsed()) {
       const auto scene = need(adom::load_scene(scene_path));
-      const auto settled = adom::settle(scene, physics);
+      const auto settled =
+          adom::settle(scene, physics, adom::cli::generation_progress("settling the scene"));
       const auto certificate =
-          settled.rest ? adom::certify_rest(settled.scene, physics) : adom::RestCertificate{};
+          settled.rest ? adom::certify_rest(settled.scene, physics,
+                                            adom::cli::generation_progress("certifying its rest"))
+                       : adom::RestCertificate{};
+      adom::cli::end_progress_line();
       if (!out_path.empty()) write_or_print(out_path, adom::scene_to_json(settled.scene));
       write_or_print("", adom::io::to_json(adom::io::to_proto(settled, certificate)));
     } else if (rem->parsed()) {
@@ -298,7 +302,10 @@ int main(int argc, char** argv) {
       *recording.mutable_before() = adom::io::to_proto(scene);
       adom::GenerationClock clock;  // the settle and its certificate, one after the other
       double next = 0.0;
+      const adom::SettleMonitor progress =
+          adom::cli::generation_progress("removing box " + std::to_string(object));
       const auto record = [&](const adom::Simulation& sim) {
+        (void)progress(sim);
         if (const double t = clock(sim); !record_poses.empty() && t >= next) {
           next = t + 0.05;
           adom::v1::PoseFrame* frame = recording.add_frames();
@@ -308,6 +315,7 @@ int main(int argc, char** argv) {
         return true;
       };
       const auto removal = need(adom::remove_box(scene, object, physics, record));
+      adom::cli::end_progress_line();
       if (!out_path.empty()) write_or_print(out_path, adom::scene_to_json(removal.after));
       if (!record_poses.empty()) {
         adom::v1::PoseFrame* last = recording.add_frames();  // where the pile came to rest

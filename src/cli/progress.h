@@ -14,7 +14,8 @@
 
 namespace adom::cli {
 
-/// A settle monitor reporting the simulated time of a generation. It never stops the work.
+/// A settle monitor reporting the simulated time of long work (a generation, a settle, a
+/// removal): silent for the first interval. It never stops the work.
 inline SettleMonitor generation_progress(std::string what) {
   struct State {
     std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now(), last = start;
