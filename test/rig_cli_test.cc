@@ -7,6 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include "adom/io/png.h"
+#include "adom/io/rig_files.h"
+#include "adom/perception.h"
+#include "adom/recorded_camera.h"
+#include "adom/render.h"
 #include "adom/scene_io.h"
 #include "test_utilities/cli_run.h"
 #include "test_utilities/scenes.h"
@@ -67,6 +71,49 @@ TEST(RigCli, RenderDrawsTheHighlightedBoxInRed) {
   for (size_t i = 0; i < image->data.size(); i += 3)
     red += image->data[i] > 120 && image->data[i + 1] < 30 && image->data[i + 2] < 30;
   EXPECT_GT(red, 2000);  // box 3 fills a good part of the picture
+}
+
+// adom record: the simulated rig's frames as a recording a hardware session replays. Three
+// noisy frames 1/30 s apart, then nothing; each the rendering with its own noise seed (depth to
+// the format's 0.2 mm); perceived with the recording's own markers.json, the boxes are where
+// perception puts them on the frame rendered directly. A folder that holds a recording is
+// refused.
+TEST(RigCli, RecordWritesFramesARecordedRigReplays) {
+  const auto dir = scratch() / "recording";
+  std::filesystem::remove_all(dir);
+  const std::string args = "record --scene " + fig10b_file() + kCamera +
+                           " --noise 1 --noise-seed 5 --frames 3 --out " + dir.string();
+  const auto run = adom(args);
+  ASSERT_EQ(run.code, 0) << run.err;
+  auto replay = open_recorded_camera(dir.string());
+  ASSERT_TRUE(replay) << replay.error();
+  const auto table = io::load_dimension_table((dir / "markers.json").string());
+  ASSERT_TRUE(table) << table.error();
+  const Scene truth = testing::fig10b_scene();
+  const CameraModel camera = *scene_camera(truth, Eigen::Vector3d(3, 1.5, 1.5));
+  for (int k = 0; k < 3; ++k) {
+    auto frame = (*replay)->grab();
+    ASSERT_TRUE(frame) << frame.error();
+    EXPECT_NEAR(frame->timestamp, k / 30.0, 1e-6);  // associations.txt keeps microseconds
+    RenderOptions r;
+    r.depth_noise = kKinectDepthNoise;
+    r.noise_seed = 5 + k;
+    Frame direct = render_frame(truth, camera, &*table, r);
+    direct.depth = io::depth_from_tum(io::depth_to_tum(direct.depth));
+    EXPECT_EQ(frame->rgb, direct.rgb);
+    EXPECT_EQ(frame->depth, direct.depth) << "frame " << k;
+    if (k > 0) continue;
+    const Perception a = *perceive(direct, camera, *table);
+    const Perception b = *perceive(*frame, (*replay)->model(), *table);
+    ASSERT_EQ(a.boxes.size(), 3u);
+    ASSERT_EQ(b.boxes.size(), 3u);
+    for (size_t i = 0; i < a.boxes.size(); ++i)
+      EXPECT_TRUE(a.boxes[i].box.position.isApprox(b.boxes[i].box.position, 1e-9));
+  }
+  EXPECT_FALSE((*replay)->grab());
+  const auto again = adom(args);
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.err.find("holds a recording already"), std::string::npos) << again.err;
 }
 
 TEST(RigCli, SelectOnPerceivedKnowledge) {

@@ -11,6 +11,7 @@
 #include "adom/observation.h"
 #include "adom/perception.h"
 #include "adom/picture.h"
+#include "adom/recorded_camera.h"
 #include "adom/render.h"
 #include "adom/scene_io.h"
 #include "adom/selector_registry.h"
@@ -92,6 +93,28 @@ int render(const RigCommands& c, const Scene& scene) {
 int export_model(const RigCommands& c, const Scene& scene) {
   if (c.format != "gltf") throw BadInput{"--format: the one 3-D format is gltf"};
   need(io::write_gltf(c.out, scene));
+  return 0;
+}
+
+// Frames of the simulated rig, each with its own noise draw, as a recording that a hardware
+// session replays with its dimension table (markers.json).
+int record(const RigCommands& c, const Scene& scene) {
+  if (c.noise != 0 && c.noise != 1) throw BadInput{"--noise is 0 (exact depth) or 1 (Kinect-like)"};
+  namespace fs = std::filesystem;
+  if (fs::exists(fs::path(c.out) / "associations.txt"))
+    throw BadInput{"--out: " + c.out + " holds a recording already; give a new folder"};
+  const CameraModel camera = need(scene_camera(scene, vector_option(c.viewpoint, "--viewpoint")));
+  const DimensionTable table = need(marker_table_for(scene, camera.position()));
+  for (int k = 0; k < c.frames; ++k) {
+    RenderOptions render;
+    render.depth_noise = c.noise ? kKinectDepthNoise : 0.0;
+    render.noise_seed = c.noise_seed + static_cast<uint64_t>(k);
+    Frame frame = render_frame(scene, camera, &table, render);
+    frame.timestamp = k / 30.0;
+    need(record_frame(c.out, camera, frame));
+  }
+  need(write_text_file((fs::path(c.out) / "markers.json").string(),
+                       io::to_json(io::to_proto(table))));
   return 0;
 }
 
@@ -177,24 +200,38 @@ void add_rig_commands(CLI::App& app, RigCommands& c) {
                    "people), segmentation.png, "
                    "camera.json and markers.json")
       ->required();
-  c.perceive->add_option("--noise", c.noise, "depth noise: 0 exact, 1 Kinect-like (1.425e-3 z^2)")
-      ->capture_default_str();
-  c.perceive->add_option("--noise-seed", c.noise_seed, "seed of the depth noise")
+  c.record = app.add_subcommand(
+      "record",
+      "the simulated rig's frames of a pile written as a TUM RGB-D recording (rgb/, depth/, "
+      "associations.txt, camera.json) with its markers.json, for hardware sessions to replay");
+  c.record->add_option("--scene", c.scene, "scene file (the truth the camera looks at)")
+      ->required();
+  c.record->add_option("--out", c.out, "a new folder for the recording")->required();
+  c.record->add_option("--frames", c.frames, "frames, 1/30 s apart, each its own noise draw")
       ->capture_default_str()
-      ->check(kSeedCheck);
+      ->check(CLI::Range(1, 1000));
+  for (CLI::App* a : {c.perceive, c.record}) {
+    a->add_option("--noise", c.noise, "depth noise: 0 exact, 1 Kinect-like (1.425e-3 z^2)")
+        ->capture_default_str();
+    a->add_option("--noise-seed", c.noise_seed, "seed of the depth noise")
+        ->capture_default_str()
+        ->check(kSeedCheck);
+  }
   c.perceive->add_option("--inflate", c.inflate, "perceived sizes times this factor, in [1, 2]")
       ->capture_default_str();
-  for (CLI::App* a : {c.render, c.perceive})
+  for (CLI::App* a : {c.render, c.perceive, c.record})
     a->add_option("--viewpoint", c.viewpoint, "camera position x,y,z (m); default_viewpoint")
         ->delimiter(',');
 }
 
 int run_rig_command(const RigCommands& c) {
-  if (!c.perceive->parsed()) check_writable(c.out, "--out");  // perceive's --out is a folder
+  if (!c.perceive->parsed() && !c.record->parsed())
+    check_writable(c.out, "--out");  // perceive's and record's --out are folders
   const Scene scene = need(load_scene(c.scene));
   (void)accept_input(check_input(scene), c.strict);  // a picture of it is still a picture
   if (c.render->parsed()) return render(c, scene);
   if (c.exporter->parsed()) return export_model(c, scene);
+  if (c.record->parsed()) return record(c, scene);
   return perceive(c, scene);
 }
 

@@ -15,6 +15,8 @@ struct RigCommands {
   CLI::App* render = nullptr;
   CLI::App* perceive = nullptr;
   CLI::App* exporter = nullptr;  // `adom export`
+  CLI::App* record = nullptr;
+  int frames = 1;  // record: frames to write
   std::string scene, out, format = "gltf";
   std::vector<double> viewpoint, direction;
   std::optional<int> highlight;
@@ -26,7 +28,9 @@ struct RigCommands {
   bool strict = false;  // the global --strict: refuse a scene that is not at rest
   std::string selector, knowledge = "full", caption;  // render: the pick of a selector; a caption
 
-  bool parsed() const { return render->parsed() || perceive->parsed() || exporter->parsed(); }
+  bool parsed() const {
+    return render->parsed() || perceive->parsed() || exporter->parsed() || record->parsed();
+  }
 };
 
 void add_rig_commands(CLI::App& app, RigCommands& commands);
