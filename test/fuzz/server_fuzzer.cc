@@ -62,6 +62,10 @@ World& world() {
     made->server = std::move(started).value();
     made->stub = v1::PileService::NewStub(grpc::CreateChannel(
         "127.0.0.1:" + std::to_string(made->server->port()), grpc::InsecureChannelCredentials()));
+    // libFuzzer ends with exit(), which destroys the registries and the rest of the process's
+    // statics: a call still running on a server thread (a CreateSession certifying its scene)
+    // would read them freed. Registered after those statics exist, this runs before they go.
+    std::atexit([] { world().server->shutdown(std::chrono::milliseconds(0)); });
     return made;
   }();
   return *w;
