@@ -66,8 +66,7 @@ int main(int argc, char** argv) {
                       g.error().c_str());
           continue;
         }
-        double simulated = 0.0;
-        for (const adom::PhysicsPhase& p : g->phases) simulated += p.time;
+        const double simulated = adom::simulated_time(g->phases);
         sim.push_back(simulated);
         per_sim.push_back(wall.back() / simulated);
         resettles += g->resettles;

@@ -26,12 +26,7 @@ int view(Connection& c, const Options& o) {
         "--poses shows the pile before the recorded removal and --selector ranks the pile now: "
         "give one of them");
   if (!o.poses.empty()) {  // a removal recorded by `watch --record-poses`, played back
-    auto text = read_text_file(o.poses);
-    if (!text) throw std::invalid_argument(text.error());
-    v1::PoseRecording recording;
-    if (auto parsed = io::parse_json(*text, recording); !parsed)
-      throw std::invalid_argument("--poses: " + parsed.error());
-    auto playback = io::from_proto(recording);
+    auto playback = io::load_removal_playback(o.poses);
     if (!playback) throw std::invalid_argument("--poses: " + playback.error());
     page.scene = std::move(playback->before);
     page.removed = playback->removed;

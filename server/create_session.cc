@@ -69,7 +69,7 @@ Status PileService::generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
   if (!made && stop.should_stop())
     return stopped_status(stop, "generating the pile", stopping_, &session);
   if (!made) return invalid("generator: " + made.error());
-  for (const PhysicsPhase& p : made->phases) session.sim_clock += p.time;
+  session.sim_clock += simulated_time(made->phases);
   out = std::move(made->pile);
   return Status::OK;
 }
@@ -111,17 +111,16 @@ Status PileService::CreateSessionWatched(grpc::ServerContext* ctx,
   });
 }
 
-Status PileService::create_session(grpc::ServerContext* ctx, const v1::CreateSessionRequest& r,
+Status PileService::create_session(grpc::ServerContext* ctx, const v1::CreateSessionRequest& req,
                                    const GenerationSink& progress, v1::CreateSessionResponse& res) {
-  const v1::CreateSessionRequest* req = &r;
-  const bool hardware = req->backend() == v1::BACKEND_HARDWARE;
+  const bool hardware = req.backend() == v1::BACKEND_HARDWARE;
   const v1::Backend backend = hardware ? v1::BACKEND_HARDWARE : v1::BACKEND_SIMULATED;
-  if (!hardware && req->backend() != v1::BACKEND_UNSPECIFIED &&
-      req->backend() != v1::BACKEND_SIMULATED)
-    return invalid("unknown backend " + std::to_string(req->backend()));
-  if (!hardware && req->has_rig()) return invalid("a rig is for BACKEND_HARDWARE sessions only");
+  if (!hardware && req.backend() != v1::BACKEND_UNSPECIFIED &&
+      req.backend() != v1::BACKEND_SIMULATED)
+    return invalid("unknown backend " + std::to_string(req.backend()));
+  if (!hardware && req.has_rig()) return invalid("a rig is for BACKEND_HARDWARE sessions only");
   PhysicsParams physics;
-  if (Status s = read_physics(*req, physics); !s.ok()) return s;
+  if (Status s = read_physics(req, physics); !s.ok()) return s;
   std::optional<Scene> scene;
   std::optional<bool> at_rest;  // a given scene's check; a generated pile is certified
   // A generated pile's session exists (listed, watchable, busy) while it is generated; it is
@@ -132,12 +131,12 @@ Status PileService::create_session(grpc::ServerContext* ctx, const v1::CreateSes
     if (reserved) (void)sessions_.close(reserved->id);
     return s;
   };
-  if (req->has_scene()) {
-    if (req->scene().objects_size() > limits_.max_boxes)
+  if (req.has_scene()) {
+    if (req.scene().objects_size() > limits_.max_boxes)
       return {StatusCode::RESOURCE_EXHAUSTED,
-              "the scene has " + std::to_string(req->scene().objects_size()) +
+              "the scene has " + std::to_string(req.scene().objects_size()) +
                   " boxes; this server takes at most " + std::to_string(limits_.max_boxes)};
-    auto parsed = io::validated_scene(req->scene());
+    auto parsed = io::validated_scene(req.scene());
     if (!parsed) return invalid("scene: " + parsed.error());
     scene = std::move(parsed).value();
     if (Status s = engine_builds(*scene, physics); !s.ok()) return s;
@@ -146,14 +145,14 @@ Status PileService::create_session(grpc::ServerContext* ctx, const v1::CreateSes
     const InputCheck check = check_input(*scene, physics, stop);
     if (check.certificate->stopped)
       return stopped_status(stop, "checking the scene", stopping_, nullptr);
-    if (!check.at_rest() && req->strict()) return invalid(check.problem());
+    if (!check.at_rest() && req.strict()) return invalid(check.problem());
     res.set_input_at_rest(check.at_rest());
     res.set_input_problem(check.problem());
     at_rest = check.at_rest();
-  } else if (req->has_generator()) {
+  } else if (req.has_generator()) {
     PileSpec spec;
     CertifyPolicy certify;
-    if (Status s = read_generator(req->generator(), spec, certify); !s.ok()) return s;
+    if (Status s = read_generator(req.generator(), spec, certify); !s.ok()) return s;
     if (Status s = engine_builds(drop_boxes(spec), physics); !s.ok()) return s;
     if (Status s = sessions_.reserve(backend, physics.engine, reserved); !s.ok()) return s;
     busy = std::unique_lock(reserved->busy, std::adopt_lock);
@@ -161,13 +160,13 @@ Status PileService::create_session(grpc::ServerContext* ctx, const v1::CreateSes
     at_rest = true;
     if (Status s = generate_for(ctx, spec, certify, physics, progress, *reserved, *scene); !s.ok())
       return fail(s);
-  } else if (!hardware || req->rig().has_simulated()) {
+  } else if (!hardware || req.rig().has_simulated()) {
     return invalid("give either a generator spec or a scene");
   }
   std::unique_ptr<Pile> pile;
   Scene shown;
   if (hardware) {
-    auto made = rig_pile(req->rig(), scene, physics, limits_.rig, drivers_, stop_condition(ctx));
+    auto made = rig_pile(req.rig(), scene, physics, limits_.rig, drivers_, stop_condition(ctx));
     if (!made) return fail(status_of(made.failure()));
     pile = std::move(made).value();
     if (scene) {

@@ -320,7 +320,7 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
       res->set_within_threshold(removal->truth->disturbance.max_dU <= threshold);
       if (session->pile_at_rest) res->mutable_result()->set_input_at_rest(*session->pile_at_rest);
       session->pile_at_rest = removal->truth->rest;
-      for (const PhysicsPhase& p : removal->truth->phases) session->sim_clock += p.time;
+      session->sim_clock += simulated_time(removal->truth->phases);
       event.set_sim_time(session->sim_clock);
     }
     if (removal->observed) {

@@ -168,5 +168,7 @@ struct PhysicsPhase {
 };
 PhysicsPhase phase(std::string name, const SettleOutcome& outcome);
 PhysicsPhase phase(std::string name, const RestCertificate& certificate);
+/// The simulated seconds of a job's phases, one after the other.
+double simulated_time(const std::vector<PhysicsPhase>& phases);
 
 }  // namespace adom

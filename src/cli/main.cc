@@ -298,8 +298,6 @@ int main(int argc, char** argv) {
         throw BadInput{"no box with id " + std::to_string(object) + " in the scene"};
       const bool at_rest = adom::cli::accept_input(adom::check_input(scene, physics), strict);
       adom::v1::PoseRecording recording;
-      recording.set_removed(object);
-      *recording.mutable_before() = adom::io::to_proto(scene);
       adom::GenerationClock clock;  // the settle and its certificate, one after the other
       double next = 0.0;
       const adom::SettleMonitor progress =
@@ -318,10 +316,10 @@ int main(int argc, char** argv) {
       adom::cli::end_progress_line();
       if (!out_path.empty()) write_or_print(out_path, adom::scene_to_json(removal.after));
       if (!record_poses.empty()) {
+        recording.set_removed(object);
+        *recording.mutable_before() = adom::io::to_proto(scene);
         adom::v1::PoseFrame* last = recording.add_frames();  // where the pile came to rest
-        double simulated = 0.0;
-        for (const adom::PhysicsPhase& p : removal.phases) simulated += p.time;
-        last->set_sim_time(simulated);
+        last->set_sim_time(adom::simulated_time(removal.phases));
         *last->mutable_scene() = adom::io::to_proto(removal.after);
         need(adom::write_text_file(record_poses, adom::io::to_json(recording)));
       }

@@ -53,9 +53,7 @@ int run_view_command(const ViewCommand& c, const PhysicsParams& physics) {
     page.title += ", " + c.selector + " (" + c.knowledge + " knowledge)";
   }
   if (!c.poses.empty()) {
-    v1::PoseRecording recording;
-    need(io::parse_json(need(read_text_file(c.poses)), recording));
-    RemovalPlayback playback = need(io::from_proto(recording));
+    RemovalPlayback playback = need(io::load_removal_playback(c.poses));
     if (!page.scene.find(playback.removed))
       throw BadInput{"--poses: the recording removes box " + std::to_string(playback.removed) +
                      ", which the scene does not have"};

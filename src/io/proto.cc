@@ -299,4 +299,15 @@ Result<RemovalPlayback> from_proto(const v1::PoseRecording& msg) {
   return out;
 }
 
+Result<RemovalPlayback> load_removal_playback(const std::string& path) {
+  auto text = read_text_file(path);
+  if (!text) return Error{text.error()};
+  v1::PoseRecording recording;
+  if (auto parsed = parse_json(*text, recording); !parsed)
+    return Error{path + ": " + parsed.error()};
+  auto playback = from_proto(recording);
+  if (!playback) return Error{path + ": " + playback.error()};
+  return playback;
+}
+
 }  // namespace adom::io

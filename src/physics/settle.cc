@@ -229,4 +229,10 @@ PhysicsPhase phase(std::string name, const RestCertificate& certificate) {
   return {std::move(name), certificate.time, certificate.work, certificate.seconds};
 }
 
+double simulated_time(const std::vector<PhysicsPhase>& phases) {
+  double t = 0.0;
+  for (const PhysicsPhase& p : phases) t += p.time;
+  return t;
+}
+
 }  // namespace adom

@@ -25,6 +25,9 @@ namespace adom::io {
 Result<Scene> from_proto(const v1::Scene& msg);
 /// A recorded removal as adom view plays it; fails on a frame that is not a scene.
 Result<RemovalPlayback> from_proto(const v1::PoseRecording& msg);
+/// A PoseRecording file (`adom remove --record-poses`, `adom-client watch --record-poses`) read,
+/// parsed and converted; the error names the file.
+Result<RemovalPlayback> load_removal_playback(const std::string& path);
 /// from_proto, then every rule of a scene file (scene_io.h): the one way a Scene enters.
 Result<Scene> validated_scene(const v1::Scene& msg, const SceneLimits& limits = {});
 v1::Scene to_proto(const Scene& scene);
