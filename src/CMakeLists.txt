@@ -44,6 +44,16 @@ target_include_directories(adom_vision SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(adom_vision PRIVATE Eigen3::Eigen)
 target_compile_options(adom_vision PRIVATE -Wall -Wextra)
 
+# libfreenect (the Kinect v1 driver) is private to its driver file likewise; fakenect, Debian's
+# replaying libfreenect.so, takes its place at run time in the driver's tests.
+pkg_check_modules(FREENECT REQUIRED IMPORTED_TARGET libfreenect)
+add_library(adom_kinect OBJECT rig/kinect_camera.cc)
+set_target_properties(adom_kinect PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(adom_kinect PRIVATE ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(adom_kinect SYSTEM PRIVATE ${FREENECT_INCLUDE_DIRS})
+target_link_libraries(adom_kinect PRIVATE Eigen3::Eigen adom_proto)
+target_compile_options(adom_kinect PRIVATE -Wall -Wextra)
+
 find_package(PNG REQUIRED)
 
 # OctoMap (the perceived unknown space) and GLPK (the statics LP): plain libraries, found
@@ -103,6 +113,7 @@ add_library(adom
   rig/markers.cc
   rig/render.cc
   rig/recorded_camera.cc
+  rig/kinect_dump.cc
   rig/simulated_rig.cc
   rig/builtin_drivers.cc
   pile/simulated_pile.cc
@@ -132,6 +143,7 @@ add_library(adom
   $<TARGET_OBJECTS:adom_mujoco>
   $<TARGET_OBJECTS:adom_ode>
   $<TARGET_OBJECTS:adom_vision>
+  $<TARGET_OBJECTS:adom_kinect>
 )
 target_include_directories(adom
   PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/generated
@@ -139,7 +151,7 @@ target_include_directories(adom
 target_include_directories(adom SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${GLPK_INCLUDE_DIR})
 target_link_libraries(adom
   PUBLIC Eigen3::Eigen adom_proto spdlog::spdlog Threads::Threads
-  PRIVATE ${Simbody_LIBRARIES} fcl ${MUJOCO_LIBRARY} PkgConfig::ODE ${OpenCV_LIBS} PNG::PNG TinyGLTF::TinyGLTF
+  PRIVATE ${Simbody_LIBRARIES} fcl ${MUJOCO_LIBRARY} PkgConfig::ODE PkgConfig::FREENECT ${OpenCV_LIBS} PNG::PNG TinyGLTF::TinyGLTF
           ${OCTOMAP_LIBRARIES} ${GLPK_LIBRARY} ${CMAKE_DL_LIBS})
 target_compile_options(adom PRIVATE -Wall -Wextra)
 set_target_properties(adom PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -150,7 +162,8 @@ target_include_directories(adom_physics_options PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(adom_physics_options PUBLIC adom CLI11::CLI11)
 
 add_executable(adom_cli cli/main.cc cli/experiment_command.cc cli/rig_commands.cc
-                        cli/view_command.cc)
+                        cli/view_command.cc
+                        cli/camera_option.cc)
 set_target_properties(adom_cli PROPERTIES OUTPUT_NAME adom)
 target_link_libraries(adom_cli PRIVATE adom adom_physics_options CLI11::CLI11 nlohmann_json::nlohmann_json)
 # Selector plug-ins (--plugin-dir) resolve the selector API from the adom binary, as from the server.

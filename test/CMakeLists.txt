@@ -38,6 +38,20 @@ target_compile_definitions(adom_tests PRIVATE ADOM_CLI="$<TARGET_FILE:adom_cli>"
 add_dependencies(adom_tests adom_cli adom_plugin_top_first adom_plugin_one_box_camera)
 gtest_discover_tests(adom_tests DISCOVERY_TIMEOUT 60)
 
+# The kinect driver against fakenect (Debian's replaying libfreenect.so, first on the library
+# path), each test in its own process: fakenect replays one dump a process.
+find_path(FAKENECT_DIR libfreenect.so.0.5 PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/fakenect
+          NO_DEFAULT_PATH REQUIRED)
+add_executable(adom_kinect_tests kinect_test.cc)
+target_link_libraries(adom_kinect_tests PRIVATE adom GTest::gtest_main)
+target_include_directories(adom_kinect_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(adom_kinect_tests PRIVATE ADOM_CLI="$<TARGET_FILE:adom_cli>"
+                           ADOM_SERVER="$<TARGET_FILE:adom_server>"
+                           ADOM_CLIENT="$<TARGET_FILE:adom_client>")
+add_dependencies(adom_kinect_tests adom_cli adom_server adom_client)
+gtest_discover_tests(adom_kinect_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES ENVIRONMENT "LD_LIBRARY_PATH=${FAKENECT_DIR}")
+
 # The experiment's tests share one small run, made once by the CTest fixture `experiment`.
 set(ADOM_EXPERIMENT_RUN ${CMAKE_CURRENT_BINARY_DIR}/experiment-run)
 add_test(NAME experiment_fixture_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${ADOM_EXPERIMENT_RUN})

@@ -121,7 +121,7 @@ code=$?
   --table "$work/one_box.json" 2>"$work/err2.txt"
 code2=$?
 set -e
-[[ $code == 2 ]] && grep -q "no camera driver 'webcam' (this server has: one_box)" "$work/err.txt" ||
+[[ $code == 2 ]] && grep -q "no camera driver 'webcam' (this server has: kinect, one_box)" "$work/err.txt" ||
   { echo "an unknown driver gave $code"; cat "$work/err.txt"; exit 1; }
 [[ $code2 == 2 ]] && grep -q "takes key=value" "$work/err2.txt" || { echo "--driver-param device gave $code2"; cat "$work/err2.txt"; exit 1; }
 

@@ -10,15 +10,12 @@
 #include "adom/pile.h"
 #include "adom/recorded_camera.h"
 #include "adom/render.h"
+#include "test_utilities/camera_conformance.h"
 #include "test_utilities/cli_run.h"
 #include "test_utilities/scenes.h"
 
 namespace adom {
 namespace {
-
-const Eigen::Vector3d kEye(2.5, 1.0, 1.5);  // sees all three boxes of support_and_lone_box
-
-Scene pile() { return testing::support_and_lone_box(); }
 
 std::shared_ptr<SimulatedWorld> world() {
   PhysicsParams physics;
@@ -40,11 +37,6 @@ std::string recording(const std::string& name) {
   return dir.string();
 }
 
-struct CameraCase {
-  std::string name;
-  std::function<std::unique_ptr<Camera>()> make;
-};
-
 std::vector<CameraCase> cameras() {
   return {
       {"simulated",
@@ -55,44 +47,6 @@ std::vector<CameraCase> cameras() {
        }},
       {"recorded", [] { return std::move(open_recorded_camera(recording("conf-cam"))).value(); }},
   };
-}
-
-void PrintTo(const CameraCase& c, std::ostream* os) { *os << c.name; }
-
-class CameraConformance : public ::testing::TestWithParam<CameraCase> {};
-
-TEST_P(CameraConformance, FramesFitTheModelAndShowThePile) {
-  const auto camera = GetParam().make();
-  const CameraModel m = camera->model();
-  ASSERT_TRUE(m.intrinsics.invalid_reason().empty());
-  EXPECT_TRUE((m.X_WC.linear().transpose() * m.X_WC.linear()).isIdentity(1e-9));
-  auto frame = camera->grab();
-  ASSERT_TRUE(frame) << frame.error();
-  EXPECT_EQ(frame->invalid_reason(m.intrinsics), "");
-  // Every measured pixel lies on the ground or on a box's surface (within the 0.2 mm of TUM
-  // depth units and a float's rounding).
-  const Scene s = pile();
-  int checked = 0;
-  for (int v = 0; v < frame->height; v += 7)
-    for (int u = 0; u < frame->width; u += 7) {
-      const float z = frame->depth[static_cast<size_t>(v) * frame->width + u];
-      if (z <= 0) continue;
-      const Eigen::Vector3d p = m.back_project(u, v, z);
-      double nearest = std::abs(p.z());
-      for (const Box& b : s.boxes) {
-        const Eigen::Vector3d q = b.rotation().transpose() * (p - b.position);
-        const Eigen::Vector3d out = (q.cwiseAbs() - b.half_size()).cwiseMax(0.0);
-        const double inside = (q.cwiseAbs() - b.half_size()).maxCoeff();
-        nearest = std::min(nearest, inside < 0 ? -inside : out.norm());
-      }
-      EXPECT_LT(nearest, 1e-3 * std::max(1.0f, z)) << u << "," << v;
-      ++checked;
-    }
-  EXPECT_GT(checked, 1000);
-  const DimensionTable table = *marker_table_for(s, kEye);
-  const auto seen = perceive(*frame, m, table);
-  ASSERT_TRUE(seen) << seen.error();
-  EXPECT_EQ(seen->boxes.size(), 3u);
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryCamera, CameraConformance, ::testing::ValuesIn(cameras()),

@@ -35,8 +35,9 @@ struct RigDrivers {
   Registry<ArmDriver> arms;
 };
 
-/// The built-in drivers: the arm "replay" (every removal succeeds). Cameras come from plug-ins
-/// (server/plugins/one_box_camera.cc is an example); recorded frames have their own rig.
+/// The built-in drivers: the arm "replay" (every removal succeeds) and the camera "kinect" (a
+/// Kinect v1 on libfreenect). More come from plug-ins (server/plugins/one_box_camera.cc is an
+/// example); recorded frames have their own rig.
 RigDrivers builtin_rig_drivers();
 
 inline constexpr int kRigPluginAbiVersion = 1;

@@ -2,12 +2,14 @@
 #include "cli/rig_commands.h"
 
 #include <filesystem>
+#include <functional>
 #include <iostream>
 
 #include "adom/io/gltf.h"
 #include "adom/io/png.h"
 #include "adom/io/proto.h"
 #include "adom/io/rig_files.h"
+#include "adom/kinect.h"
 #include "adom/observation.h"
 #include "adom/perception.h"
 #include "adom/picture.h"
@@ -96,37 +98,90 @@ int export_model(const RigCommands& c, const Scene& scene) {
   return 0;
 }
 
-// Frames of the simulated rig, each with its own noise draw, as a recording that a hardware
-// session replays with its dimension table (markers.json).
-int record(const RigCommands& c, const Scene& scene) {
+// The frames `adom record` and `adom perceive` read: the simulated rig over --scene (frame k with
+// its own noise draw), a recording (--recording) or a camera driver (--camera).
+struct FrameSource {
+  CameraModel camera;
+  std::optional<DimensionTable> table;  // the boxes' markers, when known
+  std::function<Result<Frame>(int)> grab;
+  std::unique_ptr<Camera> device;
+};
+
+FrameSource frame_source(const RigCommands& c, const Scene* scene) {
   if (c.noise != 0 && c.noise != 1) throw BadInput{"--noise is 0 (exact depth) or 1 (Kinect-like)"};
-  namespace fs = std::filesystem;
-  if (fs::exists(fs::path(c.out) / "associations.txt"))
-    throw BadInput{"--out: " + c.out + " holds a recording already; give a new folder"};
-  const CameraModel camera = need(scene_camera(scene, vector_option(c.viewpoint, "--viewpoint")));
-  const DimensionTable table = need(marker_table_for(scene, camera.position()));
-  for (int k = 0; k < c.frames; ++k) {
-    RenderOptions render;
-    render.depth_noise = c.noise ? kKinectDepthNoise : 0.0;
-    render.noise_seed = c.noise_seed + static_cast<uint64_t>(k);
-    Frame frame = render_frame(scene, camera, &table, render);
-    frame.timestamp = k / 30.0;
-    need(record_frame(c.out, camera, frame));
+  const int sources = (scene != nullptr) + !c.recording.empty() + !c.camera.name.empty();
+  if (sources != 1)
+    throw BadInput{
+        "say where the frames come from: --scene (the simulated rig), --recording or "
+        "--camera (one of them)"};
+  FrameSource source;
+  if (scene) {
+    source.camera = need(scene_camera(*scene, vector_option(c.viewpoint, "--viewpoint")));
+    source.table = need(marker_table_for(*scene, source.camera.position()));
+    source.grab = [&c, scene, camera = source.camera, table = *source.table](int k) {
+      RenderOptions render;
+      render.depth_noise = c.noise ? kKinectDepthNoise : 0.0;
+      render.noise_seed = c.noise_seed + static_cast<uint64_t>(k);
+      Frame frame = render_frame(*scene, camera, &table, render);
+      frame.timestamp = k / 30.0;
+      return Result<Frame>(std::move(frame));
+    };
+    return source;
   }
-  need(write_text_file((fs::path(c.out) / "markers.json").string(),
-                       io::to_json(io::to_proto(table))));
+  if (!c.viewpoint.empty())
+    throw BadInput{"--viewpoint places the simulated rig's camera (--scene)"};
+  source.device =
+      c.camera.name.empty() ? need(open_recorded_camera(c.recording)) : open_camera(c.camera);
+  source.camera = source.device->model();
+  std::string markers = c.markers;
+  if (markers.empty() && !c.recording.empty() &&
+      std::filesystem::exists(std::filesystem::path(c.recording) / "markers.json"))
+    markers = (std::filesystem::path(c.recording) / "markers.json").string();
+  if (!markers.empty()) source.table = need(io::load_dimension_table(markers));
+  source.grab = [device = source.device.get()](int) { return device->grab(); };
+  return source;
+}
+
+// Frames from any source as a recording hardware sessions replay (TUM RGB-D with camera.json)
+// or as a fakenect dump (INDEX.txt; camera.json beside it for --calibration), with markers.json
+// when the markers are known.
+int record(const RigCommands& c, const Scene* scene) {
+  namespace fs = std::filesystem;
+  if (c.record_format != "tum" && c.record_format != "fakenect")
+    throw BadInput{"--format is tum (the recordings sessions replay) or fakenect"};
+  const bool fakenect = c.record_format == "fakenect";
+  if (fs::exists(fs::path(c.out) / (fakenect ? "INDEX.txt" : "associations.txt")))
+    throw BadInput{"--out: " + c.out + " holds a recording already; give a new folder"};
+  FrameSource source = frame_source(c, scene);
+  for (int k = 0; k < c.frames; ++k) {
+    Result<Frame> frame = source.grab(k);
+    if (!frame && frame.code() == ErrorCode::kUnavailable && k > 0) {
+      std::cerr << "adom record: " << k << " frames written, the source has no more ("
+                << frame.error() << ")\n";
+      break;
+    }
+    if (fakenect)
+      need(write_fakenect_frame(c.out, need(std::move(frame)), k));
+    else
+      need(record_frame(c.out, source.camera, need(std::move(frame))));
+  }
+  if (fakenect)
+    need(write_text_file((fs::path(c.out) / "camera.json").string(),
+                         io::to_json(io::to_proto(source.camera))));
+  if (source.table)
+    need(write_text_file((fs::path(c.out) / "markers.json").string(),
+                         io::to_json(io::to_proto(*source.table))));
   return 0;
 }
 
-int perceive(const RigCommands& c, const Scene& scene) {
-  if (c.noise != 0 && c.noise != 1) throw BadInput{"--noise is 0 (exact depth) or 1 (Kinect-like)"};
-  const auto eye = vector_option(c.viewpoint, "--viewpoint");
-  const CameraModel camera = need(scene_camera(scene, eye));
-  const DimensionTable table = need(marker_table_for(scene, camera.position()));
-  RenderOptions render;
-  render.depth_noise = c.noise ? kKinectDepthNoise : 0.0;
-  render.noise_seed = c.noise_seed;
-  const Frame frame = render_frame(scene, camera, &table, render);
+int perceive(const RigCommands& c, const Scene* scene) {
+  if (!c.recording.empty()) throw BadInput{"adom perceive reads --scene or --camera"};
+  // With --camera the scene, if given, is the truth the errors are measured against.
+  FrameSource source = frame_source(c, c.camera.name.empty() ? scene : nullptr);
+  if (!source.table) throw BadInput{"--markers: the camera's boxes need their dimension table"};
+  const CameraModel& camera = source.camera;
+  const DimensionTable& table = *source.table;
+  const Frame frame = need(source.grab(0));
   PerceptionOptions options;
   options.inflate = c.inflate;
   const Perception perception = need(adom::perceive(frame, camera, table, options));
@@ -151,9 +206,10 @@ int perceive(const RigCommands& c, const Scene& scene) {
     o->set_id(b.box.id);
     *o->mutable_box() = io::to_proto(b.box);
     o->set_pixels(b.pixels);
-    const Box* truth = scene.find(b.box.id);
-    o->set_position_error((b.box.position - truth->position).norm());
-    o->set_orientation_error(box_orientation_error(*truth, b.box.orientation));
+    if (const Box* truth = scene ? scene->find(b.box.id) : nullptr) {
+      o->set_position_error((b.box.position - truth->position).norm());
+      o->set_orientation_error(box_orientation_error(*truth, b.box.orientation));
+    }
   }
   for (int id : perception.unseen) report.add_unseen(id);
   std::cout << io::to_json(report) << "\n";
@@ -193,7 +249,8 @@ void add_rig_commands(CLI::App& app, RigCommands& c) {
 
   c.perceive = app.add_subcommand(
       "perceive", "the simulated RGB-D camera's frames of a pile and the boxes perceived in them");
-  c.perceive->add_option("--scene", c.scene, "scene file (the truth)")->required();
+  c.perceive->add_option("--scene", c.scene,
+                         "scene file: the truth (the simulated rig looks at it unless --camera)");
   c.perceive
       ->add_option("--out", c.out,
                    "folder for colour.png, depth.png (16-bit, 5000/m), depth_colour.png (for "
@@ -204,13 +261,24 @@ void add_rig_commands(CLI::App& app, RigCommands& c) {
       "record",
       "the simulated rig's frames of a pile written as a TUM RGB-D recording (rgb/, depth/, "
       "associations.txt, camera.json) with its markers.json, for hardware sessions to replay");
-  c.record->add_option("--scene", c.scene, "scene file (the truth the camera looks at)")
-      ->required();
+  c.record->add_option("--scene", c.scene, "scene file: record the simulated rig looking at it");
+  c.record->add_option("--recording", c.recording, "record from a TUM recording's frames");
+  c.record
+      ->add_option("--format", c.record_format,
+                   "tum (rgb/, depth/, associations.txt, camera.json) or fakenect (INDEX.txt and "
+                   "PGM/PPM dumps, camera.json beside them: what libfreenect's fakenect replays)")
+      ->capture_default_str();
   c.record->add_option("--out", c.out, "a new folder for the recording")->required();
   c.record->add_option("--frames", c.frames, "frames, 1/30 s apart, each its own noise draw")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   for (CLI::App* a : {c.perceive, c.record}) {
+    a->add_option("--camera", c.camera.name, "frames from this camera driver (kinect)");
+    a->add_option("--camera-param", c.camera.params, "a driver setting, key=value (repeat)");
+    a->add_option("--calibration", c.camera.calibration,
+                  "camera.json (adom.v1.CameraInfo): the driver's intrinsics and pose");
+    a->add_option("--markers", c.markers,
+                  "markers.json: the dimension table of a camera's or recording's boxes");
     a->add_option("--noise", c.noise, "depth noise: 0 exact, 1 Kinect-like (1.425e-3 z^2)")
         ->capture_default_str();
     a->add_option("--noise-seed", c.noise_seed, "seed of the depth noise")
@@ -227,12 +295,15 @@ void add_rig_commands(CLI::App& app, RigCommands& c) {
 int run_rig_command(const RigCommands& c) {
   if (!c.perceive->parsed() && !c.record->parsed())
     check_writable(c.out, "--out");  // perceive's and record's --out are folders
-  const Scene scene = need(load_scene(c.scene));
-  (void)accept_input(check_input(scene), c.strict);  // a picture of it is still a picture
-  if (c.render->parsed()) return render(c, scene);
-  if (c.exporter->parsed()) return export_model(c, scene);
-  if (c.record->parsed()) return record(c, scene);
-  return perceive(c, scene);
+  std::optional<Scene> scene;
+  if (!c.scene.empty()) {
+    scene = need(load_scene(c.scene));
+    (void)accept_input(check_input(*scene), c.strict);  // a picture of it is still a picture
+  }
+  if (c.render->parsed()) return render(c, *scene);
+  if (c.exporter->parsed()) return export_model(c, *scene);
+  if (c.record->parsed()) return record(c, scene ? &*scene : nullptr);
+  return perceive(c, scene ? &*scene : nullptr);
 }
 
 }  // namespace adom::cli

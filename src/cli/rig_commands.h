@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "cli/camera_option.h"
+
 namespace adom::cli {
 
 struct RigCommands {
@@ -17,6 +19,9 @@ struct RigCommands {
   CLI::App* exporter = nullptr;  // `adom export`
   CLI::App* record = nullptr;
   int frames = 1;  // record: frames to write
+  std::string record_format = "tum";
+  std::string recording, markers;  // record's and perceive's other frame sources
+  CameraOption camera;
   std::string scene, out, format = "gltf";
   std::vector<double> viewpoint, direction;
   std::optional<int> highlight;

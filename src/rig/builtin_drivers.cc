@@ -1,16 +1,23 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "adom/pile.h"
 #include "adom/rig_drivers.h"
+#include "rig/kinect_camera.h"
 
 namespace adom {
 
-// No built-in camera here: the server's recorded frames go through RecordedRig, which confines
-// them to --recordings-dir; a camera driver taking any path from a client would not.
+// The server's recorded frames go through RecordedRig, which confines them to --recordings-dir;
+// a built-in camera takes no file path from a client (the kinect's settings are values, and a
+// fakenect replay is the server's FAKENECT_PATH).
 RigDrivers builtin_rig_drivers() {
   RigDrivers d;
   (void)d.arms.add(
       {"replay", "an arm for recorded frames: every removal succeeds",
        [](const DriverSettings&) -> Result<std::unique_ptr<Arm>> { return replay_arm(); }});
+  (void)d.cameras.add(
+      {"kinect",
+       "Kinect v1 on libfreenect (settings: pose=x,y,z,qw,qx,qy,qz or eye=,target=; index or "
+       "serial; depth=registered|disparity; fx, fy, cx, cy; timeout)",
+       open_kinect_camera});
   return d;
 }
 
