@@ -123,6 +123,12 @@ add_test(NAME runtime_packages
 set_tests_properties(runtime_packages PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "runtime packages: ")
 
 # docs/api.md is what the proto comments say (scripts/api-doc), and CITATION.cff names this version.
+# The experiment as a Slurm job array on a one-node cluster, merged, against the unsharded run.
+add_test(NAME slurm_experiment COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test-slurm ${CMAKE_BINARY_DIR})
+set_tests_properties(slurm_experiment PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77
+                     PASS_REGULAR_EXPRESSION "byte for byte")
+add_test(NAME k8s_manifest_valid COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/k8s_manifest_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(k8s_manifest_valid PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "k8s manifest: valid")
 add_test(NAME api_reference_in_sync
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/api-doc --check ${PROJECT_SOURCE_DIR}/docs/api.md)
 add_test(NAME citation_names_the_version
