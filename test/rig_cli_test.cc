@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "adom/io/png.h"
 #include "adom/io/rig_files.h"
+#include "adom/kinect.h"
 #include "adom/perception.h"
 #include "adom/recorded_camera.h"
 #include "adom/render.h"
@@ -114,6 +116,65 @@ TEST(RigCli, RecordWritesFramesARecordedRigReplays) {
   const auto again = adom(args);
   EXPECT_EQ(again.code, 2);
   EXPECT_NE(again.err.find("holds a recording already"), std::string::npos) << again.err;
+}
+
+// adom record from a recording: a copy frame for frame (TUM to TUM), and a fakenect dump whose
+// disparity gives back each depth within half a step (kinect.h) and whose colour is exact.
+TEST(RigCli, RecordCopiesARecordingAsTumAndAsAFakenectDump) {
+  const auto dir = scratch() / "rerecord";
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(adom("record --scene " + fig10b_file() + kCamera + " --noise 1 --frames 2 --out " +
+                 (dir / "first").string())
+                .code,
+            0);
+  const auto copy = adom("record --recording " + (dir / "first").string() + " --frames 2 --out " +
+                         (dir / "copy").string());
+  ASSERT_EQ(copy.code, 0) << copy.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "copy/markers.json"));  // the recording's own
+  const auto dump = adom("record --recording " + (dir / "first").string() +
+                         " --format fakenect --frames 2 --out " + (dir / "dump").string());
+  ASSERT_EQ(dump.code, 0) << dump.err;
+  EXPECT_EQ(*check_fakenect_dump((dir / "dump").string()), 2);
+  auto first = open_recorded_camera((dir / "first").string());
+  auto second = open_recorded_camera((dir / "copy").string());
+  ASSERT_TRUE(first && second);
+  std::ifstream index(dir / "dump/INDEX.txt");
+  for (int k = 0; k < 2; ++k) {
+    auto a = (*first)->grab();
+    auto b = (*second)->grab();
+    ASSERT_TRUE(a && b);
+    EXPECT_EQ(a->rgb, b->rgb);
+    EXPECT_EQ(a->depth, b->depth);
+    EXPECT_EQ(a->timestamp, b->timestamp);
+    // The dump's pair k, read back by hand: header line, then the raw bytes.
+    std::string depth_name, colour_name;
+    std::getline(index, depth_name);
+    std::getline(index, colour_name);
+    std::ifstream d(dir / "dump" / depth_name, std::ios::binary), c(dir / "dump" / colour_name);
+    std::string header;
+    std::getline(d, header);
+    EXPECT_EQ(header, "P5 640 480 65535");
+    std::vector<uint16_t> disparity(a->depth.size());
+    d.read(reinterpret_cast<char*>(disparity.data()), disparity.size() * 2);
+    std::getline(c, header);
+    std::vector<uint8_t> rgb(a->rgb.size());
+    c.read(reinterpret_cast<char*>(rgb.data()), rgb.size());
+    EXPECT_EQ(rgb, a->rgb);
+    for (size_t i = 0; i < disparity.size(); ++i)
+      if (a->depth[i] >= 0.4f && a->depth[i] <= 10.0f)
+        ASSERT_LE(std::abs(kinect_depth(disparity[i]) - a->depth[i]),
+                  kinect_depth_error(a->depth[i]) + 1e-6);
+      else
+        ASSERT_EQ(disparity[i], kKinectNoDisparity);
+  }
+  const auto both = adom("record --scene " + fig10b_file() + " --recording " +
+                         (dir / "first").string() + " --out " + (dir / "x").string());
+  EXPECT_EQ(both.code, 2);
+  EXPECT_NE(both.err.find("one of them"), std::string::npos) << both.err;
+  const auto format =
+      adom("record --scene " + fig10b_file() + " --format png --out " + (dir / "y").string());
+  EXPECT_EQ(format.code, 2);
+  EXPECT_NE(format.err.find("--format is tum"), std::string::npos) << format.err;
 }
 
 TEST(RigCli, SelectOnPerceivedKnowledge) {
