@@ -317,5 +317,40 @@ TEST(PoseUncertainty, KeepsAContactPossibleWithinItAsUncertain) {
   }
 }
 
+// A contact's patch does not grow with the uncertainty of some other box of the pile (pile 230 of
+// the 500: a box seen by 87 pixels widened every patch by 5 cm a side, and a box overhanging its
+// support looked balanced). Boxes 1 and 2 are seen well, box 2 on box 1; box 3, far off, is seen
+// by 5 pixels. Box 2's patch on box 1 is the one found at the contact tolerance: within box 2's
+// 0.3 m footprint and the tolerance's half inflation, |x|, |y| <= 0.155. An uncertain contact's
+// patch (box 4 hovering 2 cm over the ground, seen by 10 pixels) is found at its own gap.
+TEST(PoseUncertainty, APatchIsFoundAtItsOwnPairsGapNotThePilesWidest) {
+  Perception p;
+  p.boxes.push_back({aligned_box(1, Eigen::Vector3d::Constant(0.4), 0, 0, 0), 40000, 0.0});
+  p.boxes.push_back({aligned_box(2, Eigen::Vector3d::Constant(0.3), 0, 0, 0.4), 40000, 0.0});
+  p.boxes.push_back({aligned_box(3, Eigen::Vector3d::Constant(0.3), 3, 0, 0), 5, 0.0});
+  p.boxes.push_back({aligned_box(4, Eigen::Vector3d::Constant(0.2), -3, 0, 0.02), 10, 0.0});
+  const Frame none;
+  const Observation obs =
+      perceived_observation(p, {{&none, CameraModel{}}}, {}, kDefaultFriction, {});
+  ASSERT_GT(obs.boxes[2].pose_uncertainty, 0.05);  // so the search reaches 10 cm
+  const auto find = [](const ObservedBox& b, int other) {
+    return *std::find_if(b.contacts.begin(), b.contacts.end(),
+                         [other](const Contact& c) { return c.other == other; });
+  };
+  const Contact on_1 = find(obs.boxes[1], 1);
+  EXPECT_FALSE(on_1.uncertain);
+  ASSERT_EQ(on_1.points.size(), 4u);
+  for (const Eigen::Vector3d& q : on_1.points) {
+    EXPECT_LE(std::abs(q.x()), 0.155 + 1e-9);
+    EXPECT_LE(std::abs(q.y()), 0.155 + 1e-9);
+  }
+  const Contact hover = find(obs.boxes[3], kGroundId);
+  EXPECT_TRUE(hover.uncertain);
+  for (const Eigen::Vector3d& q : hover.points) {
+    EXPECT_LE(std::abs(q.x() + 3), 0.1 + 0.01 + 1e-6);
+    EXPECT_LE(std::abs(q.y()), 0.1 + 0.01 + 1e-6);
+  }
+}
+
 }  // namespace
 }  // namespace adom

@@ -60,21 +60,47 @@ Scene Observation::as_scene() const {
   return s;
 }
 
+namespace {
+
+// The patch of a contact found at a wider reach, found again at the gap its own pair has: the
+// finder inflates the boxes by half its tolerance, so a patch found at the widest uncertainty in
+// the pile reaches that far past the faces that touch.
+Contact patch_at_own_gap(const Scene& scene, size_t box, const Contact& wide, double tolerance) {
+  Scene pair;
+  pair.walls = scene.walls;
+  pair.boxes.push_back(scene.boxes[box]);
+  if (wide.other > 0)
+    for (const Box& b : scene.boxes)
+      if (b.id == wide.other) pair.boxes.push_back(b);
+  const double gap = std::max(tolerance, -wide.depth + 1e-6);
+  const std::vector<BoxContacts> found = find_contacts(pair, gap);
+  for (const Contact& c : found[0].contacts)
+    if (c.other == wide.other) return c;
+  return wide;  // not found again (cannot happen at a wider reach): keep what was found
+}
+
+}  // namespace
+
 void infer_contacts(Observation& observation, double tolerance) {
   double widest = 0.0;
   for (const ObservedBox& b : observation.boxes) widest = std::max(widest, b.pose_uncertainty);
   const double reach = std::min(kMaxContactReach, tolerance + 2.0 * widest);
-  const std::vector<BoxContacts> contacts = find_contacts(observation.as_scene(), reach);
+  const Scene scene = observation.as_scene();
+  const std::vector<BoxContacts> sure = find_contacts(scene, tolerance);
+  const std::vector<BoxContacts> maybe = reach > tolerance ? find_contacts(scene, reach) : sure;
   for (size_t i = 0; i < observation.boxes.size(); ++i) {
     ObservedBox& box = observation.boxes[i];
-    box.contacts.clear();
-    for (Contact c : contacts[i].contacts) {
+    box.contacts = sure[i].contacts;
+    for (const Contact& c : maybe[i].contacts) {
+      const auto same = [&](const Contact& s) { return s.other == c.other; };
+      if (std::any_of(box.contacts.begin(), box.contacts.end(), same)) continue;
       const ObservedBox* other = c.other > 0 ? observation.find(c.other) : nullptr;
       const double allowed =
           tolerance + box.pose_uncertainty + (other ? other->pose_uncertainty : 0.0);
       if (-c.depth > allowed) continue;
-      c.uncertain = -c.depth > tolerance;
-      box.contacts.push_back(std::move(c));
+      Contact possible = patch_at_own_gap(scene, i, c, tolerance);
+      possible.uncertain = true;
+      box.contacts.push_back(std::move(possible));
     }
   }
 }
