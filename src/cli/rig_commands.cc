@@ -247,8 +247,9 @@ void add_rig_commands(CLI::App& app, RigCommands& c) {
   c.exporter->add_option("--format", c.format, "gltf")->capture_default_str();
   c.exporter->add_option("--out", c.out, "*.glb (binary glTF) or *.gltf (text)")->required();
 
-  c.perceive = app.add_subcommand(
-      "perceive", "the simulated RGB-D camera's frames of a pile and the boxes perceived in them");
+  c.perceive = app.add_subcommand("perceive",
+                                  "a frame of the simulated RGB-D camera (or of a camera driver) "
+                                  "and the boxes perceived in it");
   c.perceive->add_option("--scene", c.scene,
                          "scene file: the truth (the simulated rig looks at it unless --camera)");
   c.perceive
@@ -259,8 +260,8 @@ void add_rig_commands(CLI::App& app, RigCommands& c) {
       ->required();
   c.record = app.add_subcommand(
       "record",
-      "the simulated rig's frames of a pile written as a TUM RGB-D recording (rgb/, depth/, "
-      "associations.txt, camera.json) with its markers.json, for hardware sessions to replay");
+      "frames of the simulated rig (--scene), a recording or a camera driver, written as a TUM "
+      "RGB-D recording hardware sessions replay or as a fakenect dump, with markers.json");
   c.record->add_option("--scene", c.scene, "scene file: record the simulated rig looking at it");
   c.record->add_option("--recording", c.recording, "record from a TUM recording's frames");
   c.record
