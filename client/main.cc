@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
                     "hardware, recorded or driver: the dimension table (JSON, adom perceive's "
                     "markers.json)");
     cmd->add_option("--driver", o.driver,
-                    "hardware: the camera driver of the server's plug-ins (`info` lists them)");
+                    "hardware: the camera driver (kinect, or a plug-in's; `info` lists them)");
     cmd->add_option("--arm", o.arm, "hardware, --driver: the arm driver")->capture_default_str();
     cmd->add_option("--driver-param", o.driver_params,
                     "hardware, --driver: a driver setting key=value, passed to camera and arm "
