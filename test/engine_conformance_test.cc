@@ -52,6 +52,25 @@ class Engine : public ::testing::TestWithParam<std::string> {
   }
 };
 
+// An interval under half a fixed step still advances (by one step): a settle whose check interval
+// is shorter than the engine's step (timestep 0.01 s, checks every 1 ms) once never advanced and
+// never ended, wedging a core.
+TEST_P(Engine, AnIntervalUnderHalfAStepStillAdvancesAndASettleOnItEnds) {
+  PhysicsParams p = params();
+  if (fixed_step() > 0) p.config["timestep"] = 0.01;
+  const Scene box = single(aligned_box(1, {0.4, 0.3, 0.2}, 0, 0, 0.05));
+  auto sim = start_simulation(box, p);
+  ASSERT_TRUE(sim) << sim.error();
+  (*sim)->advance(1e-3);
+  EXPECT_GT((*sim)->time(), 0.0);
+  EXPECT_LE((*sim)->time(), fixed_step() > 0 ? 0.01 + 1e-12 : 1e-3 + 1e-12);
+  p.rest.check_interval = 1e-3;
+  p.rest.max_time = 2.0;
+  const SettleOutcome out = settle(box, p);
+  EXPECT_TRUE(out.rest);  // dropped 5 cm, it lands and rests well within max_time
+  EXPECT_LT(out.time, 2.0);
+}
+
 TEST_P(Engine, BoxRestingOnTheGroundDriftsLessThanAMillimetreInFiveSeconds) {
   const Box b = aligned_box(1, {0.4, 0.3, 0.2}, 0.5, -0.2, 0.0);
   const Scene after = advanced(single(b), 5.0);

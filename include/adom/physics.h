@@ -63,7 +63,8 @@ std::vector<std::pair<std::string, double>> physics_param_list(const PhysicsPara
 class Simulation {
  public:
   virtual ~Simulation() = default;
-  /// Advances by dt s, or less once the stop condition fired (see stop_when).
+  /// Advances by dt s (a fixed-step engine: the whole steps nearest dt, at least one when dt > 0),
+  /// or less once the stop condition fired (see stop_when).
   virtual void advance(double dt) = 0;   // s
   virtual double time() const = 0;       // s since start
   virtual Scene scene() const = 0;       // the boxes where they are now

@@ -150,6 +150,7 @@ class MujocoSimulation final : public Simulation {
   }
 
   void advance(double dt) override {
+    if (!(dt > 0.0)) return;
     const double end = data_->time + dt;
     const double h = model_->opt.timestep;
     // A step that overflowed the contact buffers dropped contacts: grow them and redo the
@@ -158,11 +159,13 @@ class MujocoSimulation final : public Simulation {
         qvel(data_->qvel, data_->qvel + model_->nv);
     const double start = data_->time;
     for (;;) {
-      while (data_->time < end - 0.5 * h) {
+      // At least one step: an interval under half a step would otherwise never advance, and a
+      // loop that waits for the time to pass would never end.
+      do {
         mj_step(model_, data_);
         ++steps_;
         if (poll_stop()) return;
-      }
+      } while (data_->time < end - 0.5 * h);
       if (data_->warning[mjWARN_BADQACC].number || data_->warning[mjWARN_BADQPOS].number ||
           data_->warning[mjWARN_BADQVEL].number)
         throw std::runtime_error(

@@ -117,11 +117,14 @@ class OdeSimulation final : public Simulation {
 
   void advance(double dt) override {
     init_ode();  // this thread may not be the one that started the simulation
+    if (!(dt > 0.0)) return;
     const double end = time_ + dt;
-    while (time_ < end - 0.5 * h_) {
+    // At least one step: an interval under half a step would otherwise never advance, and a
+    // loop that waits for the time to pass would never end.
+    do {
       step();
       if (poll_stop()) return;
-    }
+    } while (time_ < end - 0.5 * h_);
   }
 
   double time() const override { return time_; }
