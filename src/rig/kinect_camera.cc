@@ -108,7 +108,7 @@ Result<KinectSettings> parse(const DriverSettings& s, bool fakenect) {
     const Eigen::Quaterniond q(p[3], p[4], p[5], p[6]);
     if (std::abs(q.norm() - 1.0) > 1e-6)
       return Error{"kinect setting pose: the quaternion qw,qx,qy,qz must have unit length"};
-    k.model.X_WC = Eigen::Translation3d(p[0], p[1], p[2]) * q;
+    k.model.X_WC = Eigen::Translation3d(p[0], p[1], p[2]) * q.normalized();
   } else {
     if (!s.count("eye") || !s.count("target")) return Error{"kinect: eye needs target, and back"};
     auto eye = numbers(s, "eye", 3);
