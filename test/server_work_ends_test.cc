@@ -137,6 +137,24 @@ TEST(WorkEnds, StiffPhysicsStopsAtTheDeadlineAndTheCoreGoesIdle) {
   EXPECT_TRUE(rpc(*server.stub, &Stub::Observe, look, seen, std::chrono::seconds(2)).ok());
 }
 
+// The server fuzzer's case: a check interval under half a fixed step once took no step at all,
+// so the scene's certificate never ended, never polled its deadline, and held a core for good.
+// Now the session is made (each check takes one 10 ms step) and the server goes idle after.
+TEST(WorkEnds, ACheckIntervalUnderHalfAStepEndsOnEveryFixedStepEngine) {
+  Binary server;
+  for (const std::string engine : {"mujoco", "ode"}) {
+    v1::CreateSessionResponse res;
+    const grpc::Status s = rpc(*server.stub, &Stub::CreateSession,
+                               with_physics(testing::support_and_lone_box(),
+                                            {{"timestep", 0.01}, {"check_interval", 1e-3}}, engine),
+                               res, std::chrono::seconds(10));
+    EXPECT_TRUE(s.ok()) << engine << ": " << s.error_message();
+    EXPECT_TRUE(res.input_at_rest()) << engine;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_LT(server.cpu_over(1.0), 0.3) << "a call went on after it answered";
+}
+
 TEST(WorkEnds, StiffDbaAndAStiffGenerationStopAtTheirDeadlines) {
   Binary server;
   const std::string id = stiff_session(*server.stub);
