@@ -7,6 +7,7 @@
 #include "adom/io/proto.h"
 #include "adom/io/rig_files.h"
 #include "adom/params.h"
+#include "adom/rig_drivers.h"
 #include "adom/scene_io.h"
 
 namespace adom::client {
@@ -40,12 +41,11 @@ void set_rig(v1::CreateSessionRequest& req, const Options& o) {
     v1::DriverRig* rig = req.mutable_rig()->mutable_driver();
     rig->set_camera(o.driver);
     rig->set_arm(o.arm);
-    for (const std::string& p : o.driver_params) {
-      const size_t eq = p.find('=');
-      if (eq == 0 || eq == std::string::npos)
-        throw CLI::ValidationError("--driver-param", "takes key=value, not '" + p + "'");
-      (*rig->mutable_settings())[p.substr(0, eq)] = p.substr(eq + 1);
-    }
+    DriverSettings settings;
+    for (const std::string& p : o.driver_params)
+      if (auto added = add_driver_setting(p, settings); !added)
+        throw CLI::ValidationError("--driver-param", added.error());
+    rig->mutable_settings()->insert(settings.begin(), settings.end());
     *rig->mutable_table() = table_of(o, "a driver's boxes");
     req.mutable_rig()->set_refine_poses(o.refine_poses);
     return;

@@ -12,6 +12,7 @@
 
 #include "adom/camera.h"
 #include "adom/result.h"
+#include "adom/rig_drivers.h"
 
 namespace adom {
 
@@ -28,6 +29,10 @@ uint16_t kinect_disparity(float depth);
 /// The largest gap between `depth` and kinect_depth(kinect_disparity(depth)): half the distance
 /// between the two disparity levels around it, about 1.5e-3 z^2 (3.5 mm at 1.5 m).
 double kinect_depth_error(double depth);
+
+/// The kinect driver's settings that place it as `camera`: fx, fy, cx, cy and
+/// pose=x,y,z,qw,qx,qy,qz, each to full double precision (the driver reads back the same model).
+DriverSettings kinect_placement(const CameraModel& camera);
 
 /// Writes `frame` (640x480) as the next depth and colour pair of a fakenect dump in `folder`
 /// (created if need be), appending to its INDEX.txt; `index` numbers the pair (TIME = timestamp,

@@ -18,6 +18,9 @@ namespace adom {
 
 using DriverSettings = std::map<std::string, std::string>;
 
+/// Adds one "key=value" setting (a flag's text) to `settings`; fails on text without a key.
+Result<bool> add_driver_setting(const std::string& text, DriverSettings& settings);
+
 struct CameraDriver {
   std::string name;  // lower case, unique
   std::string description;

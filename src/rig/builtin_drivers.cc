@@ -5,6 +5,13 @@
 
 namespace adom {
 
+Result<bool> add_driver_setting(const std::string& text, DriverSettings& settings) {
+  const size_t eq = text.find('=');
+  if (eq == 0 || eq == std::string::npos) return Error{"takes key=value, not '" + text + "'"};
+  settings[text.substr(0, eq)] = text.substr(eq + 1);
+  return true;
+}
+
 // The server's recorded frames go through RecordedRig, which confines them to --recordings-dir;
 // a built-in camera takes no file path from a client (the kinect's settings are values, and a
 // fakenect replay is the server's FAKENECT_PATH).

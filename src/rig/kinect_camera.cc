@@ -3,10 +3,10 @@
 
 #include <dlfcn.h>
 #include <libfreenect.h>
-#include <libfreenect_registration.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <set>
@@ -128,6 +128,12 @@ Result<KinectSettings> parse(const DriverSettings& s, bool fakenect) {
   return k;
 }
 
+std::string number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
 class KinectCamera final : public Camera {
  public:
   KinectCamera(KinectSettings settings, std::string device)
@@ -236,6 +242,20 @@ class KinectCamera final : public Camera {
 };
 
 }  // namespace
+
+DriverSettings kinect_placement(const CameraModel& camera) {
+  const Intrinsics& k = camera.intrinsics;
+  const Eigen::Vector3d p = camera.X_WC.translation();
+  const Eigen::Quaterniond q(camera.X_WC.linear());
+  std::string pose;
+  for (double x : {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()})
+    pose += (pose.empty() ? "" : ",") + number(x);
+  return {{"fx", number(k.fx)},
+          {"fy", number(k.fy)},
+          {"cx", number(k.cx)},
+          {"cy", number(k.cy)},
+          {"pose", pose}};
+}
 
 Result<std::unique_ptr<Camera>> open_kinect_camera(const DriverSettings& settings) {
   const bool fakenect = replaying_fakenect();
