@@ -29,12 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
-
 // Nearer than the conformance suite's kEye (2.9 m, where a disparity step is 27 mm): 1.2-1.7 m
 // from the boxes, a Kinect's working distance for a pile on a table.
 const Eigen::Vector3d kNear(1.2, 0.8, 1.0);
@@ -50,11 +44,7 @@ Frame exact_frame(const Eigen::Vector3d& eye = kNear) {
 
 // The settings that place the driver's camera where the simulated rig's is.
 DriverSettings rig_settings(const Eigen::Vector3d& eye = kNear) {
-  const CameraModel m = rig_camera(eye);
-  const Eigen::Vector3d p = m.X_WC.translation();
-  const Eigen::Quaterniond q(m.X_WC.linear());
-  return {{"pose", number(p.x()) + "," + number(p.y()) + "," + number(p.z()) + "," + number(q.w()) +
-                       "," + number(q.x()) + "," + number(q.y()) + "," + number(q.z())}};
+  return kinect_placement(rig_camera(eye));
 }
 
 // A new dump folder holding `frames` copies of the exact frame, named in FAKENECT_PATH.
@@ -282,16 +272,6 @@ TEST(KinectCli, RecordAFakenectDumpThenPerceiveItThroughTheDriver) {
       << unknown.err;
 }
 
-// stdout of a shell command, and its exit status.
-std::pair<std::string, int> run(const std::string& command) {
-  std::string out;
-  FILE* p = popen(command.c_str(), "r");
-  char buf[4096];
-  for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
-  const int status = pclose(p);
-  return {out, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
-}
-
 // A hardware session on the kinect driver, asked for by adom-client: the server sees the
 // replayed pile's three boxes and clears it with the replay arm.
 TEST(KinectServer, AClientsHardwareSessionSeesThePileThroughTheDriver) {
@@ -302,23 +282,26 @@ TEST(KinectServer, AClientsHardwareSessionSeesThePileThroughTheDriver) {
   ASSERT_GT(server.port, 0);
   const std::string client =
       std::string(ADOM_CLIENT) + " --server 127.0.0.1:" + std::to_string(server.port) + " ";
-  const auto [info, info_code] = run(client + "info");
-  EXPECT_NE(info.find("\"kinect\""), std::string::npos) << info;
-  auto [id, code] = run(client + "create --backend hardware --driver kinect --driver-param pose=" +
-                        rig_settings().at("pose") + " --table " + (dir / "markers.json").string());
-  ASSERT_EQ(code, 0);
-  id.erase(id.find_last_not_of("\n") + 1);
-  const auto [seen, seen_code] = run(client + "observe --session " + id);
-  EXPECT_EQ(seen_code, 0);
+  const auto info = testing::run(client + "info");
+  EXPECT_NE(info.out.find("\"kinect\""), std::string::npos) << info.out;
+  const auto made =
+      testing::run(client + "create --backend hardware --driver kinect --driver-param pose=" +
+                   rig_settings().at("pose") + " --table " + (dir / "markers.json").string());
+  ASSERT_EQ(made.code, 0) << made.err;
+  const std::string id = made.out.substr(0, made.out.find_last_not_of("\n") + 1);
+  const auto seen = testing::run(client + "observe --session " + id);
+  EXPECT_EQ(seen.code, 0) << seen.err;
   int boxes = 0;
-  for (size_t at = 0; (at = seen.find("\"visibleVertices\"", at)) != std::string::npos; ++at)
+  for (size_t at = 0; (at = seen.out.find("\"visibleVertices\"", at)) != std::string::npos; ++at)
     ++boxes;
-  EXPECT_EQ(boxes, 3) << seen;
-  const auto [bad, bad_code] =
-      run(client + "create --backend hardware --driver kinect --driver-param colour=red --table " +
-          (dir / "markers.json").string() + " 2>&1");
-  EXPECT_EQ(bad_code, 2);
-  EXPECT_NE(bad.find("no setting 'colour'"), std::string::npos) << bad;
+  EXPECT_EQ(boxes, 3) << seen.out;
+  const auto bad =
+      testing::run(client +
+                   "create --backend hardware --driver kinect --driver-param colour=red "
+                   "--table " +
+                   (dir / "markers.json").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("no setting 'colour'"), std::string::npos) << bad.err;
   kill(server.pid, SIGTERM);
   double seconds = 0;
   EXPECT_EQ(testing::wait_exit(server.pid, 30, seconds), 0);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// Runs the `adom` binary the way a script does: stdout, stderr and the exit code.
+// Runs the `adom` binary (or any command) the way a script does: stdout, stderr and the exit
+// code.
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -24,9 +25,10 @@ inline std::filesystem::path scratch() {
   return dir;
 }
 
-inline CliRun adom(const std::string& args) {
+/// A shell command's stdout, stderr and exit code.
+inline CliRun run(const std::string& command) {
   const auto err_file = scratch() / "stderr.txt";
-  const std::string cmd = std::string(ADOM_CLI) + " " + args + " 2>" + err_file.string();
+  const std::string cmd = command + " 2>" + err_file.string();
   CliRun r{0, "", ""};
   FILE* p = popen(cmd.c_str(), "r");
   char buf[4096];
@@ -37,5 +39,7 @@ inline CliRun adom(const std::string& args) {
   r.err = *read_text_file(err_file.string());
   return r;
 }
+
+inline CliRun adom(const std::string& args) { return run(std::string(ADOM_CLI) + " " + args); }
 
 }  // namespace adom::testing
