@@ -175,7 +175,6 @@ int record(const RigCommands& c, const Scene* scene) {
 }
 
 int perceive(const RigCommands& c, const Scene* scene) {
-  if (!c.recording.empty()) throw BadInput{"adom perceive reads --scene or --camera"};
   // With --camera the scene, if given, is the truth the errors are measured against.
   FrameSource source = frame_source(c, c.camera.name.empty() ? scene : nullptr);
   if (!source.table) throw BadInput{"--markers: the camera's boxes need their dimension table"};
