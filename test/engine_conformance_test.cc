@@ -12,6 +12,7 @@
 #include "adom/contacts.h"
 #include "adom/physics.h"
 #include "adom/removal.h"
+#include "adom/statics.h"
 #include "test_utilities/scenes.h"
 
 namespace adom {
@@ -69,6 +70,11 @@ TEST_P(Engine, AnIntervalUnderHalfAStepStillAdvancesAndASettleOnItEnds) {
   const SettleOutcome out = settle(box, p);
   EXPECT_TRUE(out.rest);  // dropped 5 cm, it lands and rests well within max_time
   EXPECT_LT(out.time, 2.0);
+  // The rest it reports, checked apart from the engine: flat on the ground at half its height
+  // (analytic, within the contact's few-mm sink at this coarse step), and in static balance.
+  ASSERT_EQ(out.scene.boxes.size(), 1u);
+  EXPECT_NEAR(out.scene.boxes[0].position.z(), 0.1, 5e-3);
+  EXPECT_TRUE(static_equilibrium(out.scene).balanced());
 }
 
 TEST_P(Engine, BoxRestingOnTheGroundDriftsLessThanAMillimetreInFiveSeconds) {
