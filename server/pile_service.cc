@@ -111,6 +111,8 @@ Status PileService::call(const char* name, grpc::ServerContext* ctx, const std::
     } catch (const std::bad_alloc&) {
       status = Status(StatusCode::RESOURCE_EXHAUSTED,
                       "the server ran out of memory for this call; try a smaller one");
+    } catch (const SimulationDiverged& e) {  // the session's physics, not the server
+      status = Status(StatusCode::INVALID_ARGUMENT, e.what());
     } catch (const std::exception& e) {
       status = Status(StatusCode::INTERNAL, std::string("internal error: ") + e.what());
     }

@@ -50,6 +50,21 @@ TEST(Cli, RemoveReportsTheDocumentedKeys) {
   EXPECT_GT(parsed.max_du(), 100.0);  // box 2 (41.4 kg) falls 0.4 m: 162 J
 }
 
+// Physics that diverges on the pile is the caller's choice: exit 2 and the reason, as for any
+// bad input, not "failed" (exit 1, adom's own failure).
+TEST(Cli, PhysicsThatDivergesExitsTwoWithTheReason) {
+  std::string physics;
+  for (const auto& [key, value] : testing::kDivergingSimbodyPhysics) {
+    char kv[96];
+    std::snprintf(kv, sizeof kv, " --physics %s=%.17g", key.c_str(), value);
+    physics += kv;
+  }
+  const CliRun r =
+      adom("remove --scene " + support_scene() + " --object 2 --engine simbody" + physics);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("diverged"), std::string::npos) << r.err;
+}
+
 TEST(Cli, ContactsReportsTheDocumentedKeys) {
   const CliRun r = adom("contacts --scene " + support_scene());
   ASSERT_EQ(r.code, 0) << r.err;

@@ -155,6 +155,28 @@ TEST(WorkEnds, ACheckIntervalUnderHalfAStepEndsOnEveryFixedStepEngine) {
   EXPECT_LT(server.cpu_over(1.0), 0.3) << "a call went on after it answered";
 }
 
+// The server fuzzer's case (2026-12-19): physics on which Simbody's integrator gives up (a NaN
+// inertia) was answered INTERNAL, as if the server had failed. It is the request's physics:
+// INVALID_ARGUMENT with the reason, and the session's pile is unchanged.
+TEST(WorkEnds, PhysicsThatDivergesIsRefusedAndChangesNothing) {
+  Binary server;
+  v1::CreateSessionResponse made;
+  ASSERT_TRUE(rpc(*server.stub, &Stub::CreateSession,
+                  with_physics(testing::support_and_lone_box(), testing::kDivergingSimbodyPhysics),
+                  made, std::chrono::seconds(20))
+                  .ok());
+  v1::RemoveObjectResponse res;
+  const grpc::Status s = rpc(*server.stub, &Stub::RemoveObject, removal(made.session_id(), 2), res,
+                             std::chrono::seconds(20));
+  EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT) << s.error_message();
+  EXPECT_NE(s.error_message().find("diverged"), std::string::npos) << s.error_message();
+  v1::GetSceneRequest get;
+  get.set_session_id(made.session_id());
+  v1::GetSceneResponse scene;
+  ASSERT_TRUE(rpc(*server.stub, &Stub::GetScene, get, scene).ok());
+  EXPECT_EQ(scene.scene().objects_size(), 3);
+}
+
 TEST(WorkEnds, StiffDbaAndAStiffGenerationStopAtTheirDeadlines) {
   Binary server;
   const std::string id = stiff_session(*server.stub);

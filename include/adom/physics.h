@@ -9,6 +9,7 @@
 
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -58,6 +59,14 @@ Result<bool> set_physics_param(PhysicsParams& params, const std::string& key, do
 /// Every parameter with the value in force, defaults filled in: rest criteria first, then the
 /// engine's config in its declared order. What experiment manifests record. params must be valid.
 std::vector<std::pair<std::string, double>> physics_param_list(const PhysicsParams& params);
+
+/// What a Simulation throws when its state stops being finite or its integrator gives up: the
+/// physics parameters are too coarse or too stiff for the scene. The request's fault, not adom's:
+/// the server answers INVALID_ARGUMENT, the CLI exits 2, each with this sentence.
+class SimulationDiverged : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// A running simulation of a scene. Not thread-safe; make one per thread.
 class Simulation {

@@ -367,6 +367,10 @@ int main(int argc, char** argv) {
     adom::cli::end_progress_line();
     std::cerr << "adom: " << e.message << "\n";
     return 2;
+  } catch (const adom::SimulationDiverged& e) {  // the physics asked for: bad input
+    adom::cli::end_progress_line();
+    std::cerr << "adom: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     adom::cli::end_progress_line();
     std::cerr << "adom: failed: " << e.what() << "\n";

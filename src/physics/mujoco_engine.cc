@@ -168,7 +168,7 @@ class MujocoSimulation final : public Simulation {
       } while (data_->time < end - 0.5 * h);
       if (data_->warning[mjWARN_BADQACC].number || data_->warning[mjWARN_BADQPOS].number ||
           data_->warning[mjWARN_BADQVEL].number)
-        throw std::runtime_error(
+        throw SimulationDiverged(
             "mujoco: the simulation diverged (bad accelerations); try a smaller timestep");
       if (!data_->warning[mjWARN_CONTACTFULL].number && !data_->warning[mjWARN_CNSTRFULL].number)
         return;

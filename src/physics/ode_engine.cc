@@ -199,7 +199,7 @@ class OdeSimulation final : public Simulation {
     ++steps_;
     for (dBodyID b : bodies_)
       if (!std::isfinite(dBodyGetPosition(b)[2]) || !std::isfinite(dBodyGetLinearVel(b)[2]))
-        throw std::runtime_error(
+        throw SimulationDiverged(
             "ode: the simulation diverged (non-finite state); try a smaller timestep");
   }
 

@@ -3,6 +3,7 @@
 
 #include <Simbody.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace adom::physics {
@@ -128,7 +129,9 @@ void RigidSystem::advance_to(double time, const std::function<bool()>& stopped) 
     }
   } catch (const std::exception& e) {
     // Simbody's exception types stay inside this translation unit.
-    throw std::runtime_error(std::string("the physics integration failed: ") + e.what());
+    std::string what = e.what();
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    throw std::runtime_error("the simulation diverged (" + what + ")");
   }
 }
 

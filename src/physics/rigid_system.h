@@ -28,7 +28,8 @@ class RigidSystem {
   RigidSystem(const RigidSystem&) = delete;
   RigidSystem& operator=(const RigidSystem&) = delete;
 
-  /// Integrates to `time` (s), or until `stopped` (polled after every step) returns true.
+  /// Integrates to `time` (s), or until `stopped` (polled after every step) returns true. Throws
+  /// std::runtime_error when the integrator gives up (a state no longer finite).
   void advance_to(double time, const std::function<bool()>& stopped);
   double time() const;  // s
   std::vector<BodyState> states() const;

@@ -55,7 +55,12 @@ class SimbodySimulation final : public Simulation {
       empty_time_ += dt;
       return;
     }
-    system_->advance_to(system_->time() + dt, [this] { return poll_stop(); });
+    try {
+      system_->advance_to(system_->time() + dt, [this] { return poll_stop(); });
+    } catch (const std::runtime_error& e) {  // the integrator gave up: the state is not finite
+      throw SimulationDiverged(std::string("simbody: ") + e.what() +
+                               "; try a smaller fixed_step or accuracy, or a softer stiffness");
+    }
   }
   double time() const override { return system_ ? system_->time() : empty_time_; }
 

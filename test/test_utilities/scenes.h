@@ -5,6 +5,8 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <map>
+#include <string>
 
 #include "adom/scene.h"
 
@@ -74,6 +76,28 @@ inline Scene support_and_lone_box(int support = 1, int carried = 2, int lone = 3
   s.boxes.push_back(aligned_box(lone, {0.3, 0.3, 0.3}, 1.0, 0, 0));
   return s;
 }
+
+/// Simbody parameters from the edges of their declared ranges (found by the server fuzzer) on
+/// which removing box 2 of support_and_lone_box() diverges within a second of wall time: 1 cm
+/// fixed steps on contacts 1000 times stiffer than the default, held for up to an hour. Each
+/// value is in range; together Simbody's integrator ends on a NaN inertia.
+inline const std::map<std::string, double> kDivergingSimbodyPhysics = {
+    {"rest_speed", 9.999999999999998},
+    {"rest_spin", 99.99999999999999},
+    {"rest_hold", 59.99999999999999},
+    {"rest_drift", 0.9999999999999999},
+    {"max_time", 3599.9999999999995},
+    {"check_interval", 0.9999999999999999},
+    {"certify_time", 59.99999999999999},
+    {"certify_drift", 0.9999999999999999},
+    {"stiffness", 9999999999.999998},
+    {"dissipation", 99.99999999999999},
+    {"tangential_stiffness", 1e-300},
+    {"slip_speed", 1e-06},
+    {"accuracy", 1e-06},
+    {"integrator", 0},
+    {"fixed_step", 0.009999999999999998},
+    {"max_step", 0.09999999999999999}};
 
 /// The paper's Fig. 2, built by hand: a support (1, 0.4 m cube on the ground), a box (2, 0.4 m
 /// cube) resting on it, and a plank (3, 1.45 x 0.3 x 0.05 m) leaning at 35 deg from the ground
