@@ -27,9 +27,10 @@ double seconds_since(Clock::time_point t) {
 }
 
 // The unknown space alone, as the observers build it: partial from a depth image of the truth
-// just fine enough for its cells, perceived from a 640x480 frame with OctoMap.
+// just fine enough for its cells, perceived from a 640x480 frame with OctoMap; with `surface`,
+// also the unrecognised surface the hidden evidence reads.
 double unknown_space_seconds(const adom::Scene& s, adom::Knowledge mode,
-                             const adom::UnknownOptions& options) {
+                             const adom::UnknownOptions& options, bool surface) {
   const Eigen::Vector3d eye = adom::default_viewpoint(s);
   adom::RenderOptions render;
   render.max_range = INFINITY;
@@ -39,13 +40,15 @@ double unknown_space_seconds(const adom::Scene& s, adom::Knowledge mode,
     const auto camera = *adom::covering_camera(
         eye, region, options.resolution.value_or(adom::kDefaultShadowResolution));
     const adom::Frame depth = adom::render_frame(s, camera, nullptr, render);
-    (void)adom::shadow_space(depth, camera, s.boxes, options);
+    const auto space = adom::shadow_space(depth, camera, s.boxes, options);
+    if (surface) (void)space->unrecognised_surface();
     return seconds_since(start);
   }
   const auto camera = *adom::scene_camera(s, eye);
   const adom::Frame frame = adom::render_frame(s, camera, nullptr, render);
   const auto start = Clock::now();
-  (void)adom::occupancy_space({{&frame, camera}}, s.boxes, options);
+  const auto space = adom::occupancy_space({{&frame, camera}}, s.boxes, options);
+  if (surface) (void)space->unrecognised_surface();
   return seconds_since(start);
 }
 
@@ -79,13 +82,16 @@ int main(int argc, char** argv) {
     std::vector<adom::Scene> scenes;
     for (int k = 0; k < piles; ++k)
       scenes.push_back(adom::bench::cached_pile(cache, n, 2000 + k, physics));
-    for (adom::Knowledge mode : {adom::Knowledge::kPartial, adom::Knowledge::kPerceived}) {
-      std::vector<double> times;
-      for (const adom::Scene& s : scenes)
-        for (int i = 0; i < 5; ++i) times.push_back(unknown_space_seconds(s, mode, unknown));
-      std::printf("%8d %9s %8s %14.3e %14.3e\n", n, "unknown", adom::to_string(mode), median(times),
-                  *std::max_element(times.begin(), times.end()));
-    }
+    for (adom::Knowledge mode : {adom::Knowledge::kPartial, adom::Knowledge::kPerceived})
+      for (bool surface : {false, true}) {
+        std::vector<double> times;
+        for (const adom::Scene& s : scenes)
+          for (int i = 0; i < 5; ++i)
+            times.push_back(unknown_space_seconds(s, mode, unknown, surface));
+        std::printf("%8d %9s %8s %14.3e %14.3e\n", n, surface ? "unk+surf" : "unknown",
+                    adom::to_string(mode), median(times),
+                    *std::max_element(times.begin(), times.end()));
+      }
     std::vector<adom::Observation> observations;
     for (adom::Knowledge mode : modes)
       for (const adom::Scene& s : scenes) {

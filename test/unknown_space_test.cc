@@ -7,8 +7,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "adom/observation.h"
+#include "adom/render.h"
+#include "observe/inside_boxes.h"
 #include "test_utilities/scenes.h"
 
 namespace adom {
@@ -119,6 +122,91 @@ TEST_P(UnknownSpaceTest, ViewsFuseIntoOneObservation) {
   // The back of box 1, unknown from the front, is seen from behind (box 2 fills a quarter).
   EXPECT_LT(unknown_beside(*both.unknown, both.boxes[0].box, 1, 0.1),
             0.5 * unknown_beside(*one.unknown, one.boxes[0].box, 1, 0.1));
+}
+
+// The unknown space of `truth` seen from `eye` by a sensor that recognised only `known`, built as
+// the observers build it: partial knowledge's shadows of an exact depth image, perceived
+// knowledge's OctoMap of the same frame.
+std::shared_ptr<const UnknownSpace> space_of(const Scene& truth, const std::vector<Box>& known,
+                                             Knowledge k, const Eigen::Vector3d& eye) {
+  const UnknownOptions options;
+  const double cell =
+      k == Knowledge::kPartial ? kDefaultShadowResolution : kDefaultOccupancyResolution;
+  const CameraModel camera = *covering_camera(eye, unknown_region(known, options), cell);
+  RenderOptions render;
+  render.max_range = INFINITY;
+  static Frame frame;  // occupancy_space reads it while it is built
+  frame = render_frame(truth, camera, nullptr, render);
+  return k == Knowledge::kPartial ? shadow_space(frame, camera, known, options)
+                                  : occupancy_space({View{&frame, camera}}, known, options);
+}
+
+// How far `p` lies from the surface of `b`.
+double from_surface(const Box& b, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d d =
+      (b.rotation().transpose() * (p - b.position)).cwiseAbs() - b.half_size();
+  return d.maxCoeff() > 0 ? d.cwiseMax(0.0).norm() : -d.maxCoeff();
+}
+
+// Box 2 (not recognised) on box 1's top, beside its +y face on the ground, or 0.15 m from it: what
+// the camera saw of box 2 lies on box 2 alone (exactly for shadows; within half a cell diagonal
+// for the OctoMap's cell centres), and box 1's faces it touches are exactly those it rests or
+// leans on; only a touched upper face raises box 1's occlusion risk to 2.
+TEST_P(UnknownSpaceTest, ASurfaceItDidNotRecogniseTouchesTheFacesItRestsOn) {
+  const Box one = aligned_box(1, Eigen::Vector3d::Constant(0.4), 0, 0, 0);
+  struct Case {
+    Box two;
+    std::vector<int> touched;
+  };
+  const std::vector<Case> cases{{aligned_box(2, {0.3, 0.3, 0.2}, 0, 0, 0.4), {4}},
+                                {aligned_box(2, {0.3, 0.3, 0.2}, 0, 0.35, 0), {2}},
+                                {aligned_box(2, {0.3, 0.3, 0.2}, 0, 0.5, 0), {}}};
+  const double tolerance =
+      GetParam() == Knowledge::kPartial ? 1e-3 : 0.5 * std::sqrt(3.0) * kDefaultOccupancyResolution;
+  for (const Case& c : cases) {
+    Scene truth;
+    truth.boxes = {one, c.two};
+    Observation obs;
+    obs.knowledge = GetParam();
+    obs.boxes.push_back({one});
+    infer_contacts(obs, kDefaultContactTolerance);
+    obs.unknown = space_of(truth, {one}, GetParam(), {3, 1, 1.5});
+    const std::vector<Eigen::Vector3d>& surface = obs.unknown->unrecognised_surface();
+    ASSERT_GT(surface.size(), 10u) << c.two.position.transpose();
+    for (const Eigen::Vector3d& p : surface) {
+      EXPECT_LT(std::abs(from_surface(c.two, p)), tolerance) << p.transpose();
+      EXPECT_GT(from_surface(one, p), 0.25 * obs.unknown->resolution()) << p.transpose();
+    }
+    infer_hidden(obs, HiddenOptions{});
+    EXPECT_EQ(obs.boxes[0].touched_faces, c.touched) << c.two.position.transpose();
+    EXPECT_EQ(occlusion_risk(obs.boxes[0]) == 2, c.touched == std::vector<int>{4});
+  }
+}
+
+// inside_any rejects points outside a sphere around each grown box before it rotates them into
+// the box's frame: a shortcut that must give the plain test's verdict everywhere, near the
+// corners (where the sphere is tightest) included.
+TEST(UnknownSpace, InsideAnyAgreesWithThePlainBoxTest) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Box b;
+  b.size = {0.5, 0.2, 0.9};
+  b.position = {0.3, -0.1, 0.45};
+  b.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
+  int inside = 0;
+  for (double inflate : {-0.05, 0.0, 0.01, 0.1})
+    for (int i = 0; i < 20000; ++i) {
+      const Eigen::Vector3d local(unit(rng), unit(rng), unit(rng));
+      const Eigen::Vector3d p =
+          b.position +
+          b.rotation() *
+              (b.half_size() + Eigen::Vector3d::Constant(inflate + 0.02)).cwiseProduct(local);
+      const Eigen::Vector3d q = b.rotation().transpose() * (p - b.position);
+      const bool plain = (q.cwiseAbs() - b.half_size()).maxCoeff() < inflate;
+      EXPECT_EQ(inside_any({b}, p, inflate), plain) << p.transpose() << " " << inflate;
+      inside += plain;
+    }
+  EXPECT_GT(inside, 40000);  // both verdicts were asked for
 }
 
 TEST(UnknownSpace, FullKnowledgeHasNone) {

@@ -32,6 +32,8 @@ struct HiddenOptions {
   double min_volume = 0.004;        // m^3: unknown room in that slab that could hold part of a box
   double balance_tolerance = 0.01;  // of the box's weight: unheld load still called balanced
   double up_tolerance = 0.05;       // a face normal with z below -this is a bottom face
+  double touch_cells =
+      2.0;  // unknown-space cells: a surface it did not recognise this close touches
   std::string invalid_reason() const;
 };
 
@@ -75,6 +77,10 @@ struct ObservedBox {
   bool may_carry_hidden = false;
   double carried_mass_bound = 0.0;
   std::vector<int> hidden_faces;  // those faces (unknown_space.h numbering)
+  // Upper or side faces within HiddenOptions::touch_cells of a surface the sensor saw but did
+  // not recognise as a box: a body it did not recognise rests or leans on the box there (or
+  // stands that close to it). Stronger than room: something is there.
+  std::vector<int> touched_faces;
   // Perceived knowledge: how far (m) the box's true surface may lie from its perceived one.
   double pose_uncertainty = 0.0;
 };
@@ -129,11 +135,13 @@ Perception fuse_perceptions(const std::vector<Perception>& perceptions);
 /// may_carry_hidden from its contacts and `observation.unknown` (nothing without one).
 void infer_hidden(Observation& observation, const HiddenOptions& options);
 
-/// Whether removing the box could matter to bodies its sensor has not seen: it is
-/// supported_by_hidden (what holds it may lean on it too), or one of its hidden faces is an
-/// upper one (normal within 60 deg of up: something unseen may rest on it). False in full
-/// knowledge. docs/selectors.md measures what it is worth.
-bool occlusion_risk(const ObservedBox& box);
+/// How much removing the box could matter to bodies its sensor has not seen (0 in full
+/// knowledge): 2 when a body the sensor saw but did not recognise touches an upper face
+/// (`touched_faces`, normal within 60 deg of up: something rests on it); else 1 when it is
+/// supported_by_hidden (what holds it may lean on it too) or one of its hidden faces is an upper
+/// one (normal within 60 deg of up: room for something unseen to rest on it); else 0.
+/// docs/selectors.md measures what it is worth.
+int occlusion_risk(const ObservedBox& box);
 
 /// An observation of perceived boxes (perception.h, one per box: fused from several views by
 /// fuse_perceptions) in a known environment: their pose uncertainty, their contacts, the unknown

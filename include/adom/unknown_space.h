@@ -34,6 +34,10 @@ class UnknownSpace {
   /// Bounds of the space the unknown space is clipped to (the observed boxes grown by the
   /// margin, from the ground up).
   virtual Eigen::AlignedBox3d region() const = 0;
+  /// The surfaces a sensor saw that no known box and not the ground explains, at most one point
+  /// a cell, in the region: the seen sides of bodies it did not recognise. Computed on the first
+  /// call.
+  virtual const std::vector<Eigen::Vector3d>& unrecognised_surface() const = 0;
 
   /// The unknown cells' centres, on the grid of `resolution()` cells filling `region()`.
   std::vector<Eigen::Vector3d> cells() const;

@@ -112,6 +112,7 @@ v1::HiddenEvidence evidence_of(const ObservedBox& b) {
   m.set_may_carry_hidden(b.may_carry_hidden);
   m.set_carried_mass_bound(b.carried_mass_bound);
   for (int f : b.hidden_faces) m.add_hidden_faces(f);
+  for (int f : b.touched_faces) m.add_touched_faces(f);
   m.set_pose_uncertainty(b.pose_uncertainty);
   return m;
 }

@@ -5,6 +5,8 @@
 //   and the same program, given pushes there, says at which of those points.
 // - may_carry_hidden: an upper or side face borders enough unknown room for an unseen box to
 //   rest against it; the unknown volume beside those faces at the box's density bounds its mass.
+// - touched_faces: an upper or side face has, just outside it, a surface the sensor saw but did
+//   not recognise as a box.
 #include <algorithm>
 
 #include "adom/observation.h"
@@ -69,13 +71,43 @@ void infer_load(const Observation& obs, ObservedBox& ob, const HiddenOptions& op
   }
 }
 
+// A seen surface it did not recognise within `touch_cells` cells outside an upper or side face (and
+// within the face's extent grown by as much): a body rests or leans on it there. Surfaces
+// within a cell of a wall are the wall's.
+void infer_touch(const Observation& obs, ObservedBox& ob, const HiddenOptions& options) {
+  const Box& box = ob.box;
+  const Eigen::Matrix3d R = box.rotation();
+  const Eigen::Vector3d h = box.half_size();
+  const double cell = obs.unknown->resolution(), reach = options.touch_cells * cell;
+  for (const Eigen::Vector3d& p : obs.unknown->unrecognised_surface()) {
+    const Eigen::Vector3d local = R.transpose() * (p - box.position);
+    if ((local.cwiseAbs() - h).maxCoeff() > reach) continue;
+    if (std::any_of(obs.walls.begin(), obs.walls.end(),
+                    [&](const Plane& w) { return std::abs(w.normal.dot(p) - w.offset) < cell; }))
+      continue;
+    for (int face = 0; face < 6; ++face) {
+      const int axis = face / 2;
+      const double out = (face % 2 == 0 ? local[axis] : -local[axis]) - h[axis];
+      if (out <= 0.0 || out > reach) continue;
+      if (face_normal(box, face).z() < -options.up_tolerance) continue;  // a bottom face
+      if (std::find(ob.touched_faces.begin(), ob.touched_faces.end(), face) ==
+          ob.touched_faces.end())
+        ob.touched_faces.push_back(face);
+    }
+  }
+  std::sort(ob.touched_faces.begin(), ob.touched_faces.end());
+}
+
 }  // namespace
 
-bool occlusion_risk(const ObservedBox& box) {
+int occlusion_risk(const ObservedBox& box) {
   constexpr double kUpperFace = 0.5;  // cos 60 deg
-  return box.supported_by_hidden ||
-         std::any_of(box.hidden_faces.begin(), box.hidden_faces.end(),
-                     [&](int face) { return face_normal(box.box, face).z() > kUpperFace; });
+  auto upper = [&](const std::vector<int>& faces) {
+    return std::any_of(faces.begin(), faces.end(),
+                       [&](int face) { return face_normal(box.box, face).z() > kUpperFace; });
+  };
+  if (upper(box.touched_faces)) return 2;
+  return box.supported_by_hidden || upper(box.hidden_faces) ? 1 : 0;
 }
 
 std::string HiddenOptions::invalid_reason() const {
@@ -86,6 +118,8 @@ std::string HiddenOptions::invalid_reason() const {
     return "the balance tolerance must be in [0, 1] of a box's weight";
   if (!(up_tolerance >= 0.0 && up_tolerance <= 1.0))
     return "the hidden up tolerance must be in [0, 1]";
+  if (!(touch_cells >= 0.0 && touch_cells <= 10.0))
+    return "the touch reach must be in [0, 10] cells";
   return "";
 }
 
@@ -94,6 +128,7 @@ void infer_hidden(Observation& observation, const HiddenOptions& options) {
   for (ObservedBox& ob : observation.boxes) {
     infer_support(observation, ob, options);
     infer_load(observation, ob, options);
+    infer_touch(observation, ob, options);
   }
 }
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <mutex>
 
 #include "adom/unknown_space.h"
 #include "observe/inside_boxes.h"
@@ -72,6 +73,18 @@ class OccupancySpace final : public UnknownSpace {
   }
   double resolution() const override { return resolution_; }
   Eigen::AlignedBox3d region() const override { return region_; }
+  // The occupied cells that unknown() calls unknown: seen, and no known box explains them.
+  const std::vector<Eigen::Vector3d>& unrecognised_surface() const override {
+    std::call_once(surface_once_, [this] {
+      for (auto it = tree_.begin_leafs(), end = tree_.end_leafs(); it != end; ++it) {
+        if (!tree_.isNodeOccupied(*it)) continue;
+        const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
+        if (it.getSize() <= 1.5 * resolution_ && near_.contains(c) && unknown(c))
+          surface_.push_back(c);
+      }
+    });
+    return surface_;
+  }
 
  private:
   void insert(const View& view, int stride, const Eigen::AlignedBox3d& region,
@@ -138,6 +151,8 @@ class OccupancySpace final : public UnknownSpace {
   double resolution_;
   Eigen::AlignedBox3d region_;
   Neighbourhood near_;
+  mutable std::once_flag surface_once_;
+  mutable std::vector<Eigen::Vector3d> surface_;
 };
 
 }  // namespace

@@ -4,6 +4,7 @@
 // it is inside a box the camera recognised.
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "adom/unknown_space.h"
 #include "observe/inside_boxes.h"
@@ -46,8 +47,40 @@ class ShadowSpace final : public UnknownSpace {
   }
   double resolution() const override { return resolution_; }
   Eigen::AlignedBox3d region() const override { return region_; }
+  const std::vector<Eigen::Vector3d>& unrecognised_surface() const override {
+    std::call_once(surface_once_, [this] { surface_ = find_unrecognised_surface(); });
+    return surface_;
+  }
 
  private:
+  // Every pixel's surface point, one a cell: the depth is exact, so a point a quarter cell
+  // from a known box or the ground is theirs.
+  std::vector<Eigen::Vector3d> find_unrecognised_surface() const {
+    std::vector<Eigen::Vector3d> out;
+    if (region_.isEmpty()) return out;
+    const Eigen::Vector3d n = (region_.sizes() / resolution_).array().ceil();
+    const int nx = static_cast<int>(n.x()), ny = static_cast<int>(n.y()),
+              nz = static_cast<int>(n.z());
+    std::vector<uint8_t> visited(static_cast<size_t>(nx) * ny * nz, 0);
+    const double own = 0.25 * resolution_;
+    for (int v = 0; v < height_; ++v)
+      for (int u = 0; u < width_; ++u) {
+        const float d = depth_[static_cast<size_t>(v) * width_ + u];
+        if (!(d > 0.0f)) continue;
+        const Eigen::Vector3d p = camera_.back_project(u, v, d);
+        if (!near_.contains(p) || p.z() < own) continue;
+        const Eigen::Vector3d g = (p - region_.min()) / resolution_;
+        const size_t cell = (static_cast<size_t>(std::min(nz - 1, static_cast<int>(g.z()))) * ny +
+                             std::min(ny - 1, static_cast<int>(g.y()))) *
+                                nx +
+                            std::min(nx - 1, static_cast<int>(g.x()));
+        if (visited[cell]) continue;
+        visited[cell] = 1;
+        if (!inside_any(known_, p, own)) out.push_back(p);
+      }
+    return out;
+  }
+
   std::vector<float> depth_;
   int width_, height_;
   CameraModel camera_;
@@ -56,6 +89,8 @@ class ShadowSpace final : public UnknownSpace {
   double resolution_;
   Eigen::AlignedBox3d region_;
   Neighbourhood near_;
+  mutable std::once_flag surface_once_;
+  mutable std::vector<Eigen::Vector3d> surface_;
 };
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "observe/inside_boxes.h"
 
@@ -70,9 +71,21 @@ class SeenByNone final : public UnknownSpace {
   }
   double resolution() const override { return views_.front()->resolution(); }
   Eigen::AlignedBox3d region() const override { return views_.front()->region(); }
+  // What any view saw and did not recognise.
+  const std::vector<Eigen::Vector3d>& unrecognised_surface() const override {
+    std::call_once(surface_once_, [this] {
+      for (const auto& v : views_) {
+        const std::vector<Eigen::Vector3d>& s = v->unrecognised_surface();
+        surface_.insert(surface_.end(), s.begin(), s.end());
+      }
+    });
+    return surface_;
+  }
 
  private:
   std::vector<std::shared_ptr<const UnknownSpace>> views_;
+  mutable std::once_flag surface_once_;
+  mutable std::vector<Eigen::Vector3d> surface_;
 };
 
 }  // namespace
@@ -122,6 +135,9 @@ Eigen::AlignedBox3d unknown_region(const std::vector<Box>& known, const UnknownO
 
 bool inside_any(const std::vector<Box>& boxes, const Eigen::Vector3d& p, double inflate) {
   return std::any_of(boxes.begin(), boxes.end(), [&](const Box& b) {
+    // Outside the sphere around the grown box: outside it (no rotation to build).
+    const double reach = b.half_size().norm() + std::sqrt(3.0) * std::max(inflate, 0.0);
+    if ((p - b.position).squaredNorm() > reach * reach) return false;
     const Eigen::Vector3d local = b.rotation().transpose() * (p - b.position);
     return (local.cwiseAbs() - b.half_size()).maxCoeff() < inflate;
   });

@@ -103,8 +103,8 @@ FreeDirections box_free_directions(const ObservedBox& b, double up_tolerance, bo
 double tie_area(double area) { return std::round(area * 1e6) * 1e-6; }
 
 int occlusion_tier(const ObservedBox& box, double area) {
-  if (area <= 0.0) return 2;
-  return occlusion_risk(box) ? 1 : 0;
+  if (area <= 0.0) return 3;
+  return occlusion_risk(box);
 }
 
 }  // namespace kba

@@ -31,8 +31,8 @@ FreeDirections box_free_directions(const ObservedBox& box, double up_tolerance, 
 /// bits, and a tie-break must see them as equal.
 double tie_area(double area);
 
-/// okba's and osea's class of a box, compared before its rank (docs/selectors.md): 0 free to
-/// move (area > 0) and no occlusion_risk, 1 free with a risk, 2 not free (area 0).
+/// okba's and osea's class of a box, compared before its rank (docs/selectors.md): a box free to
+/// move (area > 0) is in its occlusion_risk's tier (0, 1 or 2), one not free (area 0) in 3.
 int occlusion_tier(const ObservedBox& box, double area);
 
 }  // namespace adom::kba
