@@ -32,8 +32,8 @@ struct HiddenOptions {
   double min_volume = 0.004;        // m^3: unknown room in that slab that could hold part of a box
   double balance_tolerance = 0.01;  // of the box's weight: unheld load still called balanced
   double up_tolerance = 0.05;       // a face normal with z below -this is a bottom face
-  double touch_cells =
-      2.0;  // unknown-space cells: a surface it did not recognise this close touches
+  // Unknown-space cells: a seen surface it did not recognise this close to a face touches it.
+  double touch_cells = 2.0;
   std::string invalid_reason() const;
 };
 

@@ -21,6 +21,9 @@ class Neighbourhood {
   Neighbourhood(const std::vector<Box>& boxes, const Eigen::AlignedBox3d& region, double resolution,
                 double margin);
   bool contains(const Eigen::Vector3d& p) const;
+  /// The grid's cell count, and the index of the cell a point of the region lies in.
+  size_t size() const { return near_.size(); }
+  size_t cell(const Eigen::Vector3d& p) const;
 
  private:
   Eigen::AlignedBox3d region_;

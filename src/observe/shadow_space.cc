@@ -58,10 +58,7 @@ class ShadowSpace final : public UnknownSpace {
   std::vector<Eigen::Vector3d> find_unrecognised_surface() const {
     std::vector<Eigen::Vector3d> out;
     if (region_.isEmpty()) return out;
-    const Eigen::Vector3d n = (region_.sizes() / resolution_).array().ceil();
-    const int nx = static_cast<int>(n.x()), ny = static_cast<int>(n.y()),
-              nz = static_cast<int>(n.z());
-    std::vector<uint8_t> visited(static_cast<size_t>(nx) * ny * nz, 0);
+    std::vector<uint8_t> visited(near_.size(), 0);
     const double own = 0.25 * resolution_;
     for (int v = 0; v < height_; ++v)
       for (int u = 0; u < width_; ++u) {
@@ -69,11 +66,7 @@ class ShadowSpace final : public UnknownSpace {
         if (!(d > 0.0f)) continue;
         const Eigen::Vector3d p = camera_.back_project(u, v, d);
         if (!near_.contains(p) || p.z() < own) continue;
-        const Eigen::Vector3d g = (p - region_.min()) / resolution_;
-        const size_t cell = (static_cast<size_t>(std::min(nz - 1, static_cast<int>(g.z()))) * ny +
-                             std::min(ny - 1, static_cast<int>(g.y()))) *
-                                nx +
-                            std::min(nx - 1, static_cast<int>(g.x()));
+        const size_t cell = near_.cell(p);
         if (visited[cell]) continue;
         visited[cell] = 1;
         if (!inside_any(known_, p, own)) out.push_back(p);

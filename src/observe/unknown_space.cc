@@ -168,13 +168,16 @@ Neighbourhood::Neighbourhood(const std::vector<Box>& boxes, const Eigen::Aligned
   }
 }
 
-bool Neighbourhood::contains(const Eigen::Vector3d& p) const {
-  if (!region_.contains(p)) return false;
+size_t Neighbourhood::cell(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d g = (p - region_.min()) / resolution_;
   const int i = std::min(nx_ - 1, static_cast<int>(g.x()));
   const int j = std::min(ny_ - 1, static_cast<int>(g.y()));
   const int k = std::min(nz_ - 1, static_cast<int>(g.z()));
-  return near_[(static_cast<size_t>(k) * ny_ + j) * nx_ + i] != 0;
+  return (static_cast<size_t>(k) * ny_ + j) * nx_ + i;
+}
+
+bool Neighbourhood::contains(const Eigen::Vector3d& p) const {
+  return region_.contains(p) && near_[cell(p)] != 0;
 }
 
 }  // namespace adom
