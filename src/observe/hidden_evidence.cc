@@ -79,6 +79,9 @@ void infer_touch(const Observation& obs, ObservedBox& ob, const HiddenOptions& o
   const Eigen::Matrix3d R = box.rotation();
   const Eigen::Vector3d h = box.half_size();
   const double cell = obs.unknown->resolution(), reach = options.touch_cells * cell;
+  bool bottom[6], touched[6] = {};
+  for (int face = 0; face < 6; ++face)
+    bottom[face] = face_normal(box, face).z() < -options.up_tolerance;
   for (const Eigen::Vector3d& p : obs.unknown->unrecognised_surface()) {
     const Eigen::Vector3d local = R.transpose() * (p - box.position);
     if ((local.cwiseAbs() - h).maxCoeff() > reach) continue;
@@ -88,14 +91,11 @@ void infer_touch(const Observation& obs, ObservedBox& ob, const HiddenOptions& o
     for (int face = 0; face < 6; ++face) {
       const int axis = face / 2;
       const double out = (face % 2 == 0 ? local[axis] : -local[axis]) - h[axis];
-      if (out <= 0.0 || out > reach) continue;
-      if (face_normal(box, face).z() < -options.up_tolerance) continue;  // a bottom face
-      if (std::find(ob.touched_faces.begin(), ob.touched_faces.end(), face) ==
-          ob.touched_faces.end())
-        ob.touched_faces.push_back(face);
+      touched[face] |= !bottom[face] && out > 0.0 && out <= reach;
     }
   }
-  std::sort(ob.touched_faces.begin(), ob.touched_faces.end());
+  for (int face = 0; face < 6; ++face)
+    if (touched[face]) ob.touched_faces.push_back(face);
 }
 
 }  // namespace

@@ -79,8 +79,7 @@ class OccupancySpace final : public UnknownSpace {
       for (auto it = tree_.begin_leafs(), end = tree_.end_leafs(); it != end; ++it) {
         if (!tree_.isNodeOccupied(*it)) continue;
         const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
-        if (it.getSize() <= 1.5 * resolution_ && near_.contains(c) && unknown(c))
-          surface_.push_back(c);
+        if (it.getSize() <= 1.5 * resolution_ && unknown(c)) surface_.push_back(c);
       }
     });
     return surface_;
