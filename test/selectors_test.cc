@@ -129,9 +129,9 @@ TEST_P(DbaShortcuts, DoNotChangeTheChoiceOnGeneratedPiles) {
 
 INSTANTIATE_TEST_SUITE_P(TwentyPiles, DbaShortcuts, ::testing::Range(0, 4));
 
-// Rollouts in parallel give the serial run's answer on every engine: without the shortcuts every
-// rank to the bit; with them the choice and every exact rank (a stopped rollout's bound depends
-// on which candidates finished before it, i.e. on the wave size).
+// Rollouts in parallel give the serial run's answer on every engine, with and without the
+// shortcuts: the choice, every rank to the bit and which ranks are exact (a stopped rollout's
+// bound is the serial one, whatever finished first).
 class DbaThreads : public ::testing::TestWithParam<PhysicsEngine> {};
 
 TEST_P(DbaThreads, GiveTheSerialChoiceAndRanks) {
@@ -150,15 +150,22 @@ TEST_P(DbaThreads, GiveTheSerialChoiceAndRanks) {
           "dba", {{"horizon", 0.5}, {"threads", threads}, {"shortcuts", shortcuts}}, {physics});
       return (*dba)->rank(obs, StopCondition{});
     };
-    const Selection serial = run(1), parallel = run(3);
-    SCOPED_TRACE("shortcuts " + std::to_string(shortcuts));
+    const Selection serial = run(1);
     ASSERT_TRUE(serial.selected);
-    EXPECT_EQ(parallel.selected, serial.selected);
-    ASSERT_EQ(parallel.ranks.size(), serial.ranks.size());
-    for (size_t i = 0; i < serial.ranks.size(); ++i) {
-      EXPECT_EQ(parallel.ranks[i].id, serial.ranks[i].id);
-      if (shortcuts == 0 || (serial.ranks[i].exact && parallel.ranks[i].exact))
+    if (shortcuts == 1)  // the pile must exercise the shortcut for the test to mean anything
+      EXPECT_TRUE(std::any_of(serial.ranks.begin(), serial.ranks.end(),
+                              [](const Rank& r) { return !r.exact; }));
+    for (int threads : {2, 3}) {
+      const Selection parallel = run(threads);
+      SCOPED_TRACE("shortcuts " + std::to_string(shortcuts) + ", threads " +
+                   std::to_string(threads));
+      EXPECT_EQ(parallel.selected, serial.selected);
+      ASSERT_EQ(parallel.ranks.size(), serial.ranks.size());
+      for (size_t i = 0; i < serial.ranks.size(); ++i) {
+        EXPECT_EQ(parallel.ranks[i].id, serial.ranks[i].id);
+        EXPECT_EQ(parallel.ranks[i].exact, serial.ranks[i].exact) << "box " << serial.ranks[i].id;
         EXPECT_EQ(parallel.ranks[i].rank, serial.ranks[i].rank) << "box " << serial.ranks[i].id;
+      }
     }
   }
 }

@@ -3,17 +3,23 @@
 // rank is the largest individual |dU| of the other observed boxes; choose the lowest.
 //
 // Rollouts use the engine and physics of the SelectorContext, so DBA predicts with the model the
-// pile itself runs on. They are independent and run in parallel, one Simulation per thread. Two
-// optional shortcuts leave the choice unchanged: candidates likely to be safe (carrying nothing,
-// high up) run first, and a rollout stops once its running peak |dU| exceeds the best finished
-// rank, because the rank is the peak and can only grow. Candidates run in waves of `threads`, and a
-// wave is compared only with the waves before it, so which rollouts stop (and the bounds they
-// report) does not depend on thread timing.
+// pile itself runs on. Two optional shortcuts leave the choice unchanged: candidates likely to be
+// safe (carrying nothing, high up) run first, and a rollout stops once its running peak |dU|
+// exceeds the best rank of the candidates before it, because the rank is the peak and can only
+// grow.
+//
+// The rollouts are independent and run in parallel, each thread taking the next candidate. The
+// answer is the serial one whatever the threads and their timing: a rollout records its running
+// peak at every check and stops only when it exceeds a bound no lower than the serial one (the
+// best finished rank among the candidates before it), so it runs at least as far as the serial
+// rollout would; afterwards the serial bounds are replayed in order over the recorded peaks.
 
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <mutex>
 #include <thread>
 
 #include "adom/metrics.h"
@@ -54,25 +60,42 @@ class Dba final : public Selector {
         return ca != cb ? ca < cb : obs.boxes[a].box.position.z() > obs.boxes[b].box.position.z();
       });
 
+    std::vector<Rollout> rollouts(order.size());
+    Finished finished(order.size());
+    std::atomic<size_t> next{0};
+    std::atomic<bool> stopped{false};
+    const int threads = std::min<int>(
+        static_cast<int>(order.size()),
+        p_.threads > 0 ? p_.threads
+                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+    {
+      std::vector<std::jthread> workers;
+      for (int t = 0; t < threads; ++t)
+        workers.emplace_back([&] {
+          for (size_t k = next++; k < order.size() && !stopped; k = next++) {
+            rollouts[k] =
+                safe_rollout(observed, obs.boxes[order[k]].box.id, k, finished, stop, stopped);
+            if (rollouts[k].complete) finished.set(k, rollouts[k].rank);
+          }
+        });
+    }  // joins
+
     Selection s;
     s.ranks.resize(obs.boxes.size());
-    const int threads = p_.threads > 0
-                            ? p_.threads
-                            : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    double best = INFINITY;
-    std::atomic<bool> stopped{false};
-    for (size_t wave = 0; wave < order.size() && !stopped; wave += threads) {
-      const size_t end = std::min(order.size(), wave + threads);
-      const double bound = p_.shortcuts ? best : INFINITY;
-      std::vector<std::jthread> workers;
-      for (size_t k = wave; k < end; ++k)
-        workers.emplace_back([&, k] {
-          s.ranks[order[k]] =
-              safe_rollout(observed, obs.boxes[order[k]].box.id, bound, stop, stopped);
-        });
-      workers.clear();  // joins
-      for (size_t k = wave; k < end; ++k)
-        if (s.ranks[order[k]].exact) best = std::min(best, s.ranks[order[k]].rank);
+    double best = INFINITY;  // the serial bound: the best exact rank so far, in order
+    for (size_t k = 0; k < order.size(); ++k) {
+      const Rollout& r = rollouts[k];
+      Rank& rank = s.ranks[order[k]];
+      rank = {obs.boxes[order[k]].box.id, INFINITY, false};
+      const auto beaten =
+          std::find_if(r.peaks.begin(), r.peaks.end(), [&](double p) { return beats(p, best); });
+      if (p_.shortcuts && beaten != r.peaks.end()) {
+        rank.rank = *beaten;  // where the serial rollout stopped: a lower bound
+      } else if (r.complete) {
+        rank.rank = r.rank;
+        rank.exact = true;
+        if (p_.shortcuts) best = std::min(best, r.rank);
+      }
     }
     s.stopped = stopped || stop.should_stop();
     if (!s.stopped) s.selected = best_of(s.ranks, /*higher_is_better=*/false, p_.resolution);
@@ -80,20 +103,56 @@ class Dba final : public Selector {
   }
 
  private:
-  // An exception must not leave a worker thread; a rollout the physics could not integrate
-  // ranks as unknown (infinite, inexact) and cannot be chosen.
-  Rank safe_rollout(const Scene& observed, int candidate, double bound, const StopCondition& stop,
-                    std::atomic<bool>& stopped) const {
-    try {
-      return rollout(observed, candidate, bound, stop, stopped);
-    } catch (const std::exception& e) {
-      spdlog::warn("dba: rollout without box {} failed: {}", candidate, e.what());
-      return {candidate, INFINITY, false};
+  // One candidate's rollout as far as it ran.
+  struct Rollout {
+    std::vector<double> peaks;  // the running peak |dU| at every check
+    double rank = INFINITY;     // the peak including the final state, when complete
+    bool complete = false;      // ran to rest or to the horizon
+  };
+
+  // The ranks of the rollouts that ran to their end, by position in the candidates' order.
+  class Finished {
+   public:
+    explicit Finished(size_t n) : ranks_(n, INFINITY) {}
+    void set(size_t k, double rank) {
+      std::lock_guard lock(mutex_);
+      ranks_[k] = rank;
     }
+    // Each rank here is the serial one or, for a candidate the serial run stops, above that
+    // candidate's serial bound; so this is never below candidate k's serial bound.
+    double bound_before(size_t k) const {
+      std::lock_guard lock(mutex_);
+      double bound = INFINITY;
+      for (size_t j = 0; j < k; ++j) bound = std::min(bound, ranks_[j]);
+      return bound;
+    }
+
+   private:
+    mutable std::mutex mutex_;
+    std::vector<double> ranks_;
+  };
+
+  bool beats(double peak, double bound) const {
+    return peak > bound && !ranks_tied(peak, bound, p_.resolution);
   }
 
-  Rank rollout(const Scene& observed, int candidate, double bound, const StopCondition& stop,
-               std::atomic<bool>& stopped) const {
+  // An exception must not leave a worker thread; a rollout the physics could not integrate
+  // keeps the peaks it reached and is not complete (so it ranks as unknown unless the serial run
+  // would have stopped it before).
+  Rollout safe_rollout(const Scene& observed, int candidate, size_t k, const Finished& finished,
+                       const StopCondition& stop, std::atomic<bool>& stopped) const {
+    Rollout r;
+    try {
+      rollout(observed, candidate, k, finished, stop, stopped, r);
+    } catch (const std::exception& e) {
+      spdlog::warn("dba: rollout without box {} failed: {}", candidate, e.what());
+      r.complete = false;
+    }
+    return r;
+  }
+
+  void rollout(const Scene& observed, int candidate, size_t k, const Finished& finished,
+               const StopCondition& stop, std::atomic<bool>& stopped, Rollout& r) const {
     double peak = 0.0;
     bool beaten = false;
     // The call's stop reaches into the engine; the other workers' stop (one saw it fire) is
@@ -104,14 +163,16 @@ class Dba final : public Selector {
           if (stopped) return false;
           if (!p_.peak) return true;
           peak = std::max(peak, measure_disturbance(observed, sim.scene()).max_dU);
-          beaten = peak > bound && !ranks_tied(peak, bound, p_.resolution);
+          r.peaks.push_back(peak);
+          beaten = p_.shortcuts && beats(peak, finished.bound_before(k));
           return !beaten;
         },
         stop);
     if (out.stopped && !beaten) stopped = true;
+    if (out.stopped) return;
     const double final_du = measure_disturbance(observed, out.scene).max_dU;
-    const double rank = p_.peak ? std::max(peak, final_du) : final_du;
-    return {candidate, rank, !beaten && !out.stopped};
+    r.rank = p_.peak ? std::max(peak, final_du) : final_du;
+    r.complete = true;
   }
 
   DbaParams p_;
