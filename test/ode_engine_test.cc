@@ -4,15 +4,27 @@
 // implementation) does not leak between simulations running in parallel, and where its
 // friction pyramid departs from Coulomb's cone.
 
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <thread>
+#include <vector>
 
 #include "adom/generator.h"
 #include "adom/physics.h"
 #include "adom/statics.h"
+#include "physics/ode_random.h"
 #include "test_utilities/scenes.h"
+
+// ODE's generator API (ode/misc.h), declared here so the test needs no ODE compile flags.
+extern "C" {
+unsigned long dRand();
+unsigned long dRandGetSeed();
+void dRandSetSeed(unsigned long);
+int dRandInt(int);
+}
 
 namespace adom {
 namespace {
@@ -59,6 +71,40 @@ TEST(OdeEngine, ParallelSimulationsGiveTheTrajectoryOfASerialOne) {
     expect_same(first, alone);
     expect_same(second, alone);
   }
+}
+
+// adom's dRand is ODE's own generator with a state per thread, and libode's draws reach it: two
+// threads drawing through libode's dRandInt at once each get the sequence of one thread alone,
+// and libode's process-wide state is never touched.
+TEST(OdeRandom, IsOdesGeneratorWithOneStatePerThread) {
+  ASSERT_TRUE(ode_random::per_thread());
+  // libode's own dRand, looked up in the library rather than through the program's symbols.
+  void* lib = dlopen("libode.so.8", RTLD_NOW | RTLD_NOLOAD);
+  ASSERT_NE(lib, nullptr) << dlerror();
+  const auto odes = reinterpret_cast<unsigned long (*)()>(dlsym(lib, "dRand"));
+  ASSERT_NE(odes, nullptr);
+  ASSERT_NE(odes, &dRand);
+  dRandSetSeed(12345);
+  ode_random::thread_state() = 12345;
+  for (int i = 0; i < 10000; ++i) ASSERT_EQ(dRand(), odes()) << "draw " << i;
+  dlclose(lib);
+
+  const unsigned long global = dRandGetSeed();
+  const auto draws = [] {
+    ode_random::thread_state() = 7;
+    std::vector<int> v;
+    for (int i = 0; i < 200000; ++i) v.push_back(dRandInt(97));
+    return v;
+  };
+  const std::vector<int> alone = draws();
+  std::vector<int> first, second;
+  std::thread a([&] { first = draws(); });
+  std::thread b([&] { second = draws(); });
+  a.join();
+  b.join();
+  EXPECT_EQ(first, alone);
+  EXPECT_EQ(second, alone);
+  EXPECT_EQ(dRandGetSeed(), global);
 }
 
 // A pile either stepper certifies at rest is balanced by contact forces inside the friction

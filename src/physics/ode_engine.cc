@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdarg>
+#include <cstdint>
 #include <cstdio>
 #include <mutex>
 #include <stdexcept>
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "adom/physics.h"
+#include "physics/ode_random.h"
 
 namespace adom {
 namespace {
@@ -48,9 +50,10 @@ void init_ode() {
     throw std::runtime_error("ode: could not allocate the collision data of this thread");
 }
 
-// Quickstep reorders its constraints with ODE's one global random generator: each simulation
-// keeps its own state of it and steps under this lock, so results do not depend on what other
-// threads simulate. The world step draws nothing.
+// Quickstep reorders its constraints with ODE's random generator: each simulation keeps its own
+// state of it, so results do not depend on what other threads simulate. The generator is per
+// thread (physics/ode_random.h); should a program reach ODE's process-wide one instead,
+// quicksteps take turns under this lock. The world step draws nothing.
 std::mutex& quickstep_mutex() {
   static std::mutex m;
   return m;
@@ -185,11 +188,16 @@ class OdeSimulation final : public Simulation {
                                " MiB for " + std::to_string(contact_points_) +
                                " contact points (at most 1024 MiB): use stepper=1 (quickstep)");
     int ok = 0;
-    if (stepper_ == kQuickStep) {
+    if (stepper_ == kQuickStep && ode_random::per_thread()) {
+      std::uint32_t& state = ode_random::thread_state();
+      state = rand_state_;
+      ok = dWorldQuickStep(world_, h_);
+      rand_state_ = state;
+    } else if (stepper_ == kQuickStep) {
       std::lock_guard lock(quickstep_mutex());
       dRandSetSeed(rand_state_);
       ok = dWorldQuickStep(world_, h_);
-      rand_state_ = dRandGetSeed();
+      rand_state_ = static_cast<std::uint32_t>(dRandGetSeed());
     } else {
       ok = dWorldStep(world_, h_);
     }
@@ -238,7 +246,7 @@ class OdeSimulation final : public Simulation {
   dSpaceID space_ = nullptr;
   dJointGroupID contacts_ = nullptr;
   std::vector<dBodyID> bodies_;
-  unsigned long rand_state_ = 0;
+  std::uint32_t rand_state_ = 0;  // ODE's generator as this simulation left it
   int contact_points_ = 0;
   double time_ = 0.0;  // summed steps, not ODE's: the world keeps no clock
   long steps_ = 0;
