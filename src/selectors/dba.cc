@@ -146,7 +146,6 @@ class Dba final : public Selector {
       rollout(observed, candidate, k, finished, stop, stopped, r);
     } catch (const std::exception& e) {
       spdlog::warn("dba: rollout without box {} failed: {}", candidate, e.what());
-      r.complete = false;
     }
     return r;
   }
