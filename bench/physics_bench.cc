@@ -96,11 +96,17 @@ int main(int argc, char** argv) {
       const int id = pile15.boxes[k].id;
       const auto t0 = std::chrono::steady_clock::now();
       const auto r = adom::remove_box(pile15, id, params);
+      if (!r) {
+        std::fprintf(stderr, "%s: removing box %d failed: %s\n", engine.c_str(), id,
+                     r.error().c_str());
+        continue;
+      }
       wall.push_back(seconds_since(t0));
       std::printf("%8s %8d %10.3f %10.2f %10.3f %8s\n", engine.c_str(), id, wall.back(),
                   r->settle_time, r->disturbance.max_dU, r->rest ? "yes" : "no");
     }
-    std::printf("%8s median remove+resettle+certify: %.3f s\n", engine.c_str(), median(wall));
+    if (!wall.empty())  // --removals 0 times DBA alone
+      std::printf("%8s median remove+resettle+certify: %.3f s\n", engine.c_str(), median(wall));
     const adom::Observation obs = *adom::observe(pile15, {});
     double serial = 0.0;
     for (int threads : {1, 2}) {
