@@ -25,6 +25,7 @@ add_executable(adom_tests
   mujoco_box_box_guard_test.cc
   ode_engine_test.cc
   box_collision_test.cc
+  cross_engine_pile_test.cc
 )
 target_link_libraries(adom_tests PRIVATE adom GTest::gtest_main nlohmann_json::nlohmann_json
                       TinyGLTF::TinyGLTF)
@@ -34,7 +35,8 @@ target_include_directories(adom_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_
 set_target_properties(adom_tests PROPERTIES ENABLE_EXPORTS ON)
 target_link_options(adom_tests PRIVATE -Wl,--whole-archive $<TARGET_FILE:adom> -Wl,--no-whole-archive)
 target_compile_definitions(adom_tests PRIVATE ADOM_CLI="$<TARGET_FILE:adom_cli>"
-                           ADOM_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
+                           ADOM_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
+                           ADOM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(adom_tests adom_cli adom_plugin_top_first adom_plugin_one_box_camera)
 gtest_discover_tests(adom_tests DISCOVERY_TIMEOUT 60)
 
