@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "adom/generator.h"
 #include "adom/physics.h"
 #include "adom/scene_io.h"
 
@@ -30,11 +31,12 @@ Drift settled_drift(const Scene& scene, const std::string& engine) {
   return max_drift(scene, settled.scene);
 }
 
-constexpr double kFall = 0.01;  // m: CertifyPolicy::other_drift, a fall rather than a settling
+// A fall rather than a settling, as the generator's cross-engine certificate tells them apart.
+const double kFall = CertifyPolicy{}.other_drift;
 
 TEST(CrossEnginePile, SimbodysOwnPileOfSeed8302FallsInMujoco) {
   const Scene simbodys = pile("seed-8302-simbody.json");
-  EXPECT_LT(settled_drift(simbodys, "simbody").distance, 1e-3);  // its own certificate's bound
+  EXPECT_LT(settled_drift(simbodys, "simbody").distance, RestCriteria{}.certify_drift);
   const Drift in_mujoco = settled_drift(simbodys, "mujoco");
   EXPECT_GT(in_mujoco.distance, 4 * kFall);
   EXPECT_EQ(in_mujoco.id, 10);
