@@ -22,3 +22,9 @@ target_link_libraries(adom_bench_perception PRIVATE adom CLI11::CLI11)
 
 add_executable(adom_bench_certify cross_certify.cc)
 target_link_libraries(adom_bench_certify PRIVATE adom CLI11::CLI11)
+
+# Debian's Simbody 3.7 headers do not compile as C++20 (src/CMakeLists.txt).
+add_executable(adom_bench_simbody_stepper simbody_stepper.cc)
+set_target_properties(adom_bench_simbody_stepper PROPERTIES CXX_STANDARD 17)
+target_include_directories(adom_bench_simbody_stepper SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+target_link_libraries(adom_bench_simbody_stepper PRIVATE ${Simbody_LIBRARIES} CLI11::CLI11)
