@@ -14,39 +14,29 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
+
+#include "adom/scene_io.h"
 
 namespace {
 
-using namespace SimTK;
-
-struct Setup {
-  int boxes = 5;
-  Vec3 half{0.15, 0.125, 0.1};
-  double density = 2300, friction = 0.6, gap = 0.005;
-  bool stack = false;
-  Vec3 position(int i) const {  // apart on the ground, or stacked with a small offset
-    if (stack) return Vec3(0.01 * i, 0.005 * i, half[2] + i * 2 * half[2] + gap * (i + 1));
-    return Vec3(0.5 * (i % 5), 0.5 * (i / 5), half[2] + gap);
+// The boxes as an adom scene (0.30 x 0.25 x 0.20 m, the default density and friction), each
+// dropped `gap` onto its support: apart on the ground, or an aligned stack with a small offset.
+adom::Scene boxes_scene(int count, bool stack, double gap) {
+  adom::Scene scene;
+  for (int i = 0; i < count; ++i) {
+    adom::Box box;
+    box.id = i + 1;
+    box.size = Eigen::Vector3d(0.3, 0.25, 0.2);
+    const double h = box.size.z();
+    box.position = stack ? Eigen::Vector3d(0.01 * i, 0.005 * i, h / 2 + i * h + gap * (i + 1))
+                         : Eigen::Vector3d(0.5 * (i % 5), 0.5 * (i / 5), h / 2 + gap);
+    scene.boxes.push_back(box);
   }
-};
-
-bool write_scene(const Setup& s, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) return false;
-  out << "{\"friction\": " << s.friction << ", \"objects\": [";
-  for (int i = 0; i < s.boxes; ++i) {
-    const Vec3 p = s.position(i);
-    out << (i ? ", " : "") << "{\"id\": " << i + 1 << ", \"density\": " << s.density
-        << ", \"size\": {\"x\": " << 2 * s.half[0] << ", \"y\": " << 2 * s.half[1]
-        << ", \"z\": " << 2 * s.half[2] << "}, \"pose\": {\"position\": {\"x\": " << p[0]
-        << ", \"y\": " << p[1] << ", \"z\": " << p[2]
-        << "}, \"orientation\": {\"w\": 1, \"x\": 0, \"y\": 0, \"z\": 0}}}";
-  }
-  out << "]}\n";
-  return static_cast<bool>(out);
+  return scene;
 }
+
+SimTK::Vec3 simtk(const Eigen::Vector3d& v) { return SimTK::Vec3(v.x(), v.y(), v.z()); }
 
 // Debian's Simbody 3.7 stepper prints its contact sets on every step, through both std::cout and
 // C stdio: standard output is sent to /dev/null while it steps. The printing is part of the cost.
@@ -74,12 +64,14 @@ class Silence {
 }  // namespace
 
 int main(int argc, char** argv) {
+  using namespace SimTK;
   CLI::App app{"Simbody's SemiExplicitEulerTimeStepper on boxes with point-plane contacts"};
-  Setup s;
+  int count = 5;
+  bool stack = false;
   double step = 2e-3, seconds = 2.0, tolerance = 1e-3;
   std::string solver = "pgs", scene_out;
-  app.add_option("--boxes", s.boxes)->check(CLI::Range(1, 100))->capture_default_str();
-  app.add_flag("--stack", s.stack, "one aligned stack instead of boxes apart on the ground");
+  app.add_option("--boxes", count)->check(CLI::Range(1, 100))->capture_default_str();
+  app.add_flag("--stack", stack, "one aligned stack instead of boxes apart on the ground");
   app.add_option("--step", step, "fixed step, s")
       ->check(CLI::Range(1e-5, 1e-2))
       ->capture_default_str();
@@ -95,34 +87,43 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--scene-out", scene_out, "write the boxes as an adom scene file");
   CLI11_PARSE(app, argc, argv);
-  if (!scene_out.empty() && !write_scene(s, scene_out)) {
-    std::fprintf(stderr, "adom_bench_simbody_stepper: could not write %s\n", scene_out.c_str());
-    return 2;
+  const double gap = 0.005;
+  const adom::Scene scene = boxes_scene(count, stack, gap);
+  if (!scene_out.empty()) {
+    if (auto written = adom::write_text_file(scene_out, adom::scene_to_json(scene)); !written) {
+      std::fprintf(stderr, "adom_bench_simbody_stepper: %s\n", written.error().c_str());
+      return 2;
+    }
   }
 
   MultibodySystem system;
   SimbodyMatterSubsystem matter(system);
   GeneralForceSubsystem forces(system);
-  Force::Gravity(forces, matter, -ZAxis, 9.81);
-  const double mass = s.density * 8 * s.half[0] * s.half[1] * s.half[2];
-  const Body::Rigid body(MassProperties(mass, Vec3(0), UnitInertia::brick(s.half)));
-  std::vector<MobilizedBody::Free> boxes;
-  for (int i = 0; i < s.boxes; ++i) boxes.emplace_back(matter.Ground(), body);
+  Force::Gravity(forces, matter, -ZAxis, adom::kGravity);
+  std::vector<MobilizedBody::Free> bodies;
+  for (const adom::Box& box : scene.boxes) {
+    const Vec3 half = simtk(box.half_size());
+    bodies.emplace_back(matter.Ground(),
+                        Body::Rigid(MassProperties(box.mass(), Vec3(0), UnitInertia::brick(half))));
+  }
   int contacts = 0;
-  for (int i = 0; i < s.boxes; ++i)
+  for (int i = 0; i < count; ++i)
     for (int c = 0; c < 8; ++c) {
-      const Vec3 corner((c & 1 ? 1 : -1) * s.half[0], (c & 2 ? 1 : -1) * s.half[1],
-                        (c & 4 ? 1 : -1) * s.half[2]);
-      const bool on_box = s.stack && i > 0;
+      const Vec3 half = simtk(scene.boxes[i].half_size());
+      const Vec3 corner((c & 1 ? 1 : -1) * half[0], (c & 2 ? 1 : -1) * half[1],
+                        (c & 4 ? 1 : -1) * half[2]);
+      const bool on_box = stack && i > 0;
       MobilizedBody& below =
-          on_box ? static_cast<MobilizedBody&>(boxes[i - 1]) : matter.updGround();
-      matter.adoptUnilateralContact(
-          new PointPlaneContact(below, UnitVec3(ZAxis), on_box ? s.half[2] : 0.0, boxes[i], corner,
-                                0.0, s.friction, s.friction, 0.0));
+          on_box ? static_cast<MobilizedBody&>(bodies[i - 1]) : matter.updGround();
+      const double top = on_box ? scene.boxes[i - 1].half_size().z() : 0.0;
+      matter.adoptUnilateralContact(new PointPlaneContact(below, UnitVec3(ZAxis), top, bodies[i],
+                                                          corner, 0.0, scene.friction,
+                                                          scene.friction, 0.0));
       ++contacts;
     }
   State state = system.realizeTopology();
-  for (int i = 0; i < s.boxes; ++i) boxes[i].setQToFitTranslation(state, s.position(i));
+  for (int i = 0; i < count; ++i)
+    bodies[i].setQToFitTranslation(state, simtk(scene.boxes[i].position));
 
   SemiExplicitEulerTimeStepper stepper(system);
   stepper.setImpulseSolverType(solver == "plus" ? SemiExplicitEulerTimeStepper::PLUS
@@ -142,10 +143,10 @@ int main(int argc, char** argv) {
   system.realize(end, Stage::Velocity);
   // Against where each box would rest: how far it sank (below, +) and slid (horizontally).
   double speed = 0.0, sink = -1e9, slide = 0.0;
-  for (int i = 0; i < s.boxes; ++i) {
-    speed = std::max(speed, boxes[i].getBodyOriginVelocity(end).norm());
-    const Vec3 rest = s.position(i) - Vec3(0, 0, s.gap * (s.stack ? i + 1 : 1));
-    const Vec3 off = boxes[i].getBodyOriginLocation(end) - rest;
+  for (int i = 0; i < count; ++i) {
+    speed = std::max(speed, bodies[i].getBodyOriginVelocity(end).norm());
+    const Vec3 rest = simtk(scene.boxes[i].position) - Vec3(0, 0, gap * (stack ? i + 1 : 1));
+    const Vec3 off = bodies[i].getBodyOriginLocation(end) - rest;
     sink = std::max(sink, -off[2]);
     slide = std::max(slide, Vec2(off[0], off[1]).norm());
   }
@@ -153,6 +154,6 @@ int main(int argc, char** argv) {
       "%d boxes %s, %d point-plane contacts, %s, %g ms steps: %.2f s simulated in %.2f s = %.3f "
       "s per simulated s; at the end the fastest box %.2e m/s, the deepest sunk %.2f mm, the "
       "farthest slid %.2f mm\n",
-      s.boxes, s.stack ? "stacked" : "apart", contacts, solver.c_str(), 1e3 * step, seconds, wall,
+      count, stack ? "stacked" : "apart", contacts, solver.c_str(), 1e3 * step, seconds, wall,
       wall / seconds, speed, 1e3 * sink, 1e3 * slide);
 }
