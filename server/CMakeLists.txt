@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-add_library(adom_server_lib STATIC session.cc watch_stream.cc pile_service.cc create_session.cc
+add_library(adom_server_lib STATIC session.cc pile_service.cc create_session.cc
             rig_request.cc malformed_request.cc server.cc)
 target_include_directories(adom_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adom_server_lib PUBLIC adom adom_grpc adom_health_proto gRPC::grpc++ gRPC::grpc++_reflection ${CMAKE_DL_LIBS})

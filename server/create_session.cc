@@ -2,6 +2,8 @@
 // CreateSession: a pile from a scene, a generator (in a session reserved while it is generated,
 // so that it can be watched) or a rig, and the session that holds it.
 
+#include <thread>
+
 #include "adom/generator.h"
 #include "adom/input_check.h"
 #include "adom/io/proto.h"
@@ -44,13 +46,14 @@ Status PileService::read_generator(const v1::GeneratorSpec& g, PileSpec& spec,
   return Status::OK;
 }
 
-Status PileService::generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
+Status PileService::generate_for(const CallEnd& end, const PileSpec& spec,
                                  const CertifyPolicy& certify, const PhysicsParams& physics,
                                  const GenerationSink& progress, Session& session, Scene& out) {
   // Watchers see the pile settle: poses every 50 ms of simulated time.
   GenerationClock clock;
   double next_event = 0.0;
-  const StopCondition stop = stop_condition(ctx, &session);
+  const StopCondition stop = stop_condition(end, &session);
+  const double started = session.sim_clock;
   const auto monitor = [&](const Simulation& sim) {
     const double simulated = clock(sim);
     if (simulated < next_event) return true;
@@ -59,9 +62,8 @@ Status PileService::generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
     if (session.watched()) {
       v1::WatchSessionResponse poses;
       poses.set_kind(v1::SESSION_EVENT_KIND_GENERATING);
-      poses.set_sim_time(simulated);
       *poses.mutable_scene() = io::to_proto(sim.scene());
-      session.publish(poses);
+      session.publish(poses, started + simulated);
     }
     return true;
   };
@@ -69,7 +71,7 @@ Status PileService::generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
   if (!made && stop.should_stop())
     return stopped_status(stop, "generating the pile", stopping_, &session);
   if (!made) return invalid("generator: " + made.error());
-  session.sim_clock += simulated_time(made->phases);
+  session.advance_clock(started + simulated_time(made->phases));
   out = std::move(made->pile);
   return Status::OK;
 }
@@ -88,30 +90,81 @@ Status engine_builds(const Scene& scene, const PhysicsParams& physics) {
 
 Status PileService::CreateSession(grpc::ServerContext* ctx, const v1::CreateSessionRequest* req,
                                   v1::CreateSessionResponse* res) {
-  return call("CreateSession", ctx, "", [&] { return create_session(ctx, *req, {}, *res); });
+  return call("CreateSession", ctx, "",
+              [&] { return create_session(call_end(ctx), *req, {}, *res); });
 }
 
-Status PileService::CreateSessionWatched(grpc::ServerContext* ctx,
-                                         const v1::CreateSessionRequest* req,
-                                         grpc::ServerWriter<v1::CreateSessionProgress>* writer) {
-  return call("CreateSessionWatched", ctx, "", [&]() -> Status {
-    // A client that stops reading is noticed by the generation's stop condition (the call is
-    // cancelled), so a failed write needs no handling of its own.
-    const auto progress = [writer](const Session& session, double sim_time) {
+namespace {
+
+// The session a watched creation made, closed again when its client never got the answer that
+// names it (the client left, or never read and was cancelled): nobody could use or close it.
+class Delivery {
+ public:
+  void made(const std::string& id, SessionStore& store) {
+    std::lock_guard lock(mutex_);
+    session_ = id;
+    if (ended_ && !delivered_) (void)store.close(id);
+  }
+  void ended(bool delivered, SessionStore& store) {
+    std::lock_guard lock(mutex_);
+    ended_ = true;
+    delivered_ = delivered;
+    if (!delivered && !session_.empty()) (void)store.close(session_);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::string session_;
+  bool ended_ = false, delivered_ = false;
+};
+
+}  // namespace
+
+grpc::ServerWriteReactor<v1::CreateSessionProgress>* PileService::CreateSessionWatched(
+    grpc::CallbackServerContext* ctx, const v1::CreateSessionRequest* req) {
+  using Stream = OutboundStream<v1::CreateSessionProgress>;
+  const auto t0 = Clock::now();
+  auto delivery = std::make_shared<Delivery>();
+  auto stream = Stream::open(
+      ctx, &streams_, [](const v1::CreateSessionProgress& p) { return p.has_generating(); },
+      [this, delivery](const Status&, bool delivered) { delivery->ended(delivered, sessions_); });
+  if (Status s = admit(ctx, /*needs_token=*/true); !s.ok()) {
+    stream->end(finish("CreateSessionWatched", "", t0, s));
+    return stream.get();
+  }
+  // The work runs on a thread of its own and asks the stream, not the context, whether the
+  // client left: the context goes when the stream ends, which a stalled client makes happen.
+  ++calls_running_;
+  {
+    std::lock_guard lock(workers_mutex_);
+    ++workers_;
+  }
+  std::thread([this, stream, delivery, t0, req = *req, deadline = deadline_of(ctx)] {
+    const CallEnd end{deadline, [stream] { return stream->gone(); }};
+    const auto progress = [&stream](const Session& session, double sim_time) {
       v1::CreateSessionProgress p;
       p.mutable_generating()->set_session_id(session.id);
       p.mutable_generating()->set_sim_time(sim_time);
-      (void)writer->Write(p);
+      stream->send(p);
     };
     v1::CreateSessionProgress last;
-    if (Status s = create_session(ctx, *req, progress, *last.mutable_created()); !s.ok()) return s;
-    if (!writer->Write(last))
-      return {StatusCode::CANCELLED, "the client left before the session could be sent"};
-    return Status::OK;
-  });
+    const Status status =
+        guarded([&] { return create_session(end, req, progress, *last.mutable_created()); });
+    --calls_running_;
+    const Status answer = finish("CreateSessionWatched", last.created().session_id(), t0, status);
+    if (answer.ok()) {
+      delivery->made(last.created().session_id(), sessions_);
+      stream->send(last, /*last=*/true);
+    } else {
+      stream->end(answer);
+    }
+    std::lock_guard lock(workers_mutex_);
+    if (--workers_ == 0) workers_idle_.notify_all();
+  }).detach();
+  return stream.get();
 }
 
-Status PileService::create_session(grpc::ServerContext* ctx, const v1::CreateSessionRequest& req,
+Status PileService::create_session(const CallEnd& end, const v1::CreateSessionRequest& req,
                                    const GenerationSink& progress, v1::CreateSessionResponse& res) {
   const bool hardware = req.backend() == v1::BACKEND_HARDWARE;
   const v1::Backend backend = hardware ? v1::BACKEND_HARDWARE : v1::BACKEND_SIMULATED;
@@ -141,7 +194,7 @@ Status PileService::create_session(grpc::ServerContext* ctx, const v1::CreateSes
     scene = std::move(parsed).value();
     if (Status s = engine_builds(*scene, physics); !s.ok()) return s;
     // A scene that does not stand would charge its own motion to the first removal.
-    const StopCondition stop = stop_condition(ctx);
+    const StopCondition stop = stop_condition(end);
     const InputCheck check = check_input(*scene, physics, stop);
     if (check.certificate->stopped)
       return stopped_status(stop, "checking the scene", stopping_, nullptr);
@@ -158,7 +211,7 @@ Status PileService::create_session(grpc::ServerContext* ctx, const v1::CreateSes
     busy = std::unique_lock(reserved->busy, std::adopt_lock);
     scene.emplace();
     at_rest = true;
-    if (Status s = generate_for(ctx, spec, certify, physics, progress, *reserved, *scene); !s.ok())
+    if (Status s = generate_for(end, spec, certify, physics, progress, *reserved, *scene); !s.ok())
       return fail(s);
   } else if (!hardware || req.rig().has_simulated()) {
     return invalid("give either a generator spec or a scene");
@@ -166,7 +219,7 @@ Status PileService::create_session(grpc::ServerContext* ctx, const v1::CreateSes
   std::unique_ptr<Pile> pile;
   Scene shown;
   if (hardware) {
-    auto made = rig_pile(req.rig(), scene, physics, limits_.rig, drivers_, stop_condition(ctx));
+    auto made = rig_pile(req.rig(), scene, physics, limits_.rig, drivers_, stop_condition(end));
     if (!made) return fail(status_of(made.failure()));
     pile = std::move(made).value();
     if (scene) {

@@ -5,6 +5,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -20,8 +21,19 @@ inline grpc::Status invalid(const std::string& message) {
 }
 
 // The client's deadline on the steady clock, or none.
-inline std::optional<Clock::time_point> deadline_of(const grpc::ServerContext* ctx) {
+inline std::optional<Clock::time_point> deadline_of(const grpc::ServerContextBase* ctx) {
   return deadline_from(ctx->raw_deadline());
+}
+
+// When a call's work must give up, as its handler knows it: the client's deadline and whether the
+// client went away. A callback call's work asks its stream, never the context (which goes with
+// the stream's end, while the work may still be running).
+struct CallEnd {
+  std::optional<Clock::time_point> deadline;
+  std::function<bool()> client_left;
+};
+inline CallEnd call_end(grpc::ServerContext* ctx) {
+  return {deadline_of(ctx), [ctx] { return ctx->IsCancelled(); }};
 }
 
 // Why a stopped call stopped: its deadline, the server shutting down (retryable elsewhere), its
@@ -34,8 +46,8 @@ inline grpc::Status stopped_status(const StopCondition& stop, const char* what, 
     return {grpc::StatusCode::UNAVAILABLE,
             std::string(what) + " was stopped: the server is shutting down"};
   if (session && session->closed)
-    return {grpc::StatusCode::NOT_FOUND,
-            std::string(what) + " was stopped: session " + quoted(session->id) + " was closed"};
+    return {grpc::StatusCode::NOT_FOUND, std::string(what) + " was stopped: session " +
+                                             adom::quoted(session->id) + " was closed"};
   return {grpc::StatusCode::CANCELLED, std::string(what) + " was cancelled"};
 }
 

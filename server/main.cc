@@ -6,9 +6,12 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <csignal>
+#include <functional>
 #include <iostream>
 
+#include "adom/limits.h"
 #include "adom/version.h"
 #include "cli/bad_input.h"
 #include "cli/physics_options.h"
@@ -27,7 +30,6 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(adom::version_line()) + " (adom-server)");
   adom::server::ServerOptions o;
   std::string log_level = "info";
-  double grace = 10.0, idle = 600.0;
   app.add_option("--listen", o.listen, "HOST:PORT to listen on (port 0: a free one, printed)")
       ->capture_default_str();
   app.add_option("--tls-cert", o.tls_cert, "PEM certificate chain (with --tls-key: TLS)");
@@ -38,20 +40,41 @@ int main(int argc, char** argv) {
   app.add_option("--recordings-dir", o.limits.rig.recordings_dir,
                  "hardware sessions may replay recorded frames from folders in here")
       ->check(CLI::ExistingDirectory);
-  app.add_option("--max-sessions", o.limits.max_sessions, "sessions held at once")
-      ->capture_default_str();
-  app.add_option("--max-boxes", o.limits.max_boxes, "boxes per pile")->capture_default_str();
-  app.add_option("--max-watchers", o.limits.max_watchers, "open WatchSession streams")
-      ->capture_default_str();
-  app.add_option("--max-frame-bytes", o.limits.rig.frame_bytes,
-                 "bytes of a hardware session's current frame (7 a pixel)")
-      ->capture_default_str();
-  app.add_option("--max-message-bytes", o.max_message_bytes, "largest request or response")
-      ->capture_default_str();
-  app.add_option("--idle-expiry", idle, "seconds after which an unused session is closed")
-      ->capture_default_str();
-  app.add_option("--grace", grace, "seconds running calls get to finish on shutdown")
-      ->capture_default_str();
+  // Every number has a declared range, checked before anything starts (exit 2 with the range).
+  double grace = 10;
+  struct Number {
+    const char* flag;
+    const char* what;
+    double value, lo, hi;
+    bool whole;
+    std::function<void(double)> set;
+  };
+  auto& limits = o.limits;
+  std::vector<Number> numbers = {
+      {"--max-sessions", "sessions held at once", 64, 1, 4096, true,
+       [&](double v) { limits.max_sessions = static_cast<int>(v); }},
+      {"--max-boxes", "boxes per pile", adom::kMaxBoxes, 1, adom::kMaxBoxes, true,
+       [&](double v) { limits.max_boxes = static_cast<int>(v); }},
+      {"--max-watchers", "open WatchSession streams", 16384, 1, 100000, true,
+       [&](double v) { limits.max_watchers = static_cast<int>(v); }},
+      {"--max-frame-bytes", "bytes of a hardware session's current frame (7 a pixel)", 64 << 20,
+       1 << 10, 1 << 30, true, [&](double v) { limits.rig.frame_bytes = static_cast<long>(v); }},
+      {"--max-message-bytes", "largest request or response", 4 << 20, 1 << 10, 1 << 30, true,
+       [&](double v) { o.max_message_bytes = static_cast<int>(v); }},
+      {"--idle-expiry", "seconds after which an unused session is closed", 600, 1, 1e7, false,
+       [&](double v) { limits.idle_expiry = std::chrono::seconds(static_cast<long>(v)); }},
+      {"--grace", "seconds running calls get to finish on shutdown", grace, 0, 3600, false,
+       [&](double v) { grace = v; }},
+      {"--stall-timeout",
+       "seconds a stream's message may wait for its client to read before the call is cancelled",
+       20, 0.1, 3600, false,
+       [&](double v) { limits.stall = std::chrono::milliseconds(std::lround(v * 1000)); }},
+  };
+  for (Number& n : numbers)
+    app.add_option(n.flag, n.value,
+                   std::string(n.what) + " [" + fmt::format("{:g}", n.lo) + ", " +
+                       fmt::format("{:g}", n.hi) + "]")
+        ->capture_default_str();
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
@@ -64,11 +87,13 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   spdlog::set_level(spdlog::level::from_str(log_level));
-  if (!(grace >= 0 && grace <= 3600) || !(idle >= 1 && idle <= 1e7)) {
-    std::cerr << "adom-server: --grace must be in [0, 3600] s and --idle-expiry in [1, 1e7] s\n";
-    return 2;
-  }
-  o.limits.idle_expiry = std::chrono::seconds(static_cast<long>(idle));
+  for (const Number& n : numbers)
+    if (!(n.value >= n.lo && n.value <= n.hi) || (n.whole && n.value != std::floor(n.value))) {
+      std::cerr << fmt::format("adom-server: {} must be {} in [{:g}, {:g}], not {:g}\n", n.flag,
+                               n.whole ? "a whole number" : "a number", n.lo, n.hi, n.value);
+      return 2;
+    }
+  for (const Number& n : numbers) n.set(n.value);
   try {
     o.physics = adom::cli::physics_from(physics);
   } catch (const adom::cli::BadInput& e) {

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <thread>
 
 #include "adom/generator.h"
 #include "adom/io/gltf.h"
@@ -18,7 +19,6 @@
 #include "handler_support.h"
 #include "rig_request.h"
 #include "status.h"
-#include "watch_stream.h"
 
 namespace adom::server {
 namespace {
@@ -70,7 +70,14 @@ PileService::PileService(const SelectorRegistry& registry, const RigDrivers& dri
       limits_(limits),
       physics_(physics),
       token_(std::move(token)),
-      sessions_(limits.max_sessions, limits.idle_expiry) {}
+      sessions_(limits.max_sessions, limits.idle_expiry),
+      streams_(limits.stall) {}
+
+PileService::~PileService() {
+  stop();
+  std::unique_lock lock(workers_mutex_);
+  workers_idle_.wait(lock, [this] { return workers_ == 0; });
+}
 
 void PileService::stop() {
   watches_ending_ = true;
@@ -79,13 +86,17 @@ void PileService::stop() {
   sessions_.close_all();
 }
 
-void PileService::stop_watches() {
+void PileService::stop_watches(std::chrono::milliseconds grace) {
   watches_ending_ = true;
   v1::WatchSessionResponse bye;
   bye.set_kind(v1::SESSION_EVENT_KIND_CLOSED);
-  for (const auto& s : sessions_.list()) {
-    bye.set_sim_time(s->sim_clock);
-    s->publish(bye);
+  for (const auto& s : sessions_.list()) s->publish(bye);
+  // Each stream finishes once CLOSED is written; one whose client does not read is cancelled by
+  // the stall bound, or by the shutdown after the grace.
+  const auto end = Clock::now() + grace;
+  while (watchers_ > 0 && Clock::now() < end) {
+    (void)streams_.cancel_stalled();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
 }
 
@@ -105,20 +116,22 @@ Status PileService::call(const char* name, grpc::ServerContext* ctx, const std::
   const auto t0 = Clock::now();
   ++calls_running_;
   Status status = admit(ctx, needs_token);
-  if (status.ok()) {
-    try {
-      status = work();
-    } catch (const std::bad_alloc&) {
-      status = Status(StatusCode::RESOURCE_EXHAUSTED,
-                      "the server ran out of memory for this call; try a smaller one");
-    } catch (const SimulationDiverged& e) {  // the session's physics, not the server
-      status = Status(StatusCode::INVALID_ARGUMENT, e.what());
-    } catch (const std::exception& e) {
-      status = Status(StatusCode::INTERNAL, std::string("internal error: ") + e.what());
-    }
-  }
+  if (status.ok()) status = guarded(work);
   --calls_running_;
   return finish(name, session, t0, status);
+}
+
+Status PileService::guarded(const std::function<Status()>& work) {
+  try {
+    return work();
+  } catch (const std::bad_alloc&) {
+    return {StatusCode::RESOURCE_EXHAUSTED,
+            "the server ran out of memory for this call; try a smaller one"};
+  } catch (const SimulationDiverged& e) {  // the session's physics, not the server
+    return {StatusCode::INVALID_ARGUMENT, e.what()};
+  } catch (const std::exception& e) {
+    return {StatusCode::INTERNAL, std::string("internal error: ") + e.what()};
+  }
 }
 
 Status PileService::admit(const grpc::ServerContextBase* ctx, bool needs_token,
@@ -169,9 +182,9 @@ Status PileService::observe_session(grpc::ServerContext* ctx, const std::string&
   return Status::OK;
 }
 
-StopCondition PileService::stop_condition(grpc::ServerContext* ctx, const Session* session) const {
-  return StopCondition(deadline_of(ctx), [ctx, this, session] {
-    return stopping_ || ctx->IsCancelled() || (session && session->closed);
+StopCondition PileService::stop_condition(const CallEnd& end, const Session* session) const {
+  return StopCondition(end.deadline, [left = end.client_left, this, session] {
+    return stopping_ || left() || (session && session->closed);
   });
 }
 
@@ -238,7 +251,7 @@ Status PileService::SelectObject(grpc::ServerContext* ctx, const v1::SelectObjec
       return s;
     auto selector = registry_.create(req->selector(), values, {session->pile->physics()});
     if (!selector) return invalid(selector.error());
-    const StopCondition stop = stop_condition(ctx, session.get());
+    const StopCondition stop = stop_condition(call_end(ctx), session.get());
     const Selection selection = (*selector)->rank(observation, stop);
     if (selection.stopped) return stopped_status(stop, "the selection", stopping_, session.get());
     session->touch();  // a long selection is use, not idleness
@@ -269,28 +282,27 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
         return invalid("approach must be a finite, non-zero direction");
     }
 
-    // Watchers hear how it starts and how it ends, failures too, on the session's one clock.
+    // Watchers hear how it starts and how it ends, failures too, on the session's one clock:
+    // it moves on with the removal's poses, and a failed removal's time is not given back.
     const double started = session->sim_clock;
     v1::WatchSessionResponse event;
     event.set_kind(v1::SESSION_EVENT_KIND_REMOVING);
     event.set_object_id(id);
-    event.set_sim_time(started);
     {
       std::lock_guard scene_lock(session->scene_mutex);
       *event.mutable_scene() = io::to_proto(session->scene);
     }
     session->publish(event);
     event.clear_scene();
-    const StopCondition stop = stop_condition(ctx, session.get());
+    const StopCondition stop = stop_condition(call_end(ctx), session.get());
     const auto removal =
         session->pile->remove(id, approach.normalized(), stop, [&](const PilePoses& p) {
-          if (!session->watched()) return;
+          if (!session->watched()) return (void)session->advance_clock(started + p.sim_time);
           v1::WatchSessionResponse poses;
           poses.set_kind(v1::SESSION_EVENT_KIND_POSES);
           poses.set_object_id(p.removing);
-          poses.set_sim_time(started + p.sim_time);
           *poses.mutable_scene() = io::to_proto(p.scene);
-          session->publish(poses);
+          session->publish(poses, started + p.sim_time);
         });
     session->touch();
     if (!removal) {
@@ -322,8 +334,7 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
       res->set_within_threshold(removal->truth->disturbance.max_dU <= threshold);
       if (session->pile_at_rest) res->mutable_result()->set_input_at_rest(*session->pile_at_rest);
       session->pile_at_rest = removal->truth->rest;
-      session->sim_clock += simulated_time(removal->truth->phases);
-      event.set_sim_time(session->sim_clock);
+      session->advance_clock(started + simulated_time(removal->truth->phases));
     }
     if (removal->observed) {
       *res->mutable_observed() = io::to_proto(id, *removal->observed);
@@ -344,32 +355,32 @@ grpc::ServerWriteReactor<v1::WatchSessionResponse>* PileService::WatchSession(
   const auto t0 = Clock::now();
   const std::string id = req->session_id();
   // One log line per stream, when it ends, like every other call's.
-  auto done = [this, t0, id](const Status& status) {
-    --watchers_;
-    (void)finish("WatchSession", id, t0, status);
+  auto stream = WatchStream::open(ctx, &streams_, droppable_event,
+                                  [this, t0, id](const Status& status, bool) {
+                                    --watchers_;
+                                    (void)finish("WatchSession", id, t0, status);
+                                  });
+  const auto refuse = [&stream](const Status& s) {
+    stream->end(s);
+    return stream.get();
   };
   if (++watchers_ > limits_.max_watchers)
-    return WatchStream::refuse({StatusCode::RESOURCE_EXHAUSTED,
-                                "the server holds its maximum of " +
-                                    std::to_string(limits_.max_watchers) + " watch streams"},
-                               done);
+    return refuse({StatusCode::RESOURCE_EXHAUSTED, "the server holds its maximum of " +
+                                                       std::to_string(limits_.max_watchers) +
+                                                       " watch streams"});
   // A stream that starts after the watches were ended would miss their CLOSED.
-  if (Status s = admit(ctx, /*needs_token=*/true, watches_ending_); !s.ok())
-    return WatchStream::refuse(s, done);
+  if (Status s = admit(ctx, /*needs_token=*/true, watches_ending_); !s.ok()) return refuse(s);
   std::shared_ptr<Session> session;
-  if (Status s = sessions_.find(id, session); !s.ok()) return WatchStream::refuse(s, done);
-  return WatchStream::start(
-      *session,
-      [&session] {
-        v1::WatchSessionResponse event;
-        event.set_kind(session->closed ? v1::SESSION_EVENT_KIND_CLOSED
-                                       : v1::SESSION_EVENT_KIND_WATCHING);
-        event.set_sim_time(session->sim_clock);
-        std::lock_guard lock(session->scene_mutex);
-        *event.mutable_scene() = io::to_proto(session->scene);
-        return event;
-      },
-      done);
+  if (Status s = sessions_.find(id, session); !s.ok()) return refuse(s);
+  session->watch(stream, [&session] {
+    v1::WatchSessionResponse event;
+    event.set_kind(session->closed ? v1::SESSION_EVENT_KIND_CLOSED
+                                   : v1::SESSION_EVENT_KIND_WATCHING);
+    std::lock_guard lock(session->scene_mutex);
+    *event.mutable_scene() = io::to_proto(session->scene);
+    return event;
+  });
+  return stream.get();
 }
 
 Status PileService::ListSelectors(grpc::ServerContext* ctx, const v1::ListSelectorsRequest*,

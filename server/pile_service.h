@@ -4,6 +4,7 @@
 // into the core's plain structs; every failure is a status with a sentence.
 
 #include <atomic>
+#include <condition_variable>
 #include <functional>
 #include <string>
 
@@ -13,6 +14,7 @@
 #include "adom/rig_drivers.h"
 #include "adom/selector_registry.h"
 #include "adom/v1/pile_service.grpc.pb.h"
+#include "handler_support.h"
 #include "rig_request.h"
 #include "session.h"
 
@@ -23,19 +25,27 @@ struct ServiceLimits {
   int max_boxes = kMaxBoxes;  // per pile, at most kMaxBoxes
   int max_watchers = 16384;   // open WatchSession streams, all sessions together
   std::chrono::seconds idle_expiry{600};
+  // How long a stream's write may wait for its client to read before the call is cancelled.
+  std::chrono::milliseconds stall{20000};
   RigLimits rig;  // recorded frames' folder and a hardware session's frame budget
 };
 
-// WatchSession is on gRPC's callback API (a stream holds no thread while it waits); the other
+// The streams are on gRPC's callback API (outbound_stream.h: none holds a thread while its
+// client reads, or does not); CreateSessionWatched's work runs on a thread of its own. The other
 // calls are synchronous: their work runs on the thread gRPC gives them.
 class PileService final
-    : public v1::PileService::WithCallbackMethod_WatchSession<v1::PileService::Service> {
+    : public v1::PileService::WithCallbackMethod_WatchSession<
+          v1::PileService::WithCallbackMethod_CreateSessionWatched<v1::PileService::Service>> {
  public:
   PileService(const SelectorRegistry& registry, const RigDrivers& drivers, ServiceLimits limits,
               PhysicsParams physics, std::string token);
 
-  /// Ends every watch stream (first step of a shutdown: they never finish on their own).
-  void stop_watches();
+  ~PileService();
+  /// Ends every watch stream with CLOSED (first step of a shutdown: they never finish on their
+  /// own); returns when each has written it or `grace` has passed.
+  void stop_watches(std::chrono::milliseconds grace);
+  /// Cancels the streams whose client stopped reading (the reaper calls it).
+  int cancel_stalled_streams() { return streams_.cancel_stalled(); }
   /// Calls running now (WatchSession streams not counted): a shutdown waits for them.
   int calls_running() const { return calls_running_; }
   /// New calls are answered UNAVAILABLE (the first step of a shutdown).
@@ -46,8 +56,8 @@ class PileService final
 
   grpc::Status CreateSession(grpc::ServerContext*, const v1::CreateSessionRequest*,
                              v1::CreateSessionResponse*) override;
-  grpc::Status CreateSessionWatched(grpc::ServerContext*, const v1::CreateSessionRequest*,
-                                    grpc::ServerWriter<v1::CreateSessionProgress>*) override;
+  grpc::ServerWriteReactor<v1::CreateSessionProgress>* CreateSessionWatched(
+      grpc::CallbackServerContext*, const v1::CreateSessionRequest*) override;
   grpc::Status Observe(grpc::ServerContext*, const v1::ObserveRequest*,
                        v1::ObserveResponse*) override;
   grpc::ServerWriteReactor<v1::WatchSessionResponse>* WatchSession(
@@ -72,6 +82,9 @@ class PileService final
   // becomes INTERNAL) and logs one line.
   grpc::Status call(const char* name, grpc::ServerContext* ctx, const std::string& session,
                     const std::function<grpc::Status()>& work, bool needs_token = true);
+  // `work` with its exceptions as statuses (bad_alloc: RESOURCE_EXHAUSTED; a diverged
+  // simulation: INVALID_ARGUMENT; anything else: INTERNAL).
+  static grpc::Status guarded(const std::function<grpc::Status()>& work);
   // How every call starts: UNAVAILABLE while draining (or `shutting_down`), then the token
   // where it is needed.
   grpc::Status admit(const grpc::ServerContextBase* ctx, bool needs_token,
@@ -88,20 +101,20 @@ class PileService final
                                const v1::Knowledge& knowledge, std::shared_ptr<Session>& session,
                                std::unique_lock<std::timed_mutex>& lock, Observation& out);
   /// Stops on the deadline, the client leaving, shutdown, or `session` being closed.
-  StopCondition stop_condition(grpc::ServerContext* ctx, const Session* session = nullptr) const;
+  StopCondition stop_condition(const CallEnd& end, const Session* session = nullptr) const;
   // Told how far a generation got (simulated s) in the session reserved for it.
   using GenerationSink = std::function<void(const Session&, double sim_time)>;
   // Both CreateSession calls: `progress` (may be empty) hears the generation as watchers do.
-  grpc::Status create_session(grpc::ServerContext* ctx, const v1::CreateSessionRequest& req,
+  grpc::Status create_session(const CallEnd& end, const v1::CreateSessionRequest& req,
                               const GenerationSink& progress, v1::CreateSessionResponse& res);
   // CreateSession's parts: the request's physics and generator spec, and generating the pile of
   // a reserved session (its watchers and `progress` see it settle).
   grpc::Status read_physics(const v1::CreateSessionRequest& req, PhysicsParams& physics) const;
   grpc::Status read_generator(const v1::GeneratorSpec& g, PileSpec& spec,
                               CertifyPolicy& certify) const;
-  grpc::Status generate_for(grpc::ServerContext* ctx, const PileSpec& spec,
-                            const CertifyPolicy& certify, const PhysicsParams& physics,
-                            const GenerationSink& progress, Session& session, Scene& out);
+  grpc::Status generate_for(const CallEnd& end, const PileSpec& spec, const CertifyPolicy& certify,
+                            const PhysicsParams& physics, const GenerationSink& progress,
+                            Session& session, Scene& out);
 
   const SelectorRegistry& registry_;
   const RigDrivers& drivers_;
@@ -109,6 +122,11 @@ class PileService final
   const PhysicsParams physics_;
   const std::string token_;
   SessionStore sessions_;
+  StreamMonitor streams_;
+  // CreateSessionWatched's work: one thread a call, all joined before the service goes.
+  std::mutex workers_mutex_;
+  std::condition_variable workers_idle_;
+  int workers_ = 0;
   std::atomic<bool> draining_{false};
   std::atomic<bool> stopping_{false};
   std::atomic<bool> watches_ending_{false};

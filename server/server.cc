@@ -96,6 +96,8 @@ Result<std::unique_ptr<Server>> Server::start(const ServerOptions& o) {
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
       if (int n = svc->sessions().expire_idle(); n > 0)
         spdlog::info("expired {} idle session(s)", n);
+      if (int n = svc->cancel_stalled_streams(); n > 0)
+        spdlog::warn("cancelled {} stream(s) whose client stopped reading", n);
     }
   });
   return s;
@@ -105,10 +107,11 @@ void Server::shutdown(std::chrono::milliseconds grace) {
   if (stopped_) return;
   stopped_ = true;
   grpc_->GetHealthCheckService()->SetServingStatus(false);
-  // Watch streams never finish on their own, so they end first; other calls get the grace.
-  service_->stop_watches();
-  service_->drain();  // calls arriving from now on: UNAVAILABLE, which clients may retry
   const auto t0 = std::chrono::steady_clock::now();
+  // Watch streams never finish on their own, so they end first, each with CLOSED; other calls
+  // get what is left of the grace.
+  service_->stop_watches(grace);
+  service_->drain();  // calls arriving from now on: UNAVAILABLE, which clients may retry
   // The grace ends early when the running calls do: idle connections hold nothing up.
   while (service_->calls_running() > 0 && std::chrono::steady_clock::now() - t0 < grace)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

@@ -7,43 +7,37 @@
 
 namespace adom::server {
 
-void EventQueue::push(const v1::WatchSessionResponse& event) {
-  if (events_.size() >= kMaxQueued) {
-    auto pose = std::find_if(events_.begin(), events_.end(), [](const auto& e) {
-      return e.kind() == v1::SESSION_EVENT_KIND_POSES;
-    });
-    if (pose != events_.end())
-      events_.erase(pose);
-    else if (event.kind() == v1::SESSION_EVENT_KIND_POSES)
-      return;
-  }
-  events_.push_back(event);
-}
-
-bool EventQueue::pop(v1::WatchSessionResponse& event) {
-  if (events_.empty()) return false;
-  event = std::move(events_.front());
-  events_.pop_front();
-  return true;
-}
-
 double Session::idle_seconds() const {
   return std::chrono::duration<double>(Clock::now().time_since_epoch() -
                                        Clock::duration(last_used.load()))
       .count();
 }
 
-void Session::publish(const v1::WatchSessionResponse& event) {
+double Session::advance_clock(double at) {
   std::lock_guard lock(watchers_mutex_);
-  std::erase_if(watchers_, [](const auto& w) { return w.expired(); });
-  for (const auto& w : watchers_)
-    if (auto q = w.lock()) q->push(event);
+  if (at > sim_clock) sim_clock = at;
+  return sim_clock;
 }
 
-void Session::watch(const std::shared_ptr<Watcher>& watcher) {
+void Session::publish(v1::WatchSessionResponse event, std::optional<double> at) {
   std::lock_guard lock(watchers_mutex_);
+  if (at && *at > sim_clock) sim_clock = *at;
+  event.set_sim_time(sim_clock);
   std::erase_if(watchers_, [](const auto& w) { return w.expired(); });
-  watchers_.push_back(watcher);
+  const bool last = event.kind() == v1::SESSION_EVENT_KIND_CLOSED;
+  for (const auto& w : watchers_)
+    if (auto stream = w.lock()) stream->send(event, last);
+}
+
+void Session::watch(const std::shared_ptr<WatchStream>& stream,
+                    const std::function<v1::WatchSessionResponse()>& first) {
+  std::lock_guard lock(watchers_mutex_);
+  v1::WatchSessionResponse event = first();
+  event.set_sim_time(sim_clock);
+  const bool last = event.kind() == v1::SESSION_EVENT_KIND_CLOSED;
+  stream->send(event, last);
+  std::erase_if(watchers_, [](const auto& w) { return w.expired(); });
+  if (!last) watchers_.push_back(stream);
 }
 
 bool Session::watched() {
@@ -111,7 +105,6 @@ void SessionStore::close_locked(std::map<std::string, std::shared_ptr<Session>>:
   it->second->closed = true;
   v1::WatchSessionResponse bye;
   bye.set_kind(v1::SESSION_EVENT_KIND_CLOSED);
-  bye.set_sim_time(it->second->sim_clock);
   it->second->publish(bye);
   sessions_.erase(it);
 }

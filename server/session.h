@@ -7,7 +7,7 @@
 
 #include <atomic>
 #include <chrono>
-#include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -17,31 +17,15 @@
 #include "adom/pile.h"
 #include "adom/scene.h"
 #include "adom/v1/pile_service.pb.h"
+#include "outbound_stream.h"
 
 namespace adom::server {
 
-using Clock = std::chrono::steady_clock;
-
-/// Whatever receives a session's events: a WatchSession stream (watch_stream.h). push() must not
-/// block: it is called by the call working on the session.
-class Watcher {
- public:
-  virtual ~Watcher() = default;
-  virtual void push(const v1::WatchSessionResponse& event) = 0;
-};
-
-/// A watcher's pending events. Bounded: when a slow client falls behind, the oldest pose updates
-/// are dropped (events other than POSES are kept).
-class EventQueue {
- public:
-  void push(const v1::WatchSessionResponse& event);
-  bool pop(v1::WatchSessionResponse& event);
-  bool empty() const { return events_.empty(); }
-
- private:
-  static constexpr size_t kMaxQueued = 64;
-  std::deque<v1::WatchSessionResponse> events_;
-};
+/// A WatchSession stream: CLOSED is its last event; pose updates are what a slow reader loses.
+using WatchStream = OutboundStream<v1::WatchSessionResponse>;
+inline bool droppable_event(const v1::WatchSessionResponse& e) {
+  return e.kind() == v1::SESSION_EVENT_KIND_POSES || e.kind() == v1::SESSION_EVENT_KIND_GENERATING;
+}
 
 struct Session {
   std::string id;
@@ -58,8 +42,9 @@ struct Session {
   std::mutex scene_mutex;
   Scene scene;
   std::vector<int> removed;
-  // Simulated s since the session began, its generation included: the one clock of its events
-  // (advanced only by the call holding busy; read by watch streams).
+  // Simulated s since the session began, its generation included: the one clock of its events.
+  // It only moves on (advance_clock, publish), under the watchers' lock, so that every event of
+  // every stream carries the clock as it stood when the event was sent, and none runs back.
   std::atomic<double> sim_clock{0.0};
   // Whether the pile stands as it is (a given scene's check; then each removal's rest), for the
   // next removal's input_at_rest; absent where there is no truth to check.
@@ -69,14 +54,19 @@ struct Session {
 
   void touch() { last_used = Clock::now().time_since_epoch().count(); }
   double idle_seconds() const;
-  void publish(const v1::WatchSessionResponse& event);
-  /// Adds a watcher; it gets every event published from now on, until it expires.
-  void watch(const std::shared_ptr<Watcher>& watcher);
+  /// Moves the clock on to `at` (simulated s) if that is later; returns the clock.
+  double advance_clock(double at);
+  /// Sends `event` to every watcher, stamped with the clock, first moved on to `at` if given.
+  void publish(v1::WatchSessionResponse event, std::optional<double> at = std::nullopt);
+  /// Adds a watcher: `first()` is its first event (stamped like the others, and CLOSED for a
+  /// closed session), then every event published after it, with nothing lost in between.
+  void watch(const std::shared_ptr<WatchStream>& stream,
+             const std::function<v1::WatchSessionResponse()>& first);
   bool watched();
 
  private:
   std::mutex watchers_mutex_;
-  std::vector<std::weak_ptr<Watcher>> watchers_;
+  std::vector<std::weak_ptr<WatchStream>> watchers_;
 };
 
 class SessionStore {

@@ -74,6 +74,7 @@ gtest_discover_tests(adom_experiment_tests DISCOVERY_TIMEOUT 60
 add_executable(adom_server_tests server_test.cc server_hardening_test.cc server_load_test.cc
                server_hardware_test.cc server_lifecycle_test.cc server_work_ends_test.cc
                server_recordings_test.cc server_untrusted_test.cc server_events_test.cc
+               server_streams_test.cc
                lift_attempts_test.cc)
 target_link_libraries(adom_server_tests PRIVATE adom_server_lib adom_health_proto adom_client_policy
                       GTest::gtest_main)
@@ -112,9 +113,15 @@ set_tests_properties(python_package_clears_a_pile PROPERTIES TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "python package: ")
 
 # adom view's page in headless chromium (puppeteer-core from src/view's npm packages).
+# A selector plug-in whose rank unit is markup, for the page's test only (its own folder).
+add_library(adom_test_plugin_hostile MODULE plugins/hostile_unit.cc)
+target_include_directories(adom_test_plugin_hostile PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(adom_test_plugin_hostile PRIVATE Eigen3::Eigen)
+set_target_properties(adom_test_plugin_hostile PROPERTIES PREFIX "" OUTPUT_NAME hostile_unit
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-plugins)
 add_test(NAME view_page_in_a_browser
          COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/view_page_test.mjs $<TARGET_FILE:adom_cli>
-                 ${PROJECT_SOURCE_DIR}/src/view)
+                 ${PROJECT_SOURCE_DIR}/src/view ${CMAKE_BINARY_DIR}/test-plugins)
 set_tests_properties(view_page_in_a_browser PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "view page: box")
 
 # The container's runtime stage installs the packages of every library the binaries need.

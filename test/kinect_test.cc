@@ -218,12 +218,18 @@ TEST(KinectSettings, BadSettingsAreRefusedWithTheirName) {
       {{{"pose", "1,2,3,1,0,0,0"}, {"depth", "registered"}}, "fakenect replays 11-bit"},
       {{{"pose", "1,2,3,1,0,0,0"}, {"depth", "inches"}}, "registered or disparity"},
       {{{"pose", "1,2,3,1,0,0,0"}, {"timeout", "0"}}, "timeout is 0-60 s"},
+      {{{"pose", "1,2,3,1,0,0,0,"}}, "'' is not a finite number"},
+      {{{"pose", std::string("1,2,3,1,0,0,0\0,9", 17)}}, "is not a finite number"},
+      {{{"pose", "1,2,3,1,0,0,0"}, {"serial", std::string(1 << 20, 'A') + "\n[forged] x"}},
+       "serial is 1-32 letters and digits"},
+      {{{"pose", "1,2,3,1,0,0,0"}, {"serial", "A0036\x1b[2J"}}, "serial is 1-32 letters"},
   };
   for (const auto& [settings, expected] : cases) {
     auto camera = open_kinect(settings);
     ASSERT_FALSE(camera) << expected;
     EXPECT_EQ(camera.code(), ErrorCode::kInvalidArgument) << camera.error();
     EXPECT_NE(camera.error().find(expected), std::string::npos) << camera.error();
+    EXPECT_LT(camera.error().size(), 300u) << "a setting's value is quoted short";
   }
   // None of them opened the replay: a good open still can.
   EXPECT_TRUE(open_kinect());
@@ -278,7 +284,8 @@ TEST(KinectServer, AClientsHardwareSessionSeesThePileThroughTheDriver) {
   const fs::path dir = replay("server");
   ASSERT_TRUE(write_text_file((dir / "markers.json").string(),
                               io::to_json(io::to_proto(*marker_table_for(pile(), kNear)))));
-  const testing::Child server = testing::spawn_server({});
+  const std::string log = (dir / "server.log").string();
+  const testing::Child server = testing::spawn_server({"--log-level", "info"}, log);
   ASSERT_GT(server.port, 0);
   const std::string client =
       std::string(ADOM_CLIENT) + " --server 127.0.0.1:" + std::to_string(server.port) + " ";
@@ -302,9 +309,24 @@ TEST(KinectServer, AClientsHardwareSessionSeesThePileThroughTheDriver) {
                    (dir / "markers.json").string());
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("no setting 'colour'"), std::string::npos) << bad.err;
+  // Settings shaped to forge log lines are refused before any device is looked for.
+  const auto forged = testing::run(
+      client + "create --backend hardware --driver kinect --driver-param pose=" +
+      rig_settings().at("pose") + " --driver-param 'serial=" + std::string(100000, 'A') +
+      "\n[forged] rpc=Fake' --table " + (dir / "markers.json").string());
+  EXPECT_EQ(forged.code, 2) << forged.err;
+  EXPECT_NE(forged.err.find("serial is 1-32 letters and digits"), std::string::npos) << forged.err;
   kill(server.pid, SIGTERM);
   double seconds = 0;
   EXPECT_EQ(testing::wait_exit(server.pid, 30, seconds), 0);
+  // Every line of the server's output is the logger's, and none is long.
+  std::ifstream lines(log);
+  int n = 0;
+  for (std::string line; std::getline(lines, line); ++n) {
+    EXPECT_LE(line.size(), 2200u) << line.substr(0, 200);
+    EXPECT_EQ(line.rfind("[20", 0), 0u) << "not written by the logger: " << line.substr(0, 200);
+  }
+  EXPECT_GT(n, 3);
 }
 
 std::vector<CameraCase> kinect_cameras() {

@@ -197,6 +197,31 @@ TEST(ServerLoad, AnUnknownLogLevelIsAnError) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << "it used to start with logging off";
 }
 
+TEST(ServerLoad, EveryNumericOptionOutOfItsRangeExitsTwoWithTheRange) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--max-frame-bytes 9223372036854775808", "--max-frame-bytes must be a whole number in"},
+      {"--max-frame-bytes 0", "--max-frame-bytes must be a whole number in [1024, "},
+      {"--max-sessions 2.5", "--max-sessions must be a whole number in [1, 4096]"},
+      {"--max-watchers -1", "--max-watchers must be a whole number in"},
+      {"--max-boxes 101", "--max-boxes must be a whole number in [1, 100]"},
+      {"--max-message-bytes 1e12", "--max-message-bytes must be a whole number in"},
+      {"--idle-expiry 0", "--idle-expiry must be a number in [1, 1e+07]"},
+      {"--grace 7200", "--grace must be a number in [0, 3600]"},
+      {"--stall-timeout 0", "--stall-timeout must be a number in [0.1, 3600]"},
+  };
+  const std::string err =
+      (std::filesystem::temp_directory_path() / ("adom_range_" + std::to_string(getpid()))).string();
+  for (const auto& [option, sentence] : cases) {
+    const std::string cmd = "timeout 20 " + std::string(ADOM_SERVER) + " --listen 127.0.0.1:0 " +
+                            option + " >/dev/null 2>" + err;
+    const int status = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << option << " started";
+    EXPECT_NE(read_text_file(err)->find(sentence), std::string::npos)
+        << option << ": " << *read_text_file(err);
+  }
+  std::filesystem::remove(err);
+}
+
 TEST(ServerLoad, ASecondServerOnAPortInUseFailsWithASentence) {
   const Child first = spawn_server({});
   ASSERT_GT(first.port, 0);

@@ -18,6 +18,7 @@
 #include "test_utilities/scenes.h"
 #include "test_utilities/server_process.h"
 #include "test_utilities/test_server.h"
+#include "test_utilities/watch_reactor.h"
 
 namespace adom {
 namespace {
@@ -194,43 +195,8 @@ TEST(Untrusted, BytesThatAreNoMessageAreInvalidArgumentWithASentence) {
   waitpid(child.pid, nullptr, 0);
 }
 
-// One watch stream on the callback client API: counts its events.
-class Watch final : public grpc::ClientReadReactor<v1::WatchSessionResponse> {
- public:
-  Watch(Stub& stub, const std::string& session, std::atomic<int>& watching,
-        std::atomic<int>& closed, std::atomic<int>& done)
-      : watching_(watching), closed_(closed), done_(done) {
-    req_.set_session_id(session);
-    ctx_.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
-    stub.async()->WatchSession(&ctx_, &req_, this);
-    StartRead(&event_);
-    StartCall();
-  }
-  void OnReadDone(bool ok) override {
-    if (!ok) return;
-    if (event_.kind() == v1::SESSION_EVENT_KIND_WATCHING) ++watching_;
-    if (event_.kind() == v1::SESSION_EVENT_KIND_CLOSED) ++closed_;
-    StartRead(&event_);
-  }
-  void OnDone(const grpc::Status& s) override {
-    status = s;
-    ++done_;
-  }
-  grpc::Status status;
-
- private:
-  grpc::ClientContext ctx_;
-  v1::WatchSessionRequest req_;
-  v1::WatchSessionResponse event_;
-  std::atomic<int>&watching_, &closed_, &done_;
-};
-
-bool wait_for(const std::atomic<int>& n, int target, double seconds) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (n < target && std::chrono::steady_clock::now() < end)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  return n >= target;
-}
+using testing::wait_for;
+using testing::Watch;
 
 TEST(Untrusted, TenThousandWatchStreamsCostFewerThanAHundredServerThreads) {
   constexpr int kStreams = 10000, kChannels = 100;

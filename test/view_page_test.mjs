@@ -3,15 +3,18 @@
 // (src/view/package.json). A hand-built pile (a support, a box on it, a lone box) is removed
 // with its poses recorded, viewed with KBA's ranks, and the page loaded from its file with no
 // network: the pick's pixel on the canvas is the highlight red, and playing the removal to its
-// end leaves every box where the recording's last frame has it.
-//   node view_page_test.mjs ADOM_CLI SRC_VIEW_DIR
+// end leaves every box where the recording's last frame has it. Strings from outside stay text:
+// a scene whose path holds the page's own template tokens and markup, ranked by a plug-in whose
+// rank unit is a script (test/plugins/hostile_unit.cc), gives a page that becomes ready, runs
+// no script of theirs and shows both as written.
+//   node view_page_test.mjs ADOM_CLI SRC_VIEW_DIR TEST_PLUGIN_DIR
 import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 
-const [adom, viewDir] = process.argv.slice(2);
+const [adom, viewDir, pluginDir] = process.argv.slice(2);
 const puppeteer = createRequire(join(viewDir, 'package.json'))('puppeteer-core');
 const work = mkdtempSync(join(tmpdir(), 'adom-view-'));
 const box = (id, [x, y, z], bottom) => ({
@@ -26,6 +29,10 @@ run('remove', '--engine', 'mujoco', '--scene', join(work, 'pile.json'), '--objec
 run('view', '--scene', join(work, 'pile.json'), '--selector', 'kba', '--poses', join(work, 'poses.json'),
     '--out', join(work, 'pile.html'));
 const recording = JSON.parse(readFileSync(join(work, 'poses.json'), 'utf8'));
+const hostileName = '%ADOM_DATA%<img src=x onerror="window.pwned=2">%ADOM_IMPORTMAP%%ADOM_TITLE%.json';
+writeFileSync(join(work, hostileName), JSON.stringify(scene));
+run('--plugin-dir', pluginDir, 'view', '--scene', join(work, hostileName), '--selector', 'hostile',
+    '--out', join(work, 'hostile.html'));
 
 function fail(message) {
   console.error('view page: FAILED: ' + message);
@@ -72,6 +79,23 @@ try {
     const d = Math.hypot(p[0] - (q.x ?? 0), p[1] - (q.y ?? 0), p[2] - (q.z ?? 0));
     if (d > 1e-6) fail(`box ${o.id} ends ${d} m from the recording's last pose`);
   }
+
+  const hostile = await browser.newPage();
+  hostile.on('pageerror', (e) => errors.push(String(e)));
+  await hostile.goto('file://' + join(work, 'hostile.html'));
+  await hostile.waitForFunction('window.adom && window.adom.ready', { timeout: 30000 });
+  if (errors.length) fail(errors.join('; '));
+  const seen = await hostile.evaluate(() => ({
+    pwned: window.pwned, images: document.images.length, title: document.title,
+    heading: document.getElementById('title').textContent,
+    legend: document.getElementById('legend').textContent,
+  }));
+  if (seen.pwned !== undefined || seen.images) fail(`a string from outside ran as markup: ${JSON.stringify(seen)}`);
+  if (!seen.heading.includes(hostileName) || !seen.title.includes(hostileName))
+    fail(`the path is not shown as written: ${JSON.stringify(seen)}`);
+  if (!seen.legend.includes('<img src=x onerror="window.pwned=1">'))
+    fail(`the rank unit is not shown as written: ${seen.legend}`);
+  console.log(`view page: markup from the path and a plug-in's rank unit shown as text`);
   console.log(`view page: box ${picked} drawn red at its pixel (${rgb}), ${last.length} boxes end at the recorded poses`);
 } finally {
   await browser.close();

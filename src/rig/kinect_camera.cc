@@ -3,7 +3,10 @@
 
 #include <dlfcn.h>
 #include <libfreenect.h>
+#include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -40,14 +43,23 @@ bool replaying_fakenect() {
 }
 
 Result<std::vector<double>> numbers(const DriverSettings& s, const std::string& key, size_t n) {
+  const std::string& text = s.at(key);
+  if (text.size() > 64 * n)
+    return Error{"kinect setting " + key + " is " + std::to_string(text.size()) +
+                 " bytes long; it takes " + std::to_string(n) + " numbers"};
   std::vector<double> v;
-  std::stringstream in(s.at(key));
-  for (std::string item; std::getline(in, item, ',');) {
+  // Every item between commas is a number written out whole: an empty one (a trailing comma), a
+  // NUL byte or trailing text is refused, not read as far as strtod goes.
+  for (size_t at = 0;;) {
+    const size_t comma = std::min(text.find(',', at), text.size());
+    const std::string item = text.substr(at, comma - at);
     char* end = nullptr;
     const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(x))
+    if (item.empty() || end != item.c_str() + item.size() || !std::isfinite(x))
       return Error{"kinect setting " + key + ": " + adom::quoted(item) + " is not a finite number"};
     v.push_back(x);
+    if (comma == text.size()) break;
+    at = comma + 1;
   }
   if (v.size() != n)
     return Error{"kinect setting " + key + " takes " + std::to_string(n) + " numbers, not " +
@@ -79,7 +91,14 @@ Result<KinectSettings> parse(const DriverSettings& s, bool fakenect) {
       return Error{"kinect setting index must be a device number 0-15"};
     k.index = static_cast<int>((*v)[0]);
   }
-  if (s.count("serial")) k.serial = s.at("serial");
+  if (s.count("serial")) {
+    // A Kinect's serial is 16 letters and digits ("A00364A03594049A"); nothing else is looked for.
+    k.serial = s.at("serial");
+    if (k.serial.empty() || k.serial.size() > 32 ||
+        !std::all_of(k.serial.begin(), k.serial.end(), [](char c) { return std::isalnum(c); }))
+      return Error{"kinect setting serial is 1-32 letters and digits, not " +
+                   adom::quoted(k.serial)};
+  }
   const std::string depth = s.count("depth") ? s.at("depth")
                             : fakenect       ? "disparity"
                                              : "registered";
@@ -153,6 +172,17 @@ class KinectCamera final : public Camera {
   Result<bool> start() {
     if (freenect_init(&ctx_, nullptr) < 0)
       return Error{"libfreenect could not start (USB)", ErrorCode::kUnavailable};
+    // The library's own messages go through our log, contained like every other line.
+    freenect_set_log_callback(ctx_, [](freenect_context*, freenect_loglevel level, const char* m) {
+      const std::string_view text = m ? m : "";
+      const auto line =
+          "libfreenect: " + adom::escaped(text.substr(0, text.find_last_not_of('\n') + 1), 512);
+      spdlog::log(level <= FREENECT_LOG_ERROR    ? spdlog::level::err
+                  : level <= FREENECT_LOG_NOTICE ? spdlog::level::warn
+                                                 : spdlog::level::debug,
+                  "{}", line);
+    });
+    freenect_set_log_level(ctx_, FREENECT_LOG_NOTICE);
     freenect_select_subdevices(ctx_, FREENECT_DEVICE_CAMERA);
     const int found = freenect_num_devices(ctx_);
     if (!settings_.serial.empty()) {

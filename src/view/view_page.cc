@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <string_view>
 
 #include "adom/render.h"
 #include "view/view_assets.h"
@@ -90,28 +92,51 @@ std::string data_json(const PageContent& c) {
   return j + "]}";
 }
 
-void replace(std::string& s, const std::string& token, const std::string& by) {
-  const size_t at = s.find(token);
-  if (at != std::string::npos) s.replace(at, token.size(), by);
+// Text inside an HTML element: the five characters markup is made of, escaped.
+std::string html_text(const std::string& s) {
+  static const std::map<char, const char*> kEntities = {
+      {'&', "&amp;"}, {'<', "&lt;"}, {'>', "&gt;"}, {'"', "&quot;"}, {'\'', "&#39;"}};
+  std::string out;
+  for (const char c : s) {
+    const auto it = kEntities.find(c);
+    if (it != kEntities.end())
+      out += it->second;
+    else
+      out += c;
+  }
+  return out;
+}
+
+// The template with each %ADOM_NAME% token replaced, in one pass over the template only: what is
+// written in is never read for tokens again (a path holding "%ADOM_DATA%" stays text).
+std::string fill(std::string_view page, const std::map<std::string, std::string>& values) {
+  std::string out;
+  for (size_t at = 0; at < page.size();) {
+    const size_t start = page.find("%ADOM_", at);
+    const size_t end = start == std::string_view::npos ? start : page.find('%', start + 1);
+    if (end == std::string_view::npos) {
+      out.append(page.substr(at));
+      break;
+    }
+    const auto it = values.find(std::string(page.substr(start, end + 1 - start)));
+    out.append(page.substr(at, start - at));
+    out.append(it != values.end() ? it->second : std::string(page.substr(start, end + 1 - start)));
+    at = end + 1;
+  }
+  return out;
 }
 
 }  // namespace
 
 std::string view_page(const PageContent& content) {
-  std::string page(view::kPageTemplate);
   const std::string importmap =
       "<script type=\"importmap\">{\"imports\":{\"three\":\"data:text/javascript;base64," +
       base64(view::kThreeModule) +
       "\",\"three/addons/controls/OrbitControls.js\":\"data:text/javascript;base64," +
       base64(view::kOrbitControls) + "\"}}</script>";
-  std::string title = content.title;
-  for (const auto& [from, to] : {std::pair{'<', "&lt;"}, std::pair{'&', "&amp;"}})
-    for (size_t at = title.find(from); at != std::string::npos; at = title.find(from, at + 1))
-      title.replace(at, 1, to);
-  replace(page, "%ADOM_TITLE%", title);
-  replace(page, "%ADOM_IMPORTMAP%", importmap);
-  replace(page, "%ADOM_DATA%", data_json(content));
-  return page;
+  return fill(view::kPageTemplate, {{"%ADOM_TITLE%", html_text(content.title)},
+                                    {"%ADOM_IMPORTMAP%", importmap},
+                                    {"%ADOM_DATA%", data_json(content)}});
 }
 
 }  // namespace adom
