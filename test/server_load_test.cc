@@ -210,7 +210,8 @@ TEST(ServerLoad, EveryNumericOptionOutOfItsRangeExitsTwoWithTheRange) {
       {"--stall-timeout 0", "--stall-timeout must be a number in [0.1, 3600]"},
   };
   const std::string err =
-      (std::filesystem::temp_directory_path() / ("adom_range_" + std::to_string(getpid()))).string();
+      (std::filesystem::temp_directory_path() / ("adom_range_" + std::to_string(getpid())))
+          .string();
   for (const auto& [option, sentence] : cases) {
     const std::string cmd = "timeout 20 " + std::string(ADOM_SERVER) + " --listen 127.0.0.1:0 " +
                             option + " >/dev/null 2>" + err;
