@@ -6,6 +6,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "adom/bearer_token.h"
 #include "adom/scene_io.h"
 
 namespace adom::client {
@@ -65,6 +66,8 @@ Connection::Connection(const Options& o) : o_(o) {
     token_ = need_file(o.token_file);
     while (!token_.empty() && std::isspace(static_cast<unsigned char>(token_.back())))
       token_.pop_back();
+    if (auto why = bearer_token_problem(token_); !why.empty())
+      throw std::invalid_argument("--token-file " + o.token_file + ": " + why);
   }
   channel_ = grpc::CreateChannel(o.server, creds);
   stub_ = v1::PileService::NewStub(channel_);

@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "adom/bearer_token.h"
 #include "adom/plugin_loader.h"
 #include "adom/scene_io.h"
 #include "grpc/health/v1/health.pb.h"
@@ -35,6 +36,8 @@ Result<std::string> token(const std::string& path) {
   std::string t = *text;
   while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
   if (t.empty()) return Error{"--token-file: " + path + " is empty"};
+  if (auto why = bearer_token_problem(t); !why.empty())
+    return Error{"--token-file: " + path + ": " + why};
   return t;
 }
 

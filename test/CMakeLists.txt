@@ -83,8 +83,9 @@ target_include_directories(adom_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/src $
 set_target_properties(adom_server_tests PROPERTIES ENABLE_EXPORTS ON)
 target_link_options(adom_server_tests PRIVATE -Wl,--whole-archive $<TARGET_FILE:adom> -Wl,--no-whole-archive)
 target_compile_definitions(adom_server_tests PRIVATE ADOM_SERVER="$<TARGET_FILE:adom_server>"
+                           ADOM_CLIENT="$<TARGET_FILE:adom_client>" ADOM_CLI="$<TARGET_FILE:adom_cli>"
                            ADOM_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
-add_dependencies(adom_server_tests adom_server adom_plugin_top_first adom_plugin_one_box_camera)
+add_dependencies(adom_server_tests adom_server adom_client adom_plugin_top_first adom_plugin_one_box_camera)
 # Under ADOM_SANITIZE, third-party leaks are suppressed (the server child inherits the setting).
 set(adom_server_test_env "")
 if(ADOM_SANITIZE)

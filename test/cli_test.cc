@@ -31,6 +31,15 @@ std::string support_scene() {
   return write("support.json", scene_to_json(testing::support_and_lone_box()));
 }
 
+// A file of `bytes` that takes no disk: a hole.
+std::string sparse_file(const std::string& name, long long bytes) {
+  const auto path = scratch() / name;
+  std::filesystem::remove(path);
+  EXPECT_TRUE(write_text_file(path.string(), "{"));
+  std::filesystem::resize_file(path, static_cast<uintmax_t>(bytes));
+  return path.string();
+}
+
 // One box more than adom takes (docs/limits.md): cubes in a row on the ground.
 std::string too_big_scene() {
   Scene s;
@@ -308,6 +317,13 @@ INSTANTIATE_TEST_SUITE_P(
         // Refused before the minute a 25-box pile takes to generate, not after it.
         BadArgs{"unwritable_generate_out", "generate --objects 25 --out /nonexistent/x.json", 2,
                 "--out: cannot write /nonexistent/x.json: no folder /nonexistent"},
+        // File reads are bounded before they allocate: a device that never ends, a sparse file
+        // far larger than any scene.
+        BadArgs{"scene_is_dev_zero", "select --selector kba --scene /dev/zero", 2,
+                "larger than 64 MiB, the most adom reads of a file"},
+        BadArgs{"scene_is_huge", "view --scene " + sparse_file("huge.json", 3LL << 30) +
+                                     " --out " + (scratch() / "huge.html").string(),
+                2, "larger than 64 MiB"},
         BadArgs{"export_out_is_a_folder",
                 "export --scene " + support_scene() + " --out " + scratch().string(), 2,
                 "it is a folder"}),

@@ -23,6 +23,21 @@ cd "$work"
 "$work/venv/bin/python" -c 'import adom.client, sys; assert adom.client.__file__.startswith(sys.prefix), adom.client.__file__'
 "$work/venv/bin/python" clear_pile.py --server "127.0.0.1:$port" --seed 1 --objects 6 | tee "$work/out.txt"
 grep -q '^cleared in 6 removals' "$work/out.txt" || { echo "the pile was not cleared"; exit 1; }
+# Mistakes are ValueErrors that say what is wrong; a token that cannot be sent is refused without
+# being echoed (it is a secret).
+"$work/venv/bin/python" - <<'PY'
+from adom.client import Client, Session
+try:
+    Client("127.0.0.1:1", token="s3cret\nforged: yes")
+    raise SystemExit("a token with a newline was accepted")
+except ValueError as e:
+    assert "s3cret" not in str(e) and "cannot be sent" in str(e), str(e)
+try:
+    Session(Client("127.0.0.1:1"), "s1").observe("Partial")
+    raise SystemExit("an unknown knowledge mode was sent")
+except ValueError as e:
+    assert "full, partial, perceived, not 'Partial'" in str(e), str(e)
+PY
 # --help is whole: the docstring's last sentence is in it.
 grep -q 'needs --system-site-packages to see them' <<<"$("$work/venv/bin/python" clear_pile.py --help)" ||
   { echo "--help is cut off"; exit 1; }

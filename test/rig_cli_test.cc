@@ -115,7 +115,34 @@ TEST(RigCli, RecordWritesFramesARecordedRigReplays) {
   EXPECT_FALSE((*replay)->grab());
   const auto again = adom(args);
   EXPECT_EQ(again.code, 2);
-  EXPECT_NE(again.err.find("holds a recording already"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("exists already; give a new folder"), std::string::npos) << again.err;
+}
+
+// record never writes where --out does not name a new folder: an existing (empty) folder, an
+// empty path, a link that loops, a name too long for the file system. Each is exit 2 with our
+// sentence, and nothing is written.
+TEST(RigCli, RecordRefusesAnOutThatIsNotANewFolder) {
+  namespace fs = std::filesystem;
+  const auto dir = scratch() / "record-out";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "existing");
+  fs::create_symlink(dir / "loop", dir / "loop");
+  const std::string args = "record --scene " + fig10b_file() + kCamera + " --frames 1 --out ";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {(dir / "existing").string(), "exists already; give a new folder"},
+      {"''", "--out needs the name of a new folder"},
+      {(dir / "loop").string(), "exists already"},
+      {(dir / std::string(300, 'n')).string(), "cannot make the folder"},
+  };
+  for (const auto& [out, sentence] : cases) {
+    const auto run = adom(args + out);
+    EXPECT_EQ(run.code, 2) << out << ": " << run.err;
+    EXPECT_NE(run.err.find(sentence), std::string::npos) << run.err;
+    EXPECT_EQ(run.err.find("filesystem error"), std::string::npos) << run.err;
+  }
+  EXPECT_TRUE(fs::is_empty(dir / "existing"));
+  EXPECT_FALSE(fs::exists(fs::current_path() / "camera.json"));
+  fs::remove_all(dir);
 }
 
 // adom record from a recording: a copy frame for frame (TUM to TUM), and a fakenect dump whose

@@ -12,5 +12,8 @@ namespace adom {
 inline constexpr int kMaxBoxes = 100;
 /// Walls (planes) in a scene: the generator uses 4.
 inline constexpr int kMaxWalls = 64;
+/// Bytes of a file adom reads whole (scenes, recordings, calibrations, results): checked before
+/// it is allocated. A 100-box scene is about 50 KB, a removal's pose recording tens of MB.
+inline constexpr long kMaxFileBytes = 64L << 20;
 
 }  // namespace adom

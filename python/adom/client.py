@@ -21,6 +21,25 @@ KNOWLEDGE = {"full": results.KNOWLEDGE_MODE_FULL, "partial": results.KNOWLEDGE_M
              "perceived": results.KNOWLEDGE_MODE_PERCEIVED}
 
 
+def knowledge_mode(name):
+    """The Knowledge message of a mode's name, or ValueError naming the modes there are."""
+    if name not in KNOWLEDGE:
+        raise ValueError(f"knowledge is one of {', '.join(KNOWLEDGE)}, not {name!r:.40}")
+    return api.Knowledge(mode=KNOWLEDGE[name])
+
+
+def bearer_token_problem(token):
+    """Why `token` cannot be sent in a header, or None; the answer never contains the token."""
+    if not token:
+        return "the token is empty"
+    for i, c in enumerate(token):
+        if not 0x21 <= ord(c) <= 0x7e:
+            return (f"the token has a character that cannot be sent in a header (character {i + 1}"
+                    f" of {len(token)} is a space, a control character or not ASCII); the token is"
+                    " not shown")
+    return None
+
+
 class CallFailed(Exception):
     """A call the server refused: `method`, `code` (a grpc.StatusCode) and `details`."""
 
@@ -33,6 +52,8 @@ class Client:
     """A channel to adom-server; `timeout` is each call's deadline in seconds."""
 
     def __init__(self, server, token=None, timeout=120.0):
+        if token is not None and bearer_token_problem(token):
+            raise ValueError(bearer_token_problem(token))
         self.channel = grpc.insecure_channel(server)
         self.stub = api_grpc.PileServiceStub(self.channel)
         self.metadata = [("authorization", "Bearer " + token)] if token else []
@@ -72,13 +93,13 @@ class Session:
 
     def observe(self, knowledge="full"):
         return self.client.call("Observe", api.ObserveRequest(
-            session_id=self.id, knowledge=api.Knowledge(mode=KNOWLEDGE[knowledge])))
+            session_id=self.id, knowledge=knowledge_mode(knowledge)))
 
     def select(self, selector="kba", knowledge="full"):
         """The selector's SelectResult; `selected` is unset when it found no safe option."""
         return self.client.call("SelectObject", api.SelectObjectRequest(
             session_id=self.id, selector=selector,
-            knowledge=api.Knowledge(mode=KNOWLEDGE[knowledge]))).result
+            knowledge=knowledge_mode(knowledge))).result
 
     def remove(self, object_id, approach=None):
         """The RemoveObjectResponse; `approach` (a Vec3, e.g. KBA's direction) or straight up."""

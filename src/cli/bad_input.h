@@ -45,4 +45,18 @@ inline void check_writable(const std::string& path, const char* flag) {
   if (::access(dir.c_str(), W_OK) != 0) throw BadInput{cannot + "the folder is not writable"};
 }
 
+/// Makes `path` (and any missing parents) as a new folder for a command's output: one that exists
+/// already (a folder, a file, a link, even a broken one), an empty path, or one that cannot be made
+/// is refused with a sentence, so that no earlier output is overwritten.
+inline void make_new_folder(const std::string& path, const char* flag) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (path.empty()) throw BadInput{std::string(flag) + " needs the name of a new folder"};
+  const std::string cannot = std::string(flag) + ": cannot make the folder " + path + ": ";
+  if (fs::symlink_status(path, ec).type() != fs::file_type::not_found)
+    throw BadInput{ec ? cannot + ec.message() : cannot + "it exists already; give a new folder"};
+  if (!fs::create_directories(path, ec) || ec)
+    throw BadInput{cannot + (ec ? ec.message() : "it exists already")};
+}
+
 }  // namespace adom::cli

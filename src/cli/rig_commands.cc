@@ -150,9 +150,8 @@ int record(const RigCommands& c, const Scene* scene) {
   if (c.record_format != "tum" && c.record_format != "fakenect")
     throw BadInput{"--format is tum (the recordings sessions replay) or fakenect"};
   const bool fakenect = c.record_format == "fakenect";
-  if (fs::exists(fs::path(c.out) / (fakenect ? "INDEX.txt" : "associations.txt")))
-    throw BadInput{"--out: " + c.out + " holds a recording already; give a new folder"};
   FrameSource source = frame_source(c, scene);
+  make_new_folder(c.out, "--out");
   for (int k = 0; k < c.frames; ++k) {
     Result<Frame> frame = source.grab(k);
     if (!frame && frame.code() == ErrorCode::kUnavailable && k > 0) {

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "adom/io/proto.h"
+#include "adom/limits.h"
 #include "geometry/box_collision.h"
 
 namespace adom {
@@ -113,10 +114,22 @@ Result<std::string> read_text_file(const std::string& path) {
     return Error{"cannot read " + path + ": it is a directory"};
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{"cannot read " + path + ": " + std::strerror(errno)};
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  const auto too_large = [&] {
+    return Error{"cannot read " + path + ": it is larger than " +
+                 std::to_string(kMaxFileBytes >> 20) +
+                 " MiB, the most adom reads of a file (docs/limits.md)"};
+  };
+  // A regular file says its size; a device or a pipe (/dev/zero) is read only up to the bound.
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxFileBytes)
+    return too_large();
+  std::string text;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    if (static_cast<long>(text.size()) + in.gcount() > kMaxFileBytes) return too_large();
+    text.append(chunk, static_cast<size_t>(in.gcount()));
+  }
   if (in.bad()) return Error{"cannot read " + path};
-  return ss.str();
+  return text;
 }
 
 Result<bool> write_text_file(const std::string& path, std::string_view text) {
