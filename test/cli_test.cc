@@ -321,8 +321,9 @@ INSTANTIATE_TEST_SUITE_P(
         // far larger than any scene.
         BadArgs{"scene_is_dev_zero", "select --selector kba --scene /dev/zero", 2,
                 "larger than 64 MiB, the most adom reads of a file"},
-        BadArgs{"scene_is_huge", "view --scene " + sparse_file("huge.json", 3LL << 30) +
-                                     " --out " + (scratch() / "huge.html").string(),
+        BadArgs{"scene_is_huge",
+                "view --scene " + sparse_file("huge.json", 3LL << 30) + " --out " +
+                    (scratch() / "huge.html").string(),
                 2, "larger than 64 MiB"},
         BadArgs{"export_out_is_a_folder",
                 "export --scene " + support_scene() + " --out " + scratch().string(), 2,
