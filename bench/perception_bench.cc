@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
     perceive.push_back(ms_since(t1));
     auto t2 = Clock::now();
     const adom::Observation obs =
-        adom::perceived_observation(p, {{&f, cam}}, s.walls, s.friction, {});
+        adom::perceived_observation(p, {{&f, cam}}, s.walls, s.friction, {}).value();
     contacts.push_back(ms_since(t2));
     auto t3 = Clock::now();
     (void)kba->rank(obs, {});

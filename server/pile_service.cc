@@ -176,7 +176,10 @@ Status PileService::observe_session(grpc::ServerContext* ctx, const std::string&
   if (session->backend == v1::BACKEND_HARDWARE &&
       knowledge.mode() == v1::KNOWLEDGE_MODE_UNSPECIFIED)
     options.knowledge = Knowledge::kPerceived;
+  options.unknown.stop = stop_condition(call_end(ctx), session.get());
   auto obs = session->pile->observe(options);
+  if (!obs && options.unknown.stop.should_stop())
+    return stopped_status(options.unknown.stop, "the observation", stopping_, session.get());
   if (!obs) return status_of(obs.failure());
   out = std::move(obs).value();
   return Status::OK;

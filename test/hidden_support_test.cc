@@ -304,7 +304,7 @@ TEST(PoseUncertainty, KeepsAContactPossibleWithinItAsUncertain) {
     p.boxes.push_back({aligned_box(2, Eigen::Vector3d::Constant(0.3), 0, 0, 0.43), 40000, 0.0});
     const Frame none;
     const Observation obs =
-        perceived_observation(p, {{&none, CameraModel{}}}, {}, kDefaultFriction, {});
+        perceived_observation(p, {{&none, CameraModel{}}}, {}, kDefaultFriction, {}).value();
     const double expected = 0.5 * std::sqrt(3 * 0.16) * std::min(1.0, 30.0 / pixels);
     EXPECT_NEAR(obs.boxes[0].pose_uncertainty, expected, 1e-12);
     const auto& contacts = obs.boxes[1].contacts;
@@ -331,7 +331,7 @@ TEST(PoseUncertainty, APatchIsFoundAtItsOwnPairsGapNotThePilesWidest) {
   p.boxes.push_back({aligned_box(4, Eigen::Vector3d::Constant(0.2), -3, 0, 0.02), 10, 0.0});
   const Frame none;
   const Observation obs =
-      perceived_observation(p, {{&none, CameraModel{}}}, {}, kDefaultFriction, {});
+      perceived_observation(p, {{&none, CameraModel{}}}, {}, kDefaultFriction, {}).value();
   ASSERT_GT(obs.boxes[2].pose_uncertainty, 0.05);  // so the search reaches 10 cm
   const auto find = [](const ObservedBox& b, int other) {
     return *std::find_if(b.contacts.begin(), b.contacts.end(),

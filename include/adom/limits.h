@@ -15,5 +15,11 @@ inline constexpr int kMaxWalls = 64;
 /// Bytes of a file adom reads whole (scenes, recordings, calibrations, results): checked before
 /// it is allocated. A 100-box scene is about 50 KB, a removal's pose recording tens of MB.
 inline constexpr long kMaxFileBytes = 64L << 20;
+/// Cells of an unknown space's region (its grid holds a byte a cell): the region of a 2 m pile at
+/// the finest resolution, 5 mm, is about this size. Over it an observation is refused up front.
+inline constexpr long kMaxUnknownCells = 1L << 26;
+/// Cells the perceived unknown space's OctoMap may hold (about 27 bytes each: some 230 MiB): the
+/// region's cells at its resolution, whatever the frames' noise or the cameras' number.
+inline constexpr long kMaxOccupancyCells = 1L << 23;
 
 }  // namespace adom

@@ -146,10 +146,13 @@ int occlusion_risk(const ObservedBox& box);
 /// An observation of perceived boxes (perception.h, one per box: fused from several views by
 /// fuse_perceptions) in a known environment: their pose uncertainty, their contacts, the unknown
 /// space of the frames (OctoMap) and what it implies.
-Observation perceived_observation(const Perception& perception, const std::vector<View>& views,
-                                  const std::vector<Plane>& walls, double friction,
-                                  const PerceptionOptions& perception_options,
-                                  const UnknownOptions& unknown = {},
-                                  const HiddenOptions& hidden = {});
+/// RESOURCE_EXHAUSTED, before any map is built, when the unknown space around the perceived boxes
+/// would need more than kMaxOccupancyCells (limits.h).
+Result<Observation> perceived_observation(const Perception& perception,
+                                          const std::vector<View>& views,
+                                          const std::vector<Plane>& walls, double friction,
+                                          const PerceptionOptions& perception_options,
+                                          const UnknownOptions& unknown = {},
+                                          const HiddenOptions& hidden = {});
 
 }  // namespace adom

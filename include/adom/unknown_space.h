@@ -12,6 +12,7 @@
 #include "adom/camera.h"
 #include "adom/result.h"
 #include "adom/scene.h"
+#include "adom/stop.h"
 
 namespace adom {
 
@@ -66,11 +67,18 @@ struct UnknownOptions {
   // Perceived: every stride-th pixel of a frame's rows and columns is a ray (then bundled: one
   // per cell the rays leave the region by).
   int stride = 1;
+  // Polled per row of a frame's rays: building a map of many frames gives up when the call does
+  // (the observation then fails as stopped).
+  StopCondition stop;
   std::string invalid_reason() const;
 };
 
 /// The region of UnknownOptions around `known` boxes (the ground and up, never below it).
 Eigen::AlignedBox3d unknown_region(const std::vector<Box>& known, const UnknownOptions& options);
+/// Why a region this size cannot be mapped in cells of `resolution` within `max_cells`
+/// (limits.h), or "": checked before any cell is allocated.
+std::string unknown_region_too_large(const Eigen::AlignedBox3d& region, double resolution,
+                                     long max_cells);
 
 /// A camera at `eye` whose image covers `region`, with a pixel per cell of `resolution` at the
 /// region's far end (at most 512 pixels a side).
@@ -92,6 +100,7 @@ struct View {
   const Frame* frame;
   CameraModel camera;
 };
+/// Null when `options.stop` came before every view was in the map.
 std::shared_ptr<const UnknownSpace> occupancy_space(const std::vector<View>& views,
                                                     const std::vector<Box>& known,
                                                     const UnknownOptions& options);

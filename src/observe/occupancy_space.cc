@@ -54,9 +54,13 @@ class OccupancySpace final : public UnknownSpace {
     grown.min() -= Eigen::Vector3d::Constant(resolution_);
     grown.max() += Eigen::Vector3d::Constant(resolution_);
     const Neighbourhood inserted(known_, grown, resolution_, options.margin + resolution_);
-    for (const View& view : views) insert(view, options.stride, grown, inserted);
+    for (const View& view : views)
+      if (!insert(view, options, grown, inserted)) return;
     tree_.updateInnerOccupancy();
+    complete_ = true;
   }
+  /// False when the options' stop came before every view was in the map.
+  bool complete() const { return complete_ || region_.isEmpty(); }
 
   bool unknown(const Eigen::Vector3d& p) const override {
     if (!near_.contains(p) || inside_any(known_, p, 0.5 * resolution_)) return false;
@@ -86,8 +90,10 @@ class OccupancySpace final : public UnknownSpace {
   }
 
  private:
-  void insert(const View& view, int stride, const Eigen::AlignedBox3d& region,
+  // False if `options.stop` came first (the map is then incomplete).
+  bool insert(const View& view, const UnknownOptions& options, const Eigen::AlignedBox3d& region,
               const Neighbourhood& inserted) {
+    const int stride = options.stride;
     const Frame& frame = *view.frame;
     const Eigen::Vector3d eye = view.camera.position();
     // What this view saw of each cell of the region, on a dense grid (hashing every cell of
@@ -95,7 +101,7 @@ class OccupancySpace final : public UnknownSpace {
     octomap::OcTreeKey lo, hi;
     if (!tree_.coordToKeyChecked(to_octomap(region.min()), lo) ||
         !tree_.coordToKeyChecked(to_octomap(region.max()), hi))
-      return;
+      return true;
     const int nx = hi[0] - lo[0] + 1, ny = hi[1] - lo[1] + 1, nz = hi[2] - lo[2] + 1;
     std::vector<uint8_t> seen(static_cast<size_t>(nx) * ny * nz, 0);
     auto cell = [&](const octomap::OcTreeKey& k) -> uint8_t* {
@@ -107,7 +113,8 @@ class OccupancySpace final : public UnknownSpace {
     // is cast; the others would cross nearly the same cells.
     std::vector<uint8_t> cast(seen.size(), 0);
     octomap::KeyRay ray;
-    for (int v = 0; v < frame.height; v += stride)
+    for (int v = 0; v < frame.height; v += stride) {
+      if (options.stop.should_stop()) return false;
       for (int u = 0; u < frame.width; u += stride) {
         const float depth = frame.depth[static_cast<size_t>(v) * frame.width + u];
         if (!(depth > 0.0f)) continue;  // no return: nothing known along the ray
@@ -127,6 +134,7 @@ class OccupancySpace final : public UnknownSpace {
           for (const octomap::OcTreeKey& k : ray)
             if (uint8_t* c = cell(k); c && *c == 0) *c = 1;
       }
+    }
     // One update per cell and view (ray bundling): a cell some ray ends in is occupied.
     // Inserting a cell costs OctoMap ~0.3 us, ten times a ray step: only cells that can be asked
     // about are inserted.
@@ -143,9 +151,11 @@ class OccupancySpace final : public UnknownSpace {
           if (!inserted.contains({centre.x(), centre.y(), centre.z()})) continue;
           tree_.updateNode(key, c == 2, true);
         }
+    return true;
   }
 
   octomap::OcTree tree_;
+  bool complete_ = false;
   std::vector<Box> known_;
   double resolution_;
   Eigen::AlignedBox3d region_;
@@ -159,7 +169,9 @@ class OccupancySpace final : public UnknownSpace {
 std::shared_ptr<const UnknownSpace> occupancy_space(const std::vector<View>& views,
                                                     const std::vector<Box>& known,
                                                     const UnknownOptions& options) {
-  return std::make_shared<OccupancySpace>(views, known, options);
+  auto space = std::make_shared<OccupancySpace>(views, known, options);
+  if (!space->complete()) return nullptr;
+  return space;
 }
 
 }  // namespace adom

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "adom/limits.h"
 #include "adom/observe.h"
 #include "adom/render.h"
 
@@ -42,7 +43,7 @@ class PartialObserver final : public Observer {
     } else {
       infer_contacts(obs, options_.contact_tolerance);
     }
-    if (auto e = add_unknown_space(truth, *eyes, obs); !e.empty()) return Error{e};
+    if (auto added = add_unknown_space(truth, *eyes, obs); !added) return added.failure();
     infer_hidden(obs, options_.hidden);
     return obs;
   }
@@ -50,24 +51,26 @@ class PartialObserver final : public Observer {
  private:
   // The shadows of everything each camera sees, from a depth image of the truth just fine
   // enough for the unknown space's cells; unknown is what no view saw.
-  std::string add_unknown_space(const Scene& truth, const std::vector<Eigen::Vector3d>& eyes,
-                                Observation& obs) const {
+  Result<bool> add_unknown_space(const Scene& truth, const std::vector<Eigen::Vector3d>& eyes,
+                                 Observation& obs) const {
     std::vector<Box> known;
     for (const ObservedBox& b : obs.boxes) known.push_back(b.box);
     const Eigen::AlignedBox3d region = unknown_region(known, options_.unknown);
-    if (region.isEmpty()) return "";
+    if (region.isEmpty()) return true;
+    const double resolution = options_.unknown.resolution.value_or(kDefaultShadowResolution);
+    if (auto e = unknown_region_too_large(region, resolution, kMaxUnknownCells); !e.empty())
+      return Error{e, ErrorCode::kResourceExhausted};
     std::vector<std::shared_ptr<const UnknownSpace>> views;
     for (const Eigen::Vector3d& eye : eyes) {
-      auto camera = covering_camera(eye, region,
-                                    options_.unknown.resolution.value_or(kDefaultShadowResolution));
-      if (!camera) return camera.error();
+      auto camera = covering_camera(eye, region, resolution);
+      if (!camera) return camera.failure();
       RenderOptions render;
       render.max_range = INFINITY;
       const Frame depth = render_frame(truth, *camera, nullptr, render);
       views.push_back(shadow_space(depth, *camera, known, options_.unknown));
     }
     obs.unknown = seen_by_none(std::move(views));
-    return "";
+    return true;
   }
 
   ObserveOptions options_;

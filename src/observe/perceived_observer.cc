@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "adom/limits.h"
 #include "adom/observe.h"
 #include "adom/render.h"
 
@@ -74,10 +75,12 @@ Perception fuse_perceptions(const std::vector<Perception>& perceptions) {
   return out;
 }
 
-Observation perceived_observation(const Perception& perception, const std::vector<View>& views,
-                                  const std::vector<Plane>& walls, double friction,
-                                  const PerceptionOptions& perception_options,
-                                  const UnknownOptions& unknown, const HiddenOptions& hidden) {
+Result<Observation> perceived_observation(const Perception& perception,
+                                          const std::vector<View>& views,
+                                          const std::vector<Plane>& walls, double friction,
+                                          const PerceptionOptions& perception_options,
+                                          const UnknownOptions& unknown,
+                                          const HiddenOptions& hidden) {
   Observation obs;
   obs.knowledge = Knowledge::kPerceived;
   obs.viewpoint = views.front().camera.position();
@@ -102,7 +105,14 @@ Observation perceived_observation(const Perception& perception, const std::vecto
     for (size_t i = 0; i < boxes.size(); ++i) obs.boxes[i].box = boxes[i];
   }
   infer_contacts(obs, perception_options.contact_tolerance);
-  obs.unknown = occupancy_space(views, obs.as_scene().boxes, unknown);
+  const std::vector<Box> known = obs.as_scene().boxes;
+  if (auto e = unknown_region_too_large(unknown_region(known, unknown),
+                                        unknown.resolution.value_or(kDefaultOccupancyResolution),
+                                        kMaxOccupancyCells);
+      !e.empty())
+    return Error{e, ErrorCode::kResourceExhausted};
+  obs.unknown = occupancy_space(views, known, unknown);
+  if (!obs.unknown) return Error{"the observation was stopped", ErrorCode::kUnavailable};
   infer_hidden(obs, hidden);
   return obs;
 }

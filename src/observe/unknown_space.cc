@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 
 #include "observe/inside_boxes.h"
@@ -131,6 +132,22 @@ Eigen::AlignedBox3d unknown_region(const std::vector<Box>& known, const UnknownO
   box.max() += Eigen::Vector3d::Constant(options.margin);
   box.min().z() = 0.0;
   return box;
+}
+
+std::string unknown_region_too_large(const Eigen::AlignedBox3d& region, double resolution,
+                                     long max_cells) {
+  if (region.isEmpty()) return "";
+  const Eigen::Vector3d n = (region.sizes() / resolution).array().ceil();
+  const double cells = n.x() * n.y() * n.z();
+  if (cells <= static_cast<double>(max_cells)) return "";
+  char why[320];
+  std::snprintf(why, sizeof why,
+                "the unknown space around the observed boxes (%.3g x %.3g x %.3g m) would need "
+                "%.3g cells of %g m, more than the %ld adom maps (docs/limits.md): ask for a "
+                "coarser unknown_resolution",
+                region.sizes().x(), region.sizes().y(), region.sizes().z(), cells, resolution,
+                max_cells);
+  return why;
 }
 
 bool inside_any(const std::vector<Box>& boxes, const Eigen::Vector3d& p, double inflate) {

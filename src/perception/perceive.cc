@@ -53,15 +53,14 @@ struct Rectangle {
   Eigen::Vector3d centre, long_axis;
 };
 
-Rectangle marker_rectangle(const Points& points, const Eigen::Vector3d& eye,
-                           const Eigen::Vector3d& mean, const Eigen::Vector3d& normal,
-                           const Eigen::Vector3d& major, double long_edge, double short_edge) {
+Rectangle marker_rectangle(const Points& in_plane_points, const Eigen::Vector3d& mean,
+                           const Eigen::Vector3d& normal, const Eigen::Vector3d& major,
+                           double long_edge, double short_edge) {
   const Eigen::Vector3d e1 = major, e2 = normal.cross(major);
   std::vector<cv::Point2f> in_plane;
-  in_plane.reserve(points.ray.size());
-  for (const Eigen::Vector3d& d : points.ray) {
-    const double t = normal.dot(mean - eye) / normal.dot(d);
-    const Eigen::Vector3d q = eye + t * d - mean;
+  in_plane.reserve(in_plane_points.world.size());
+  for (const Eigen::Vector3d& p : in_plane_points.world) {
+    const Eigen::Vector3d q = p - mean;
     in_plane.emplace_back(static_cast<float>(q.dot(e1)), static_cast<float>(q.dot(e2)));
   }
   const cv::RotatedRect r = cv::minAreaRect(in_plane);
@@ -77,21 +76,62 @@ Rectangle marker_rectangle(const Points& points, const Eigen::Vector3d& eye,
           a <= b ? along_width : normal.cross(along_width)};
 }
 
+// The marker's plane n.x = c (n unit, towards the camera) from inverse depth. Along a pixel's ray
+// d from the eye, a plane point is eye + z d with 1/z = d.m, m = n'/c' for the plane
+// n'.(x - eye) = c': linear in m. Depth noise whose spread grows as z^2 (the Kinect's) spreads
+// 1/z alike at every pixel, so the least-squares fit of 1/z is the plane the frame supports
+// best; a fit of the 3-D points instead leans along the rays, where that noise spreads them, and
+// under heavy noise turns the marker edge-on, so that its rays meet it metres away.
+bool inverse_depth_plane(const Points& points, const Eigen::Vector3d& eye, Eigen::Vector3d& normal,
+                         double& offset) {
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < points.world.size(); ++i) {
+    const Eigen::Vector3d& d = points.ray[i];
+    const double z = (points.world[i] - eye).dot(d) / d.squaredNorm();
+    if (!(z > 0)) continue;
+    A += d * d.transpose();
+    b += d / z;
+  }
+  const Eigen::Vector3d m = A.ldlt().solve(b);
+  if (!m.allFinite() || m.norm() < 1e-12) return false;
+  normal = -m.normalized();  // m points away from the eye
+  offset = normal.dot(eye) - 1.0 / m.norm();
+  return true;
+}
+
 PerceivedBox box_behind(const MarkerCode& code, double marker_fraction, const Points& points,
                         const CameraModel& camera, double inflate) {
+  const Eigen::Vector3d eye = camera.position();
   Eigen::Vector3d mean, spread;
   Eigen::Matrix3d axes;
   principal_axes(points, mean, axes, spread);
   Eigen::Vector3d normal = axes.col(2);
-  if (normal.dot(camera.position() - mean) < 0) normal = -normal;
+  double offset = 0;
+  if (!inverse_depth_plane(points, eye, normal, offset)) {  // collinear pixels: the points' fit
+    if (normal.dot(eye - mean) < 0) normal = -normal;
+    offset = normal.dot(mean);
+  }
+  // Each pixel's ray cut with the plane (so depth noise moves it along the plane no more than a
+  // pixel's footprint); a ray that grazes the plane keeps its measured point, projected.
+  Points in_plane = points;
+  for (size_t i = 0; i < points.world.size(); ++i) {
+    const Eigen::Vector3d& d = points.ray[i];
+    const double along = normal.dot(d);
+    in_plane.world[i] =
+        std::abs(along) > 0.1 * d.norm()
+            ? Eigen::Vector3d(eye + (offset - normal.dot(eye)) / along * d)
+            : Eigen::Vector3d(points.world[i] - (normal.dot(points.world[i]) - offset) * normal);
+  }
+  principal_axes(in_plane, mean, axes, spread);
 
   // The marker face's normal is box axis a (times the face's sign); the rectangle's long edge
   // lies along the box's longer edge of that face.
   const int a = face_axis(code.face), b = (a + 1) % 3, c = (a + 2) % 3;
   const int long_axis = code.size[b] >= code.size[c] ? b : c;
-  const Rectangle rect = marker_rectangle(points, camera.position(), mean, normal, axes.col(0),
-                                          marker_fraction * code.size[long_axis],
-                                          marker_fraction * code.size[long_axis == b ? c : b]);
+  const Rectangle rect =
+      marker_rectangle(in_plane, mean, normal, axes.col(0), marker_fraction * code.size[long_axis],
+                       marker_fraction * code.size[long_axis == b ? c : b]);
   const double s = face_sign(code.face);
   Eigen::Matrix3d R;
   R.col(a) = s * normal;
@@ -110,7 +150,7 @@ PerceivedBox box_behind(const MarkerCode& code, double marker_fraction, const Po
   out.box.position = rect.centre - normal * (0.5 * code.size[a]);
   out.pixels = static_cast<int>(points.world.size());
   double sq = 0;
-  for (const Eigen::Vector3d& p : points.world) sq += std::pow(normal.dot(p - mean), 2);
+  for (const Eigen::Vector3d& p : points.world) sq += std::pow(normal.dot(p) - offset, 2);
   out.plane_rms = std::sqrt(sq / static_cast<double>(points.world.size()));
   return out;
 }

@@ -42,8 +42,10 @@ class HardwarePile final : public Pile {
     frames_ = std::move(frames);
     std::vector<View> views;
     for (size_t k = 0; k < frames_.size(); ++k) views.push_back({&frames_[k], models[k]});
-    seen_ = perceived_observation(fuse_perceptions(perceptions), views, walls, friction,
-                                  parts_.perception);
+    auto seen = perceived_observation(fuse_perceptions(perceptions), views, walls, friction,
+                                      parts_.perception);
+    if (!seen) return seen.failure();
+    seen_ = std::move(seen).value();
     return true;
   }
 
