@@ -449,6 +449,7 @@ Status PileService::GetServerInfo(grpc::ServerContext* ctx, const v1::GetServerI
         res->set_recordings(!limits_.rig.recordings_dir.empty());
         res->set_frame_bytes_per_session(limits_.rig.frame_bytes);
         res->set_max_watchers(limits_.max_watchers);
+        *res->mutable_limits() = io::limits_to_proto(limits_.max_boxes);
         return Status::OK;
       },
       /*needs_token=*/false);

@@ -48,6 +48,30 @@ std::string too_big_scene() {
   return write("too_big.json", scene_to_json(s));
 }
 
+// The documented 100 boxes is reachable on every engine (mujoco used to refuse it: its first
+// contact buffer alone passed its memory bound), and perceived knowledge's own lower limit is
+// declared, reported and refused up front with its sentence.
+TEST(Cli, AHundredBoxesSettleOnEveryEngineAndPerceivedKnowledgeNamesItsLimit) {
+  Scene grid;
+  for (int k = 0; k < kMaxBoxes; ++k)
+    grid.boxes.push_back(
+        testing::aligned_box(k + 1, {0.3, 0.3, 0.2}, 0.4 * (k % 10), 0.4 * (k / 10), 0));
+  const std::string scene = write("grid100.json", scene_to_json(grid));
+  for (const std::string engine : {"simbody", "mujoco", "ode"}) {
+    const CliRun r = adom("settle --scene " + scene + " --engine " + engine);
+    EXPECT_EQ(r.code, 0) << engine << ": " << r.err;
+    EXPECT_NE(r.out.find("\"rest\": true"), std::string::npos) << engine;
+  }
+  const CliRun perceived = adom("select --selector kba --knowledge perceived --scene " + scene);
+  EXPECT_EQ(perceived.code, 2) << perceived.err;
+  EXPECT_NE(perceived.err.find("perceived knowledge tells at most 30 boxes apart"),
+            std::string::npos)
+      << perceived.err;
+  const CliRun engines = adom("engines");
+  EXPECT_NE(engines.out.find("\"maxPerceivedBoxes\": 30"), std::string::npos) << engines.out;
+  EXPECT_NE(engines.out.find("\"maxBoxes\": 100"), std::string::npos) << engines.out;
+}
+
 TEST(Cli, RemoveReportsTheDocumentedKeys) {
   const CliRun r = adom("remove --scene " + support_scene() + " --object 1");
   ASSERT_EQ(r.code, 0) << r.err;

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <set>
 
+#include "adom/limits.h"
 #include "test_utilities/scenes.h"
 #include "test_utilities/server_process.h"
 #include "test_utilities/test_server.h"
@@ -249,6 +250,9 @@ TEST(Untrusted, WatchStreamsPastTheDeclaredLimitAreRefused) {
   v1::GetServerInfoResponse info;
   ASSERT_TRUE(rpc(*stub, &Stub::GetServerInfo, v1::GetServerInfoRequest{}, info).ok());
   EXPECT_EQ(info.max_watchers(), 3);
+  EXPECT_EQ(info.limits().max_boxes(), kMaxBoxes);
+  EXPECT_EQ(info.limits().max_perceived_boxes(), kMaxPerceivedBoxes);
+  EXPECT_EQ(info.limits().max_file_bytes(), kMaxFileBytes);
   kill(child.pid, SIGTERM);
   double seconds = 0;
   EXPECT_EQ(testing::wait_exit(child.pid, 20.0, seconds), 0);

@@ -10,6 +10,9 @@ namespace adom {
 /// bound (mujoco: about 900 of its 1024 MiB at 12 contacts per box; 300 boxes would need 8 GiB),
 /// and a simbody generation of it takes minutes, not hours.
 inline constexpr int kMaxBoxes = 100;
+/// Boxes perceived knowledge tells apart: each carries one of the marker palette's colours
+/// (markers.h), so a scene with more boxes is refused in perceived knowledge, with this number.
+inline constexpr int kMaxPerceivedBoxes = 30;
 /// Walls (planes) in a scene: the generator uses 4.
 inline constexpr int kMaxWalls = 64;
 /// Bytes of a file adom reads whole (scenes, recordings, calibrations, results): checked before

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "adom/limits.h"
 #include "adom/result.h"
 #include "adom/scene.h"
 
@@ -42,7 +43,7 @@ struct DimensionTable {
 
 /// The palette's number of colours, and colour k of it: fully saturated hues 12 deg apart, in an
 /// order that puts consecutive codes far apart on the hue circle.
-inline constexpr int kPaletteSize = 30;
+inline constexpr int kPaletteSize = kMaxPerceivedBoxes;
 Rgb palette_colour(int k);
 /// The palette index of `colour`, or -1 when it is not a palette colour.
 int palette_index(const Rgb& colour);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "adom/limits.h"
 #include "io/read_fields.h"
 
 namespace adom::io {
@@ -262,6 +263,17 @@ v1::EngineList to_proto(const EngineRegistry& engines) {
     add_params(e.params, d->mutable_params());
   }
   add_params(rest_criteria_params(), m.mutable_rest_criteria());
+  *m.mutable_limits() = limits_to_proto(kMaxBoxes);
+  return m;
+}
+
+v1::Limits limits_to_proto(int max_boxes) {
+  v1::Limits m;
+  m.set_max_boxes(max_boxes);
+  m.set_max_perceived_boxes(kMaxPerceivedBoxes);
+  m.set_max_file_bytes(kMaxFileBytes);
+  m.set_max_unknown_cells(kMaxUnknownCells);
+  m.set_max_occupancy_cells(kMaxOccupancyCells);
   return m;
 }
 

@@ -108,9 +108,22 @@ class MujocoSimulation final : public Simulation {
       : scene_(std::move(scene)), config_(std::move(config)) {}
   ~MujocoSimulation() override { release(); }
 
+  // Builds the model for `wanted` contacts or, where that passes the memory bound, for the most
+  // that fit, down to `at_least`: the buffer is a guess that trades memory for speed, and an
+  // overflow grows it and redoes the interval (no outcome changes).
+  Result<bool> build_within(Capacity wanted, int at_least) {
+    auto built = build(wanted);
+    for (Capacity cap = wanted; !built && too_large_ && cap.contacts > at_least;) {
+      cap.contacts = std::max(at_least, static_cast<int>(0.85 * cap.contacts));
+      built = build(cap);
+    }
+    return built;
+  }
+
   // Builds the model for `cap`; fails with a sentence if MuJoCo refuses the scene or its data
-  // would take more than kMaxDataBytes.
+  // would take more than kMaxDataBytes (then too_large_ says so).
   Result<bool> build(Capacity cap) {
+    too_large_ = false;
     // The compiler itself allocates a trial mjData: refuse what is far too large before it tries
     // (about 40 bytes per squared row, measured on 2.2.2), then check the exact size.
     const double rows = cap.rows();
@@ -175,13 +188,15 @@ class MujocoSimulation final : public Simulation {
       std::copy(qpos.begin(), qpos.end(), data_->qpos);
       std::copy(qvel.begin(), qvel.end(), data_->qvel);
       data_->time = start;
-      if (auto grown = build({2 * cap_.contacts}); !grown) throw std::runtime_error(grown.error());
+      if (auto grown = build_within({2 * cap_.contacts}, cap_.contacts + 1); !grown)
+        throw std::runtime_error(grown.error());
     }
   }
 
   double time() const override { return data_->time; }
 
-  Error too_large(double bytes, Capacity cap) const {
+  Error too_large(double bytes, Capacity cap) {
+    too_large_ = true;
     return Error{"mujoco would need about " + std::to_string(static_cast<long>(bytes / (1 << 20))) +
                      " MiB for " + std::to_string(cap.contacts) + " contacts of " +
                      std::to_string(scene_.boxes.size()) +
@@ -230,6 +245,7 @@ class MujocoSimulation final : public Simulation {
   Scene scene_;
   ParamValues config_;
   Capacity cap_{0};
+  bool too_large_ = false;  // the last build was refused for its memory
   mjModel* model_ = nullptr;
   mjData* data_ = nullptr;
   long steps_ = 0;
@@ -265,7 +281,8 @@ void register_mujoco(EngineRegistry& registry) {
          auto sim = std::make_unique<MujocoSimulation>(scene, config);
          const int boxes = static_cast<int>(scene.boxes.size());
          const int per_box = static_cast<int>(config.at("contacts_per_box"));
-         if (auto built = sim->build({per_box * boxes + 32}); !built) return Error{built.error()};
+         if (auto built = sim->build_within({per_box * boxes + 32}, 32); !built)
+           return Error{built.error()};
          return std::unique_ptr<Simulation>(std::move(sim));
        }});
 }

@@ -64,8 +64,9 @@ int palette_index(const Rgb& colour) {
 
 Result<DimensionTable> marker_table_for(const Scene& scene, const Eigen::Vector3d& eye) {
   if (scene.boxes.size() > static_cast<size_t>(kPaletteSize))
-    return Error{"the palette has " + std::to_string(kPaletteSize) + " colours; the scene has " +
-                 std::to_string(scene.boxes.size()) + " boxes"};
+    return Error{"perceived knowledge tells at most " + std::to_string(kMaxPerceivedBoxes) +
+                 " boxes apart (one marker colour each, docs/limits.md); the scene has " +
+                 std::to_string(scene.boxes.size())};
   DimensionTable table;
   for (size_t i = 0; i < scene.boxes.size(); ++i) {
     const Box& b = scene.boxes[i];

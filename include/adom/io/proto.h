@@ -44,6 +44,8 @@ v1::RemoveResult to_proto(int removed, const Disturbance& disturbance);
 v1::SettleResult to_proto(const SettleOutcome& outcome, const RestCertificate& certificate);
 v1::PhysicsPhase to_proto(const PhysicsPhase& phase);
 v1::EngineList to_proto(const EngineRegistry& engines);
+/// limits.h as reported (`adom engines`, GetServerInfo), with a front end's own box limit.
+v1::Limits limits_to_proto(int max_boxes);
 v1::ContactsResult to_proto(const std::vector<BoxContacts>& contacts);
 /// With the observation's unknown space (its cells when `unknown_cells`) and hidden evidence.
 v1::SelectResult to_proto(const std::string& selector, const Observation& obs, const Selection& sel,
