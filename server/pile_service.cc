@@ -159,7 +159,10 @@ Status PileService::with_session(grpc::ServerContext* ctx, const std::string& id
   if (Status s = sessions_.find(id, session); !s.ok()) return s;
   lock = std::unique_lock(session->busy, std::defer_lock);
   const auto deadline = deadline_of(ctx);
-  if (deadline ? !lock.try_lock_until(*deadline) : (lock.lock(), false))
+  ++waiting_for_session_;
+  const bool locked = deadline ? lock.try_lock_until(*deadline) : (lock.lock(), true);
+  --waiting_for_session_;
+  if (!locked)
     return {StatusCode::DEADLINE_EXCEEDED,
             "session " + quoted(id) + " stayed busy with another call past the deadline"};
   if (session->closed) return {StatusCode::NOT_FOUND, "session " + quoted(id) + " was closed"};
@@ -450,6 +453,10 @@ Status PileService::GetServerInfo(grpc::ServerContext* ctx, const v1::GetServerI
         res->set_frame_bytes_per_session(limits_.rig.frame_bytes);
         res->set_max_watchers(limits_.max_watchers);
         *res->mutable_limits() = io::limits_to_proto(limits_.max_boxes);
+        res->set_calls_running(calls_running_ - 1);  // not this one
+        res->set_calls_waiting_for_session(waiting_for_session_);
+        res->set_sessions(static_cast<int>(sessions_.list().size()));
+        res->set_watch_streams(watchers_);
         return Status::OK;
       },
       /*needs_token=*/false);

@@ -131,6 +131,7 @@ class PileService final
   std::atomic<bool> stopping_{false};
   std::atomic<bool> watches_ending_{false};
   std::atomic<int> calls_running_{0};
+  std::atomic<int> waiting_for_session_{0};
   std::atomic<int> watchers_{0};
 };
 

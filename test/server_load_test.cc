@@ -7,13 +7,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <mutex>
 #include <thread>
 
 #include "adom/generator.h"
 #include "adom/scene_io.h"
 #include "test_utilities/server_process.h"
 #include "test_utilities/test_server.h"
+#include "test_utilities/watch_reactor.h"
 
 namespace adom {
 namespace {
@@ -98,6 +101,117 @@ TEST(ServerLoad, SixteenConcurrentClientsMatchSerialCalls) {
     for (size_t i = 0; i < 500; ++i)
       ASSERT_EQ(concurrent[c][i], serial[i]) << "client " << c << ", answer " << i;
   }
+}
+
+// The load: 16 client threads, each 250 calls in rounds of create (a given scene: its
+// rest check is the costly part; every eighth on simbody, which costs ~1 s of CPU), watch,
+// observe, select, remove, observe partial, GetScene and close, all with 30 s deadlines, on the
+// binary. No call fails but by its own deadline, and the server's own figures (GetServerInfo)
+// show the calls running and waiting for their session while it is loaded, and none after.
+TEST(ServerLoad, SixteenClientsOfMixedCallsFailOnlyByTheirDeadlines) {
+  constexpr int kClients = 16, kCalls = 250;
+  const Child server = spawn_server({"--max-sessions", "64"});
+  ASSERT_GT(server.port, 0);
+  const std::string address = "127.0.0.1:" + std::to_string(server.port);
+  std::atomic<int> ok{0}, deadline{0}, watching{0}, closed{0}, done{0};
+  std::mutex failures_mutex;
+  std::vector<std::string> failures;
+  std::vector<double> latencies;
+  std::vector<std::unique_ptr<testing::Watch>> watches;
+  std::atomic<bool> loaded{true};
+  int most_running = 0;
+  std::thread monitor([&] {
+    auto stub =
+        v1::PileService::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+    while (loaded) {
+      v1::GetServerInfoResponse info;
+      if (rpc(*stub, &Stub::GetServerInfo, v1::GetServerInfoRequest{}, info).ok())
+        most_running = std::max(most_running, info.calls_running());
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  });
+  {
+    std::vector<std::jthread> clients;
+    for (int c = 0; c < kClients; ++c)
+      clients.emplace_back([&, c] {
+        grpc::ChannelArguments args;
+        args.SetInt("adom.test.unique", c);
+        auto stub = v1::PileService::NewStub(
+            grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args));
+        const auto count = [&](const char* what, const grpc::Status& s, double seconds) {
+          std::lock_guard lock(failures_mutex);
+          latencies.push_back(seconds);
+          if (s.ok()) return (void)++ok;
+          if (s.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) return (void)++deadline;
+          failures.push_back(std::string(what) + ": " + s.error_message());
+        };
+        const auto timed = [&](const char* what, auto method, const auto& req, auto& res) {
+          const auto t0 = std::chrono::steady_clock::now();
+          const grpc::Status s = rpc(*stub, method, req, res, std::chrono::seconds(30));
+          count(what, s,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+          return s;
+        };
+        for (int calls = 0, round = 0; calls < kCalls; ++round) {
+          v1::CreateSessionRequest create;
+          *create.mutable_scene() = io::to_proto(testing::support_and_lone_box());
+          create.mutable_physics()->set_engine((round + c) % 8 ? "mujoco" : "simbody");
+          v1::CreateSessionResponse made;
+          ++calls;
+          if (!timed("CreateSession", &Stub::CreateSession, create, made).ok()) continue;
+          const std::string id = made.session_id();
+          {
+            std::lock_guard lock(failures_mutex);
+            watches.push_back(std::make_unique<testing::Watch>(*stub, id, watching, closed, done));
+          }
+          v1::ObserveRequest observe;
+          observe.set_session_id(id);
+          v1::ObserveResponse seen;
+          timed("Observe", &Stub::Observe, observe, seen);
+          v1::SelectObjectResponse selected;
+          timed("SelectObject", &Stub::SelectObject, testing::select_request(id, "kba"), selected);
+          v1::RemoveObjectRequest remove;
+          remove.set_session_id(id);
+          remove.set_object_id(selected.result().has_selected() ? selected.result().selected() : 3);
+          v1::RemoveObjectResponse removed;
+          timed("RemoveObject", &Stub::RemoveObject, remove, removed);
+          observe.mutable_knowledge()->set_mode(v1::KNOWLEDGE_MODE_PARTIAL);
+          timed("Observe", &Stub::Observe, observe, seen);
+          v1::GetSceneRequest get;
+          get.set_session_id(id);
+          v1::GetSceneResponse scene;
+          timed("GetScene", &Stub::GetScene, get, scene);
+          v1::CloseSessionRequest close;
+          close.set_session_id(id);
+          v1::CloseSessionResponse bye;
+          timed("CloseSession", &Stub::CloseSession, close, bye);
+          calls += 7;  // the watch stream counted as one
+        }
+      });
+  }
+  loaded = false;
+  monitor.join();
+  for (const std::string& f : failures) ADD_FAILURE() << f;
+  EXPECT_TRUE(testing::wait_for(done, static_cast<int>(watches.size()), 20.0));
+  EXPECT_EQ(closed, static_cast<int>(watches.size())) << "every watch stream ends with CLOSED";
+  std::sort(latencies.begin(), latencies.end());
+  const auto at = [&](double q) {
+    return latencies[static_cast<size_t>(q * (latencies.size() - 1))];
+  };
+  std::printf("%d calls: %d ok, %d past their deadline; p50 %.3f s, p99 %.3f s; most running %d\n",
+              ok + deadline, ok.load(), deadline.load(), at(0.5), at(0.99), most_running);
+  EXPECT_GT(ok, 0);
+  EXPECT_GT(most_running, 1) << "the monitor saw no concurrent call";
+  auto stub =
+      v1::PileService::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  v1::GetServerInfoResponse info;
+  ASSERT_TRUE(rpc(*stub, &Stub::GetServerInfo, v1::GetServerInfoRequest{}, info).ok());
+  EXPECT_EQ(info.calls_running(), 0);
+  EXPECT_EQ(info.calls_waiting_for_session(), 0);
+  EXPECT_EQ(info.sessions(), 0);
+  kill(server.pid, SIGTERM);
+  double seconds = 0;
+  EXPECT_EQ(wait_exit(server.pid, 20.0, seconds), 0);
 }
 
 TEST(ServerLoad, SigtermUnderLoadExitsCleanlyWithinTheGracePeriod) {
