@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <thread>
 #include <vector>
 
 #include "adom/io/proto.h"
@@ -138,7 +139,7 @@ void aim(Req& req, const std::string& fallback) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
-  const int op = data[0] % 8;
+  const int op = data[0] % 9;
   const uint8_t* bytes = data + 1;
   const int n = static_cast<int>(size - 1);
   v1::CreateSessionRequest standing;
@@ -209,6 +210,40 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (std::chrono::steady_clock::now() - t0 > std::chrono::milliseconds(3500)) __builtin_trap();
       close(created.session_id());
       return 0;
+    }
+    case 7: {  // a stream opened, read a little and abandoned: nothing may stay behind
+      if (n < 1) return 0;
+      const int reads = bytes[0] % 4;
+      grpc::ClientContext ctx;
+      ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(3));
+      if (bytes[0] & 4) {
+        v1::WatchSessionRequest req;
+        if (!req.ParseFromArray(bytes + 1, n - 1)) return 0;
+        aim(req, pile);
+        auto reader = world().stub->WatchSession(&ctx, req);
+        v1::WatchSessionResponse event;
+        for (int k = 0; k < reads && reader->Read(&event);) ++k;
+        ctx.TryCancel();
+        (void)reader->Finish();
+      } else {
+        v1::CreateSessionRequest req;
+        if (!req.ParseFromArray(bytes + 1, n - 1)) return 0;
+        req.mutable_physics()->clear_engine();
+        auto reader = world().stub->CreateSessionWatched(&ctx, req);
+        v1::CreateSessionProgress progress;
+        for (int k = 0; k < reads && reader->Read(&progress);) ++k;
+        ctx.TryCancel();
+        (void)reader->Finish();
+      }
+      // The abandoned creation's session (made or reserved) is closed within the server's checks.
+      const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+      for (;;) {
+        v1::ListSessionsResponse sessions;
+        (void)call(&Stub::ListSessions, v1::ListSessionsRequest{}, sessions);
+        if (sessions.sessions_size() <= 1) return 0;
+        if (std::chrono::steady_clock::now() > end) __builtin_trap();
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
     }
     default: {
       v1::ListSessionsResponse sessions;
