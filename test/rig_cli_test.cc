@@ -158,6 +158,13 @@ TEST(RigCli, RecordCopiesARecordingAsTumAndAsAFakenectDump) {
                          (dir / "copy").string());
   ASSERT_EQ(copy.code, 0) << copy.err;
   EXPECT_TRUE(std::filesystem::exists(dir / "copy/markers.json"));  // the recording's own
+  // Relative folders, as a user types them.
+  for (const std::string from : {"first", "./first"}) {
+    const auto relative =
+        testing::run("cd " + dir.string() + " && " + ADOM_CLI + " record --recording " + from +
+                     " --frames 2 --out rel-" + std::to_string(from.size()));
+    EXPECT_EQ(relative.code, 0) << from << ": " << relative.err;
+  }
   const auto dump = adom("record --recording " + (dir / "first").string() +
                          " --format fakenect --frames 2 --out " + (dir / "dump").string());
   ASSERT_EQ(dump.code, 0) << dump.err;

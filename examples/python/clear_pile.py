@@ -78,7 +78,11 @@ def main():
     if args.token_file:
         with open(args.token_file, encoding="utf-8") as f:
             token = f.read().strip()
-    with Client(args.server, token=token, timeout=args.timeout) as client:
+    try:
+        client = Client(args.server, token=token, timeout=args.timeout)
+    except ValueError as e:  # the token cannot be sent; the sentence does not show it
+        sys.exit(f"clear_pile.py: --token-file {args.token_file}: {e}")
+    with client:
         try:
             with client.create_session(args.seed, args.objects, args.engine) as session:
                 print(f"session {session.id}: clearing with {args.selector} ({args.knowledge} knowledge)")

@@ -84,7 +84,9 @@ Result<std::unique_ptr<Camera>> open_recorded_camera(const std::string& folder,
     return Error{"no recording folder " + adom::quoted(folder), ErrorCode::kNotFound};
   // Files are opened by the paths resolved here, where they were checked.
   const auto confined = [&](const std::string& name) -> Result<fs::path> {
-    const fs::path path = dir / name;
+    // Absolute, so that folder_ / path is the path itself ("rec" given as a relative folder
+    // once made "rec/rec/rgb/...").
+    const fs::path path = fs::absolute(dir / name, ec);
     if (confine_to.empty()) return path;
     if (auto real = resolved_inside(path.string(), confine_to)) return fs::path(*real);
     return Error{
