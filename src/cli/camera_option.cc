@@ -3,6 +3,7 @@
 
 #include "adom/io/rig_files.h"
 #include "adom/kinect.h"
+#include "adom/quote.h"
 #include "adom/rig_drivers.h"
 #include "cli/bad_input.h"
 
@@ -12,8 +13,8 @@ std::unique_ptr<Camera> open_camera(const CameraOption& option) {
   const RigDrivers drivers = builtin_rig_drivers();
   const CameraDriver* driver = drivers.cameras.find(option.name);
   if (!driver)
-    throw BadInput{"--camera: no camera driver " + option.name + " (there are " +
-                   drivers.cameras.names() + ")"};
+    throw BadInput{"--camera: no camera driver " + adom::quoted(option.name) +
+                   " (this program has: " + drivers.cameras.names() + ")"};
   DriverSettings settings;
   for (const std::string& p : option.params)
     if (auto added = add_driver_setting(p, settings); !added)
