@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "test_utilities/scenes.h"
-#include "test_utilities/server_process.h"
+#include "test_utilities/server_binary.h"
 #include "test_utilities/test_server.h"
 
 namespace adom {
@@ -32,19 +32,7 @@ Scene thirty_boxes() {
   return s;
 }
 
-struct Rig {
-  testing::Child child;
-  std::unique_ptr<Stub> stub;
-  Rig() {
-    child = testing::spawn_server({});
-    EXPECT_GT(child.port, 0);
-    stub = v1::PileService::NewStub(grpc::CreateChannel("127.0.0.1:" + std::to_string(child.port),
-                                                        grpc::InsecureChannelCredentials()));
-  }
-  ~Rig() {
-    kill(child.pid, SIGKILL);
-    waitpid(child.pid, nullptr, 0);
-  }
+struct Rig : testing::ServerBinary {
   std::string session(double noise, int cameras, bool refine = false) {
     v1::CreateSessionRequest req;
     req.set_backend(v1::BACKEND_HARDWARE);

@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "test_utilities/scenes.h"
-#include "test_utilities/server_process.h"
+#include "test_utilities/server_binary.h"
 #include "test_utilities/silent_client.h"
 #include "test_utilities/test_server.h"
 #include "test_utilities/watch_reactor.h"
@@ -25,26 +25,8 @@ using testing::rpc;
 using Stub = v1::PileService::Stub;
 using Seconds = std::chrono::duration<double>;
 
-struct Binary {
-  testing::Child child;
-  std::unique_ptr<Stub> stub;
-
-  explicit Binary(std::vector<std::string> extra) {
-    child = testing::spawn_server(extra);
-    EXPECT_GT(child.port, 0);
-    stub = v1::PileService::NewStub(grpc::CreateChannel("127.0.0.1:" + std::to_string(child.port),
-                                                        grpc::InsecureChannelCredentials()));
-  }
-  ~Binary() {
-    if (child.pid <= 0) return;
-    kill(child.pid, SIGKILL);
-    waitpid(child.pid, nullptr, 0);
-  }
-  double cpu_over(double window) const {
-    const double before = testing::cpu_seconds(child.pid);
-    std::this_thread::sleep_for(Seconds(window));
-    return testing::cpu_seconds(child.pid) - before;
-  }
+struct Binary : testing::ServerBinary {
+  using ServerBinary::ServerBinary;
   std::vector<v1::SessionInfo> sessions() const {
     v1::ListSessionsResponse res;
     EXPECT_TRUE(rpc(*stub, &Stub::ListSessions, v1::ListSessionsRequest{}, res).ok());

@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "test_utilities/scenes.h"
-#include "test_utilities/server_process.h"
+#include "test_utilities/server_binary.h"
 #include "test_utilities/test_server.h"
 
 namespace adom {
@@ -21,37 +21,7 @@ using testing::rpc;
 using Stub = v1::PileService::Stub;
 using Seconds = std::chrono::duration<double>;
 
-struct Binary {
-  testing::Child child;
-  std::shared_ptr<grpc::Channel> channel;
-  std::unique_ptr<Stub> stub;
-
-  explicit Binary(std::vector<std::string> extra = {}) {
-    child = testing::spawn_server(extra);
-    EXPECT_GT(child.port, 0);
-    channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(child.port),
-                                  grpc::InsecureChannelCredentials());
-    stub = v1::PileService::NewStub(channel);
-  }
-  ~Binary() {
-    if (child.pid <= 0) return;
-    kill(child.pid, SIGKILL);
-    waitpid(child.pid, nullptr, 0);
-  }
-  // SIGTERM, and the exit status (-2: had to be killed) and how long it took.
-  int terminate(double& seconds) {
-    kill(child.pid, SIGTERM);
-    const int status = testing::wait_exit(child.pid, 20.0, seconds);
-    child.pid = -1;
-    return status;
-  }
-  // CPU seconds the server burns over the next `window` s.
-  double cpu_over(double window) const {
-    const double before = testing::cpu_seconds(child.pid);
-    std::this_thread::sleep_for(Seconds(window));
-    return testing::cpu_seconds(child.pid) - before;
-  }
-};
+using Binary = testing::ServerBinary;
 
 v1::CreateSessionRequest with_physics(const Scene& scene,
                                       const std::map<std::string, double>& params,
@@ -99,20 +69,16 @@ TEST(WorkEnds, PhysicsNoEngineCanRunIsRefusedWhenTheSessionIsMade) {
     EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT) << word;
     EXPECT_NE(s.error_message().find(word), std::string::npos) << s.error_message();
   }
-  // In range, and accepted before: MuJoCo cannot allocate it (about 60 GiB of contact rows).
-  const std::map<std::string, double> huge = {{"timestep", 1e-5},
-                                              {"iterations", 1e4},
-                                              {"contacts_per_box", 1000},
-                                              {"noslip_iterations", 1000},
-                                              {"tolerance", 0}};
-  const grpc::Status s =
-      rpc(*server.stub, &Stub::CreateSession, with_physics(pile, huge, "mujoco"), res);
-  EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT) << s.error_message();
-  EXPECT_NE(s.error_message().find("lower contacts_per_box"), std::string::npos)
-      << s.error_message();
   v1::ListSessionsResponse list;
   ASSERT_TRUE(rpc(*server.stub, &Stub::ListSessions, v1::ListSessionsRequest{}, list).ok());
   EXPECT_EQ(list.sessions_size(), 0);
+  // A first contact buffer MuJoCo could not allocate (about 60 GiB of contact rows, once refused
+  // here) is only a guess that trades memory for speed: the engine starts from the most that fits
+  // its bound instead, and the session is made within it.
+  const grpc::Status s = rpc(*server.stub, &Stub::CreateSession,
+                             with_physics(pile, {{"contacts_per_box", 1000}}, "mujoco"), res);
+  EXPECT_TRUE(s.ok()) << s.error_message();
+  EXPECT_LT(testing::proc_status(server.child.pid, "VmHWM"), 1400L * 1024);
 }
 
 TEST(WorkEnds, StiffPhysicsStopsAtTheDeadlineAndTheCoreGoesIdle) {
