@@ -6,8 +6,11 @@
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ringbuffer_sink.h>
 
+#include <filesystem>
+
 #include "adom/quote.h"
 #include "deadline.h"
+#include "test_utilities/cli_run.h"
 #include "test_utilities/scenes.h"
 #include "test_utilities/test_server.h"
 
@@ -121,6 +124,31 @@ TEST(Server, ReflectionDescribesEveryServiceItLists) {
         testing::reflect(t.channel, testing::string_field(4, symbol));  // file_containing_symbol
     EXPECT_NE(bytes.find(file), std::string::npos) << symbol << " is listed but not described";
   }
+}
+
+// A token that cannot be sent in a header (a newline inside, a byte that is not ASCII) is
+// refused by the server's start and by adom-client, each with a sentence that does not hold it.
+TEST(Server, ATokenThatCannotBeSentIsRefusedWithoutBeingEchoed) {
+  const std::string token_file =
+      (std::filesystem::temp_directory_path() / ("adom_bad_token_" + std::to_string(getpid())))
+          .string();
+  for (const std::string token : {"s3cret\nforged", "s3cr\xc3\xa9t", "s3cret token"}) {
+    ASSERT_TRUE(write_text_file(token_file, token + "\n"));
+    server::ServerOptions o;
+    o.listen = "127.0.0.1:0";
+    o.token_file = token_file;
+    const auto started = server::Server::start(o);
+    ASSERT_FALSE(started);
+    EXPECT_NE(started.error().find("cannot be sent in a header"), std::string::npos)
+        << started.error();
+    EXPECT_EQ(started.error().find("s3cr"), std::string::npos) << started.error();
+    const auto client = testing::run(
+        std::string(ADOM_CLIENT) + " --server 127.0.0.1:1 --token-file " + token_file + " health");
+    EXPECT_EQ(client.code, 2) << client.err;
+    EXPECT_NE(client.err.find("cannot be sent in a header"), std::string::npos) << client.err;
+    EXPECT_EQ(client.err.find("s3cr"), std::string::npos) << client.err;
+  }
+  std::filesystem::remove(token_file);
 }
 
 }  // namespace
