@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -19,8 +20,20 @@ struct CliRun {
   std::string out, err;
 };
 
+/// This test process's scratch folder, removed when the process exits (it used to be left
+/// behind, one per test process).
 inline std::filesystem::path scratch() {
-  auto dir = std::filesystem::temp_directory_path() / ("adom_cli_test_" + std::to_string(getpid()));
+  static const auto name = [] {
+    return std::filesystem::temp_directory_path() / ("adom_cli_test_" + std::to_string(getpid()));
+  };
+  static const bool cleaned_at_exit = [] {
+    return std::atexit([] {
+             std::error_code ec;
+             std::filesystem::remove_all(name(), ec);
+           }) == 0;
+  }();
+  (void)cleaned_at_exit;
+  const auto dir = name();
   std::filesystem::create_directories(dir);
   return dir;
 }
