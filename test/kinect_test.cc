@@ -274,7 +274,8 @@ TEST(KinectCli, RecordAFakenectDumpThenPerceiveItThroughTheDriver) {
   auto unknown =
       testing::adom("perceive --camera kinekt --markers m.json --out " + (dir / "x").string());
   EXPECT_EQ(unknown.code, 2);
-  EXPECT_NE(unknown.err.find("no camera driver 'kinekt' (this program has: kinect)"), std::string::npos)
+  EXPECT_NE(unknown.err.find("no camera driver 'kinekt' (this program has: kinect)"),
+            std::string::npos)
       << unknown.err;
 }
 
