@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
   app.add_option("--recordings-dir", o.limits.rig.recordings_dir,
                  "hardware sessions may replay recorded frames from folders in here")
       ->check(CLI::ExistingDirectory);
-  // Every number has a declared range, checked before anything starts (exit 2 with the range).
+  // Every number has a declared range, checked before anything starts (exit 2 with the range);
+  // its default is the options struct's own.
   double grace = 10;
   struct Number {
     const char* flag;
@@ -51,23 +52,25 @@ int main(int argc, char** argv) {
   };
   auto& limits = o.limits;
   std::vector<Number> numbers = {
-      {"--max-sessions", "sessions held at once", 64, 1, 4096, true,
+      {"--max-sessions", "sessions held at once", 1.0 * limits.max_sessions, 1, 4096, true,
        [&](double v) { limits.max_sessions = static_cast<int>(v); }},
-      {"--max-boxes", "boxes per pile", adom::kMaxBoxes, 1, adom::kMaxBoxes, true,
+      {"--max-boxes", "boxes per pile", 1.0 * limits.max_boxes, 1, adom::kMaxBoxes, true,
        [&](double v) { limits.max_boxes = static_cast<int>(v); }},
-      {"--max-watchers", "open WatchSession streams", 16384, 1, 100000, true,
+      {"--max-watchers", "open WatchSession streams", 1.0 * limits.max_watchers, 1, 100000, true,
        [&](double v) { limits.max_watchers = static_cast<int>(v); }},
-      {"--max-frame-bytes", "bytes of a hardware session's current frame (7 a pixel)", 64 << 20,
-       1 << 10, 1 << 30, true, [&](double v) { limits.rig.frame_bytes = static_cast<long>(v); }},
-      {"--max-message-bytes", "largest request or response", 4 << 20, 1 << 10, 1 << 30, true,
-       [&](double v) { o.max_message_bytes = static_cast<int>(v); }},
-      {"--idle-expiry", "seconds after which an unused session is closed", 600, 1, 1e7, false,
+      {"--max-frame-bytes", "bytes of a hardware session's current frame (7 a pixel)",
+       1.0 * limits.rig.frame_bytes, 1 << 10, 1 << 30, true,
+       [&](double v) { limits.rig.frame_bytes = static_cast<long>(v); }},
+      {"--max-message-bytes", "largest request or response", 1.0 * o.max_message_bytes, 1 << 10,
+       1 << 30, true, [&](double v) { o.max_message_bytes = static_cast<int>(v); }},
+      {"--idle-expiry", "seconds after which an unused session is closed",
+       1.0 * limits.idle_expiry.count(), 1, 1e7, false,
        [&](double v) { limits.idle_expiry = std::chrono::seconds(static_cast<long>(v)); }},
       {"--grace", "seconds running calls get to finish on shutdown", grace, 0, 3600, false,
        [&](double v) { grace = v; }},
       {"--stall-timeout",
        "seconds a stream's message may wait for its client to read before the call is cancelled",
-       20, 0.1, 3600, false,
+       std::chrono::duration<double>(limits.stall).count(), 0.1, 3600, false,
        [&](double v) { limits.stall = std::chrono::milliseconds(std::lround(v * 1000)); }},
   };
   for (Number& n : numbers)

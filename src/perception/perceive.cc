@@ -103,12 +103,12 @@ bool inverse_depth_plane(const Points& points, const Eigen::Vector3d& eye, Eigen
 PerceivedBox box_behind(const MarkerCode& code, double marker_fraction, const Points& points,
                         const CameraModel& camera, double inflate) {
   const Eigen::Vector3d eye = camera.position();
-  Eigen::Vector3d mean, spread;
+  Eigen::Vector3d mean, spread, normal;
   Eigen::Matrix3d axes;
-  principal_axes(points, mean, axes, spread);
-  Eigen::Vector3d normal = axes.col(2);
   double offset = 0;
   if (!inverse_depth_plane(points, eye, normal, offset)) {  // collinear pixels: the points' fit
+    principal_axes(points, mean, axes, spread);
+    normal = axes.col(2);
     if (normal.dot(eye - mean) < 0) normal = -normal;
     offset = normal.dot(mean);
   }

@@ -13,7 +13,6 @@
 #include <cstdlib>
 #include <mutex>
 #include <set>
-#include <sstream>
 
 #include "adom/kinect.h"
 #include "adom/quote.h"
@@ -95,7 +94,8 @@ Result<KinectSettings> parse(const DriverSettings& s, bool fakenect) {
     // A Kinect's serial is 16 letters and digits ("A00364A03594049A"); nothing else is looked for.
     k.serial = s.at("serial");
     if (k.serial.empty() || k.serial.size() > 32 ||
-        !std::all_of(k.serial.begin(), k.serial.end(), [](char c) { return std::isalnum(c); }))
+        !std::all_of(k.serial.begin(), k.serial.end(),
+                     [](unsigned char c) { return std::isalnum(c) != 0; }))
       return Error{"kinect setting serial is 1-32 letters and digits, not " +
                    adom::quoted(k.serial)};
   }
