@@ -51,7 +51,6 @@ class StreamMonitor {
     for (const auto& s : open) n += s->cancel_if_stalled(now, bound_) ? 1 : 0;
     return n;
   }
-  Clock::duration bound() const { return bound_; }
 
  private:
   const Clock::duration bound_;
