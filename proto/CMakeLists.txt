@@ -4,6 +4,7 @@
 set(ADOM_PROTOS
   adom/v1/scene.proto
   adom/v1/results.proto
+  adom/v1/task.proto
   adom/v1/experiment.proto
   adom/v1/rig.proto
 )

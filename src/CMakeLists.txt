@@ -130,6 +130,13 @@ add_library(adom
   selectors/dba.cc
   selectors/kba.cc
   selectors/sea.cc
+  planners/planner_registry.cc
+  planners/support_graph.cc
+  planners/greedy.cc
+  planners/lookahead.cc
+  planners/retrieve.cc
+  planners/oracle.cc
+  task/run_task.cc
   experiment/trials.cc
   experiment/results_csv.cc
   experiment/table1.cc
@@ -137,7 +144,11 @@ add_library(adom
   experiment/experiment_dir.cc
   experiment/experiment.cc
   experiment/merge.cc
+  experiment/task_trials.cc
+  experiment/task_rows.cc
+  experiment/task_report.cc
   io/proto.cc
+  io/task_proto.cc
   io/scene_io.cc
   $<TARGET_OBJECTS:adom_simbody>
   $<TARGET_OBJECTS:adom_mujoco>
@@ -163,7 +174,7 @@ target_link_libraries(adom_physics_options PUBLIC adom CLI11::CLI11)
 
 add_executable(adom_cli cli/main.cc cli/experiment_command.cc cli/rig_commands.cc
                         cli/view_command.cc
-                        cli/camera_option.cc)
+                        cli/camera_option.cc cli/task_commands.cc)
 set_target_properties(adom_cli PROPERTIES OUTPUT_NAME adom)
 target_link_libraries(adom_cli PRIVATE adom adom_physics_options CLI11::CLI11 nlohmann_json::nlohmann_json)
 # Selector plug-ins (--plugin-dir) resolve the selector API from the adom binary, as from the server.

@@ -13,16 +13,12 @@
 #include "adom/generator.h"
 #include "adom/observation.h"
 #include "adom/physics.h"
+#include "adom/planner.h"
 #include "adom/result.h"
 #include "adom/scene.h"
 #include "adom/selector.h"
 
 namespace adom {
-
-struct SelectorChoice {
-  std::string name;
-  ParamValues params;  // as given; the registry fills in the rest
-};
 
 struct ExperimentSpec {
   int piles = 500;  // piles 1..piles
@@ -39,6 +35,12 @@ struct ExperimentSpec {
   std::string piles_from;     // a directory of saved piles (DIR/piles/); empty: generate
   PhysicsParams physics;
   CertifyPolicy certify;  // how generated piles are certified (the engines that must agree)
+  // The task each pile is given: none, one selection per selector x mode (Table I); clear or
+  // retrieve, a whole task per planner x mode (docs/planners.md), `selectors` unused.
+  std::optional<Task> task;
+  std::vector<PlannerChoice> planners;
+  int max_steps = 200;       // a task's removals at most
+  double depth_noise = 0.0;  // perceived knowledge: the rendered depth's noise (render.h)
 
   /// Why this spec cannot run (unknown selector, bad parameter, bad shard...), or "".
   std::string invalid_reason() const;
@@ -60,6 +62,45 @@ struct ResultRow {
   int views = 1;              // the views the selection was made on (second looks taken + 1)
   bool refused() const { return !selected; }
 };
+
+/// One step of one planner x mode's task on one pile; each task ends with one row whose
+/// `removed` is empty, saying how it ended.
+struct TaskRow {
+  int pile = 0;
+  uint64_t seed = 0;
+  int objects = 0;      // boxes in the pile at the start
+  std::string planner;  // PlannerChoice::label()
+  Knowledge knowledge = Knowledge::kFull;
+  std::optional<int> target;  // retrieve
+  int step = 0;               // 1-based; the end row: the steps taken + 1
+  std::optional<int> removed;
+  bool safe = true;
+  std::optional<bool> collapse_free;  // what a searching planner found at this step
+  double seconds = 0.0;               // planning wall time
+  int states = 0;
+  int views = 1;
+  double max_dU = 0.0, sum_dU = 0.0, sum_dS = 0.0;
+  int boxes_left = 0;
+  bool rest = true;
+  // The end row:
+  bool cleared = false, target_removed = false;
+  std::string stop_reason;  // commas become semicolons
+  bool end() const { return !removed; }
+};
+
+/// Every planner x knowledge task on one settled pile, in spec order (the oracle, which reads the
+/// truth, once: in the first mode).
+Result<std::vector<TaskRow>> run_task_trials(const Scene& pile, int pile_index,
+                                             const ExperimentSpec& spec);
+/// steps.csv: header `pile,seed,objects,planner,knowledge,target,step,removed,safe,collapse_free,
+/// seconds,states,views,max_dU,sum_dU,sum_dS,boxes_left,rest,cleared,target_removed,stop_reason`.
+std::string task_rows_to_csv(const std::vector<TaskRow>& rows, bool header = true);
+Result<std::vector<TaskRow>> task_rows_from_csv(std::string_view csv);
+/// tasks.md: per planner x mode, what the tasks did (docs/planners.md), the oracle's floor beside.
+std::string tasks_markdown(const std::vector<TaskRow>& rows, const ExperimentSpec& spec);
+/// cumulative-dU.png/.svg: the mean summed dU against the step, one line per planner x mode.
+Result<bool> write_task_plots(const std::string& dir, const std::vector<TaskRow>& rows,
+                              const ExperimentSpec& spec);
 
 /// Pile k's seed (k >= 1): derive_seed(seed, k).
 uint64_t pile_seed(uint64_t seed, int pile);

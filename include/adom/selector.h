@@ -36,6 +36,12 @@ struct Selection {
   bool stopped = false;  // the StopCondition fired before the selection finished
 };
 
+/// A selector by name with the parameters a user gave (the registry fills in the rest).
+struct SelectorChoice {
+  std::string name;
+  ParamValues params;
+};
+
 class Selector {
  public:
   virtual ~Selector() = default;

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 
 #include "adom/experiment.h"
 #include "adom/selector_registry.h"
@@ -21,6 +22,19 @@ std::pair<int, int> parse_shard(const std::string& text) {
   return {k, n};
 }
 
+// --param NAME.key=value for a task: NAME is a planner's label (lookahead:osea) or its name.
+void add_planner_param(const std::string& p, std::vector<PlannerChoice>& planners) {
+  const size_t dot = p.find('.');
+  bool found = false;
+  for (PlannerChoice& c : planners)
+    if (dot != std::string::npos && (c.label() == p.substr(0, dot) || c.name == p.substr(0, dot))) {
+      need(parse_param(p.substr(dot + 1), c.params));
+      found = true;
+    }
+  if (!found)
+    throw BadInput{"--param takes planner.key=value for a planner of --planners, not '" + p + "'"};
+}
+
 ExperimentSpec spec_from(const ExperimentCommand& c) {
   ExperimentSpec spec;
   spec.piles = c.piles;
@@ -29,7 +43,16 @@ ExperimentSpec spec_from(const ExperimentCommand& c) {
   for (const std::string& name : c.selectors) spec.selectors.push_back({name, {}});
   spec.knowledge.clear();
   for (const std::string& k : c.knowledge) spec.knowledge.push_back(need(knowledge_from_string(k)));
+  if (c.task != "select") {
+    spec.task = need(task_from_string(c.task));
+    for (const std::string& p : c.planners)
+      spec.planners.push_back(need(planner_choice_from_string(p)));
+  }
   for (const std::string& p : c.params) {
+    if (spec.task) {
+      add_planner_param(p, spec.planners);
+      continue;
+    }
     const size_t dot = p.find('.');
     auto it =
         std::find_if(spec.selectors.begin(), spec.selectors.end(), [&](const SelectorChoice& s) {
@@ -49,6 +72,8 @@ ExperimentSpec spec_from(const ExperimentCommand& c) {
   spec.views = c.views;
   spec.refine_poses = c.refine_poses;
   spec.piles_from = c.piles_from;
+  spec.max_steps = c.max_steps;
+  spec.depth_noise = c.depth_noise;
   spec.physics = physics_from(c.physics);
   spec.certify = certify_policy_from(c.certify_engines);
   if (auto e = spec.invalid_reason(); !e.empty()) throw BadInput{e};
@@ -99,7 +124,26 @@ void add_experiment_command(CLI::App& app, ExperimentCommand& c) {
                    "comma-separated knowledge modes: full, partial, perceived")
       ->delimiter(',')
       ->capture_default_str();
-  c.run->add_option("--param", c.params, "selector parameter selector.key=value (repeatable)");
+  c.run
+      ->add_option("--task", c.task,
+                   "select: one selection per pile (Table I); clear or retrieve: a whole task per "
+                   "planner (docs/planners.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"select", "clear", "retrieve"}));
+  c.run
+      ->add_option("--planners", c.planners,
+                   "clear and retrieve: comma-separated planners, NAME or NAME:SELECTOR")
+      ->delimiter(',')
+      ->capture_default_str();
+  c.run->add_option("--max-steps", c.max_steps, "clear and retrieve: removals at most")
+      ->capture_default_str();
+  c.run
+      ->add_option("--depth-noise", c.depth_noise,
+                   "perceived knowledge: depth noise k in sigma = k z^2, 1/m (1.425e-3: Kinect)")
+      ->capture_default_str();
+  c.run->add_option("--param", c.params,
+                    "selector.key=value (select) or planner.key=value (clear, retrieve); "
+                    "repeatable");
   c.run->add_option("--min-objects", c.min_objects, "fewest boxes per pile")->capture_default_str();
   c.run->add_option("--max-objects", c.max_objects, "most boxes per pile")->capture_default_str();
   c.run
@@ -135,14 +179,15 @@ void add_experiment_command(CLI::App& app, ExperimentCommand& c) {
 int run_experiment_command(const ExperimentCommand& c) {
   if (c.merge->parsed()) {
     need(merge_experiments(c.merge_dirs, c.out));
-    std::printf("%s/table1.md\n", c.out.c_str());
+    const bool task = std::filesystem::exists(c.out + "/tasks.md");
+    std::printf("%s/%s\n", c.out.c_str(), task ? "tasks.md" : "table1.md");
     return 0;
   }
   if (c.out.empty()) throw BadInput{"experiment: --out DIR is required"};
   const ExperimentSpec spec = spec_from(c);
   const auto outcome = need(run_experiment(spec, c.out, progress_printer()));
   if (!outcome.complete) return 1;
-  std::printf("%s/table1.md\n", c.out.c_str());
+  std::printf("%s/%s\n", c.out.c_str(), spec.task ? "tasks.md" : "table1.md");
   return 0;
 }
 

@@ -23,6 +23,10 @@ struct ExperimentCommand {
   bool hidden_contacts_known = false;
   bool refine_poses = false;
   int views = 1;
+  std::string task = "select";
+  std::vector<std::string> planners{"greedy:kba", "lookahead", "oracle"};
+  int max_steps = 200;
+  double depth_noise = 0.0;
   std::vector<std::string> merge_dirs, certify_engines;
   PhysicsOptions physics;
 };

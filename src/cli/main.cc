@@ -26,6 +26,7 @@
 #include "cli/physics_options.h"
 #include "cli/progress.h"
 #include "cli/rig_commands.h"
+#include "cli/task_commands.h"
 #include "cli/view_command.h"
 
 namespace {
@@ -241,6 +242,8 @@ int main(int argc, char** argv) {
   adom::cli::add_rig_commands(app, rig);
   adom::cli::ViewCommand view;
   adom::cli::add_view_command(app, view);
+  adom::cli::TaskCommands tasks;
+  adom::cli::add_task_commands(app, tasks, physics_options);
 
   try {
     app.parse(argc, argv);
@@ -347,6 +350,9 @@ int main(int argc, char** argv) {
     } else if (rig.parsed()) {
       rig.strict = strict;
       return adom::cli::run_rig_command(rig);
+    } else if (tasks.parsed()) {
+      tasks.strict = strict;
+      return adom::cli::run_task_command(tasks, physics);
     } else if (experiment.run->parsed()) {
       return adom::cli::run_experiment_command(experiment);
     } else if (engines->parsed()) {

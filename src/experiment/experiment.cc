@@ -56,6 +56,18 @@ Result<Scene> load_or_make_pile(const ExperimentSpec& spec, const std::string& d
   return pile;
 }
 
+// Pile k's rows file: one selection per selector x mode, or one task per planner x mode.
+Result<std::string> trial_rows(const Scene& pile, int k, const ExperimentSpec& spec) {
+  if (spec.task) {
+    auto rows = run_task_trials(pile, k, spec);
+    if (!rows) return Error{rows.error()};
+    return task_rows_to_csv(*rows, false);
+  }
+  auto rows = run_trials(pile, k, spec);
+  if (!rows) return Error{rows.error()};
+  return rows_to_csv(*rows, false);
+}
+
 }  // namespace
 
 Result<ExperimentOutcome> run_experiment(const ExperimentSpec& spec, const std::string& dir,
@@ -90,10 +102,9 @@ Result<ExperimentOutcome> run_experiment(const ExperimentSpec& spec, const std::
     for (size_t i; !stop && (i = next++) < todo.size();) {
       const int k = todo[i];
       auto pile = load_or_make_pile(spec, dir, k);
-      auto rows =
-          pile ? run_trials(*pile, k, spec) : Result<std::vector<ResultRow>>(Error{pile.error()});
-      auto written = rows ? write_atomically(rows_path(dir, k), rows_to_csv(*rows, false))
-                          : Result<bool>(Error{rows.error()});
+      auto rows = pile ? trial_rows(*pile, k, spec) : Result<std::string>(Error{pile.error()});
+      auto written =
+          rows ? write_atomically(rows_path(dir, k), *rows) : Result<bool>(Error{rows.error()});
       std::lock_guard lock(mutex);
       if (!written) {
         if (!failure) failure = Error{"pile " + std::to_string(k) + ": " + written.error()};
@@ -116,13 +127,7 @@ Result<ExperimentOutcome> run_experiment(const ExperimentSpec& spec, const std::
   if (failure) return *failure;
   if (progress.done < progress.total) return ExperimentOutcome{progress.done, false};
 
-  std::vector<ResultRow> rows;
-  for (int k : mine) {
-    auto part = read_rows(rows_path(dir, k));
-    if (!part) return Error{part.error()};
-    rows.insert(rows.end(), part->begin(), part->end());
-  }
-  if (auto w = write_report(dir, rows, spec); !w) return Error{w.error()};
+  if (auto w = write_report(dir, mine, spec); !w) return Error{w.error()};
   return ExperimentOutcome{progress.done, true};
 }
 

@@ -68,6 +68,18 @@ v1::ExperimentManifest manifest_of(const ExperimentSpec& spec) {
   for (const std::string& e : spec.certify.other_engines) m.add_certify_engines(e);
   for (const auto& [key, value] : physics_param_list(spec.physics))
     m.add_physics(key_value(key, value));
+  if (spec.depth_noise != 0.0) m.set_depth_noise(spec.depth_noise);
+  if (spec.task) {
+    m.set_task(to_string(*spec.task));
+    m.clear_selectors();
+    m.clear_params();
+    for (const PlannerChoice& p : spec.planners) {
+      m.add_planners(p.label());
+      for (const auto& [key, value] : p.params)
+        m.add_planner_params(p.label() + "." + key_value(key, value));
+    }
+    m.set_max_steps(spec.max_steps);
+  }
   return m;
 }
 
@@ -95,6 +107,13 @@ ExperimentSpec spec_of(const v1::ExperimentManifest& m) {
   spec.views = std::max(1, m.views());
   spec.refine_poses = m.refine_poses();
   spec.physics.engine = m.engine();
+  spec.depth_noise = m.depth_noise();
+  if (!m.task().empty()) {
+    spec.task = task_from_string(m.task()).value();
+    for (const std::string& label : m.planners())
+      spec.planners.push_back(planner_choice_from_string(label).value());
+    spec.max_steps = m.max_steps();
+  }
   return spec;
 }
 
@@ -119,12 +138,40 @@ Result<std::vector<ResultRow>> read_rows(const std::string& path) {
   return rows;
 }
 
-Result<bool> write_report(const std::string& dir, const std::vector<ResultRow>& rows,
+Result<bool> check_rows(const std::string& path, const ExperimentSpec& spec) {
+  if (!spec.task) {
+    auto rows = read_rows(path);
+    return rows ? Result<bool>(true) : Result<bool>(Error{rows.error()});
+  }
+  const auto text = read_text_file(path);
+  if (!text) return Error{text.error()};
+  auto rows = task_rows_from_csv(*text);
+  if (!rows) return Error{path + ": " + rows.error()};
+  return true;
+}
+
+Result<bool> write_report(const std::string& dir, const std::vector<int>& piles,
                           const ExperimentSpec& spec) {
-  if (auto w = write_atomically(dir + "/results.csv", rows_to_csv(rows)); !w) return w;
-  if (auto w = write_atomically(dir + "/table1.md", table1_markdown(rows, spec)); !w) return w;
+  std::string all;
+  for (int k : piles) {
+    const auto text = read_text_file(rows_path(dir, k));
+    if (!text) return Error{text.error()};
+    all += *text;
+  }
   // Shards may run where gnuplot is not installed (the slim container); `merge` draws them later.
-  if (auto p = write_plots(dir, rows, spec); !p) spdlog::warn("no plots: {}", p.error());
+  if (spec.task) {
+    auto rows = task_rows_from_csv(all);
+    if (!rows) return Error{dir + "/rows: " + rows.error()};
+    if (auto w = write_atomically(dir + "/steps.csv", task_rows_to_csv(*rows)); !w) return w;
+    if (auto w = write_atomically(dir + "/tasks.md", tasks_markdown(*rows, spec)); !w) return w;
+    if (auto p = write_task_plots(dir, *rows, spec); !p) spdlog::warn("no plots: {}", p.error());
+    return true;
+  }
+  auto rows = rows_from_csv(all);
+  if (!rows) return Error{dir + "/rows: " + rows.error()};
+  if (auto w = write_atomically(dir + "/results.csv", rows_to_csv(*rows)); !w) return w;
+  if (auto w = write_atomically(dir + "/table1.md", table1_markdown(*rows, spec)); !w) return w;
+  if (auto p = write_plots(dir, *rows, spec); !p) spdlog::warn("no plots: {}", p.error());
   return true;
 }
 

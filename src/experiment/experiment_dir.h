@@ -27,8 +27,11 @@ ExperimentSpec spec_of(const v1::ExperimentManifest& m);
 std::string experiment_difference(const v1::ExperimentManifest& a, const v1::ExperimentManifest& b);
 
 Result<std::vector<ResultRow>> read_rows(const std::string& path);
-/// results.csv, table1.md and the plots.
-Result<bool> write_report(const std::string& dir, const std::vector<ResultRow>& rows,
+/// Whether a pile's rows file reads as the spec's kind of rows (results or task steps).
+Result<bool> check_rows(const std::string& path, const ExperimentSpec& spec);
+/// From the rows files of `piles` in `dir`: results.csv, table1.md and the plots, or for a task
+/// steps.csv, tasks.md and the cumulative-dU figure.
+Result<bool> write_report(const std::string& dir, const std::vector<int>& piles,
                           const ExperimentSpec& spec);
 /// Creates DIR/piles and DIR/rows and writes the manifest, or checks the one already there.
 Result<bool> prepare(const std::string& dir, const v1::ExperimentManifest& manifest);

@@ -22,7 +22,6 @@ namespace {
 struct MergePlan {
   v1::ExperimentManifest manifest;    // the merged one: shard 0 of 1
   std::map<int, std::string> source;  // pile -> the directory holding its rows
-  std::vector<ResultRow> rows;
 };
 
 Result<MergePlan> plan_merge(const std::vector<std::string>& dirs) {
@@ -58,9 +57,8 @@ Result<MergePlan> plan_merge(const std::vector<std::string>& dirs) {
     if (!found)
       return Error{"pile " + std::to_string(k) +
                    " is in none of the directories (a shard not finished?)"};
-    auto part = read_rows(rows_path(*found, k));
-    if (!part) return Error{part.error()};
-    plan.rows.insert(plan.rows.end(), part->begin(), part->end());
+    if (auto rows = check_rows(rows_path(*found, k), spec_of(plan.manifest)); !rows)
+      return Error{rows.error()};
     plan.source[k] = *found;
   }
   return plan;
@@ -78,7 +76,9 @@ Result<bool> write_merge(const MergePlan& plan, const std::string& out) {
     if (ec)
       return Error{"cannot copy pile " + std::to_string(k) + " into " + out + ": " + ec.message()};
   }
-  return write_report(out, plan.rows, spec_of(plan.manifest));
+  std::vector<int> piles;
+  for (const auto& [k, dir] : plan.source) piles.push_back(k);
+  return write_report(out, piles, spec_of(plan.manifest));
 }
 
 }  // namespace

@@ -6,36 +6,19 @@
 #include <sstream>
 
 #include "adom/experiment.h"
+#include "experiment/csv_fields.h"
 
 namespace adom {
 namespace {
+
+using csv::parse;
+using csv::split;
+using csv::text_of;
 
 constexpr const char* kHeader =
     "pile,seed,objects,selector,knowledge,selected,refused,seconds,rest,object,dU,dS,views";
 // Files written before the views column had 12 fields; their rows read as one view.
 constexpr size_t kFields = 13, kFieldsWithoutViews = 12;
-
-template <class T>
-std::string text_of(T value) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, value);
-  return std::string(buf, r.ptr);
-}
-
-template <class T>
-bool parse(std::string_view s, T& out) {
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
-  return r.ec == std::errc() && r.ptr == s.data() + s.size();
-}
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> fields;
-  size_t start = 0;
-  for (size_t comma; (comma = line.find(',', start)) != std::string_view::npos; start = comma + 1)
-    fields.push_back(line.substr(start, comma - start));
-  fields.push_back(line.substr(start));
-  return fields;
-}
 
 Result<ResultRow> row_from(const std::vector<std::string_view>& f) {
   ResultRow r;

@@ -34,11 +34,19 @@ ParamValues single_threaded(const SelectorChoice& choice) {
 
 std::string ExperimentSpec::invalid_reason() const {
   if (piles < 1 || piles > 1000000) return "the number of piles must be in [1, 1000000]";
-  if (selectors.empty()) return "name at least one selector";
   if (knowledge.empty()) return "name at least one knowledge mode";
-  for (const SelectorChoice& s : selectors)
-    if (auto made = default_registry().create(s.name, single_threaded(s), {physics}); !made)
-      return made.error();
+  if (task) {
+    if (planners.empty()) return "name at least one planner (--planners)";
+    for (const PlannerChoice& p : planners)
+      if (auto made = default_planner_registry().create(p, {physics}); !made) return made.error();
+    if (max_steps < 1 || max_steps > 10000) return "the step limit must be in [1, 10000]";
+  } else {
+    if (selectors.empty()) return "name at least one selector";
+    for (const SelectorChoice& s : selectors)
+      if (auto made = default_registry().create(s.name, single_threaded(s), {physics}); !made)
+        return made.error();
+  }
+  if (!(depth_noise >= 0.0 && depth_noise <= 0.01)) return "depth noise must be in [0, 0.01] 1/m";
   if (min_objects < 2 || max_objects > kMaxBoxes || min_objects > max_objects)
     return "object counts must satisfy 2 <= min <= max <= " + std::to_string(kMaxBoxes) +
            " (at most " + std::to_string(kMaxBoxes) + " boxes a pile, docs/limits.md)";
@@ -60,6 +68,7 @@ Result<std::vector<ResultRow>> run_trials(const Scene& pile, int pile_index,
       options.knowledge = mode;
       options.hidden_contacts_known = spec.hidden_contacts_known;
       options.perception.refine_poses = spec.refine_poses;
+      options.depth_noise = spec.depth_noise;
       const auto looked =
           select_with_views(pile, options, **selector, spec.views, {}, StopCondition{});
       if (!looked) return Error{"pile " + std::to_string(pile_index) + ": " + looked.error()};

@@ -205,13 +205,7 @@ v1::SelectResult to_proto(const std::string& selector, const Observation& obs, c
   m.set_selector(selector);
   if (sel.selected) m.set_selected(*sel.selected);
   for (const ObservedBox& b : obs.boxes) m.add_observed(b.box.id);
-  for (const Rank& r : sel.ranks) {
-    v1::SelectorRank* o = m.add_ranks();
-    o->set_id(r.id);
-    o->set_rank(r.rank);
-    o->set_exact(r.exact);
-    o->set_tier(r.tier);
-  }
+  for (const Rank& r : sel.ranks) *m.add_ranks() = to_proto(r);
   if (sel.direction) *m.mutable_direction() = to_proto(*sel.direction);
   m.set_seconds(sel.seconds);
   m.set_knowledge(to_proto(obs.knowledge));
@@ -224,7 +218,14 @@ v1::SelectResult to_proto(const std::string& selector, const Observation& obs, c
   return m;
 }
 
-namespace {
+v1::SelectorRank to_proto(const Rank& r) {
+  v1::SelectorRank o;
+  o.set_id(r.id);
+  o.set_rank(r.rank);
+  o.set_exact(r.exact);
+  o.set_tier(r.tier);
+  return o;
+}
 
 void add_params(const std::vector<ParamSpec>& specs,
                 google::protobuf::RepeatedPtrField<v1::SelectorParam>* out) {
@@ -238,8 +239,6 @@ void add_params(const std::vector<ParamSpec>& specs,
     o->set_type(to_string(p.type));
   }
 }
-
-}  // namespace
 
 v1::SelectorList to_proto(const std::vector<SelectorInfo>& selectors) {
   v1::SelectorList m;

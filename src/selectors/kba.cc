@@ -35,7 +35,9 @@ class Kba final : public Selector {
       Rank r{b.box.id, free.area, true};
       if (o_.occlusion) {
         r.tier = kba::occlusion_tier(b, free.area);
-        r.tie_break = {b.carried_mass_bound, 0.0, 0.0};
+        // Within the tie margin the least unseen mass wins, and among equal masses (all of
+        // them 0 where nothing is unknown) the larger area: okba then chooses as KBA does.
+        r.tie_break = {b.carried_mass_bound, -free.area, 0.0};
       }
       s.ranks.push_back(r);
       directions.push_back(free.centroid);
@@ -87,14 +89,18 @@ FreeDirections box_free_directions(const ObservedBox& b, double up_tolerance, bo
                                    bool hidden_supports) {
   std::vector<Eigen::Vector3d> normals;
   bool carries = false, supported = false;
-  auto add = [&](const Contact& c) {
+  auto add = [&](const Contact& c, bool seen) {
     normals.push_back(c.normal);
-    carries |= c.normal.z() > up_tolerance;
+    // An inferred hidden support on a tilted side face has a normal pointing a little up, yet
+    // it holds the box rather than rests on it: only one on an upper face (within 60 deg of up)
+    // says something unseen lies on the box. Else a lone tilted box, its support unseen,
+    // carried nothing and still ranked 0.
+    carries |= c.normal.z() > (seen ? up_tolerance : 0.5);
     supported |= c.normal.z() < -up_tolerance;
   };
-  for (const Contact& c : b.contacts) add(c);
+  for (const Contact& c : b.contacts) add(c, true);
   if (hidden_supports)
-    for (const Contact& c : b.hidden_supports) add(c);
+    for (const Contact& c : b.hidden_supports) add(c, false);
   // A box at rest rests on something: with every support hidden, assume one below it.
   if (assume_support && !supported) normals.push_back(-Eigen::Vector3d::UnitZ());
   return carries ? FreeDirections{} : free_directions(normals);

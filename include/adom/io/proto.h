@@ -55,6 +55,10 @@ v1::UnknownSpace to_proto(const UnknownSpace& unknown, bool cells);
 /// What the unknown space implies for the box.
 v1::HiddenEvidence evidence_of(const ObservedBox& box);
 v1::SelectorList to_proto(const std::vector<SelectorInfo>& selectors);
+v1::SelectorRank to_proto(const Rank& rank);
+/// Each ParamSpec appended to `out` (selectors', engines' and planners' parameters).
+void add_params(const std::vector<ParamSpec>& specs,
+                google::protobuf::RepeatedPtrField<v1::SelectorParam>* out);
 
 /// Protobuf JSON, indented, with zero-valued fields printed so scripts always find their keys.
 std::string to_json(const google::protobuf::Message& msg);
