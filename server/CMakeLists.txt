@@ -18,6 +18,13 @@ target_link_libraries(adom_plugin_top_first PRIVATE Eigen3::Eigen)
 set_target_properties(adom_plugin_top_first PROPERTIES PREFIX "" OUTPUT_NAME top_first
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins)
 
+# An example planner plug-in (adom/plugin.h), built the same way.
+add_library(adom_plugin_highest_first MODULE plugins/highest_first.cc)
+target_include_directories(adom_plugin_highest_first PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(adom_plugin_highest_first PRIVATE Eigen3::Eigen)
+set_target_properties(adom_plugin_highest_first PROPERTIES PREFIX "" OUTPUT_NAME highest_first
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins)
+
 # An example camera driver plug-in (adom/rig_drivers.h), built the same way.
 add_library(adom_plugin_one_box_camera MODULE plugins/one_box_camera.cc)
 target_include_directories(adom_plugin_one_box_camera PRIVATE ${PROJECT_SOURCE_DIR}/include)

@@ -26,6 +26,8 @@ add_executable(adom_tests
   ode_engine_test.cc
   box_collision_test.cc
   cross_engine_pile_test.cc
+  planner_conformance_test.cc
+  task_test.cc
 )
 target_link_libraries(adom_tests PRIVATE adom GTest::gtest_main nlohmann_json::nlohmann_json
                       TinyGLTF::TinyGLTF)
@@ -37,7 +39,8 @@ target_link_options(adom_tests PRIVATE -Wl,--whole-archive $<TARGET_FILE:adom> -
 target_compile_definitions(adom_tests PRIVATE ADOM_CLI="$<TARGET_FILE:adom_cli>"
                            ADOM_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
                            ADOM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-add_dependencies(adom_tests adom_cli adom_plugin_top_first adom_plugin_one_box_camera)
+add_dependencies(adom_tests adom_cli adom_plugin_top_first adom_plugin_one_box_camera
+                 adom_plugin_highest_first)
 gtest_discover_tests(adom_tests DISCOVERY_TIMEOUT 60)
 
 # The kinect driver against fakenect (Debian's replaying libfreenect.so, first on the library

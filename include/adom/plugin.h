@@ -11,6 +11,7 @@
 // Build it against these headers with -fPIC -shared; the server provides the adom symbols.
 // server/plugins/top_first.cc is a complete example.
 
+#include "adom/planner.h"
 #include "adom/selector_registry.h"
 
 namespace adom {
@@ -22,7 +23,22 @@ inline constexpr const char* kPluginEntryPoint = "adom_register_selectors";
 /// Registers the plug-in's selectors; returns the kPluginAbiVersion it was built with.
 using AdomRegisterSelectors = int (*)(SelectorRegistry*);
 
+/// A planner plug-in's entry point: registers its planners (planner.h) and returns
+/// kPlannerPluginAbiVersion. server/plugins/highest_first.cc is a complete example.
+inline constexpr int kPlannerPluginAbiVersion = 1;
+inline constexpr const char* kPlannerPluginEntryPoint = "adom_register_planners";
+using AdomRegisterPlanners = int (*)(PlannerRegistry*);
+
 }  // namespace adom
+
+#define ADOM_PLANNER_PLUGIN(registry)                                           \
+  static void adom_planner_register(adom::PlannerRegistry& registry);           \
+  extern "C" __attribute__((visibility("default"))) int adom_register_planners( \
+      adom::PlannerRegistry* r) {                                               \
+    adom_planner_register(*r);                                                  \
+    return adom::kPlannerPluginAbiVersion;                                      \
+  }                                                                             \
+  static void adom_planner_register(adom::PlannerRegistry& registry)
 
 #define ADOM_SELECTOR_PLUGIN(registry)                                           \
   static void adom_plugin_register(adom::SelectorRegistry& registry);            \

@@ -28,6 +28,21 @@ std::string register_selectors(void* handle, const std::string& name, SelectorRe
   return "";
 }
 
+std::string register_planners(void* handle, const std::string& name) {
+  auto entry = reinterpret_cast<AdomRegisterPlanners>(dlsym(handle, kPlannerPluginEntryPoint));
+  if (!entry) return "";
+  PlannerRegistry& registry = default_planner_registry();
+  const size_t before = registry.list().size();
+  const int abi = entry(&registry);
+  if (abi != kPlannerPluginAbiVersion)
+    return "plug-in " + name + " was built for planner plug-in ABI " + std::to_string(abi) +
+           ", this program has " + std::to_string(kPlannerPluginAbiVersion);
+  if (registry.list().size() == before) return "plug-in " + name + " registered no planner";
+  for (size_t i = before; i < registry.list().size(); ++i)
+    spdlog::info("plug-in {}: planner '{}'", name, registry.list()[i].name);
+  return "";
+}
+
 std::string register_drivers(void* handle, const std::string& name, RigDrivers& drivers) {
   auto entry = reinterpret_cast<AdomRegisterRigDrivers>(dlsym(handle, kRigPluginEntryPoint));
   if (!entry) return "";
@@ -57,14 +72,17 @@ Result<int> load_plugins(const std::string& dir, SelectorRegistry& registry, Rig
     // Kept loaded for the life of the process: the registries hold its factories.
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) return Error{"cannot load plug-in " + path.string() + ": " + dlerror()};
-    if (!dlsym(handle, kPluginEntryPoint) && !dlsym(handle, kRigPluginEntryPoint))
-      return Error{"plug-in " + path.string() + " has neither " + kPluginEntryPoint + " nor " +
-                   kRigPluginEntryPoint};
+    if (!dlsym(handle, kPluginEntryPoint) && !dlsym(handle, kRigPluginEntryPoint) &&
+        !dlsym(handle, kPlannerPluginEntryPoint))
+      return Error{"plug-in " + path.string() + " has none of " + kPluginEntryPoint + ", " +
+                   kPlannerPluginEntryPoint + " and " + kRigPluginEntryPoint};
     const std::string name = path.filename().string();
     // Selectors go to the process-wide registry once per library, however many servers start.
     static std::set<void*> registered;
-    if (!registered.count(handle))
+    if (!registered.count(handle)) {
       if (auto e = register_selectors(handle, path.string(), registry); !e.empty()) return Error{e};
+      if (auto e = register_planners(handle, path.string()); !e.empty()) return Error{e};
+    }
     registered.insert(handle);
     if (auto e = register_drivers(handle, name, drivers); !e.empty()) return Error{e};
   }

@@ -34,6 +34,7 @@ Result<Looked> look_and_plan(Pile& pile, Planner& planner, const PlannerTraits& 
   auto observed = pile.observe(options);
   if (!observed) return observed.failure();
   Looked out{std::move(observed).value(), {}};
+  if (out.observation.boxes.empty()) return out;  // nothing to plan on
   out.plan = plan_on(out.observation);
   while (1 + static_cast<int>(out.observation.more_viewpoints.size()) < o.views &&
          !out.plan.stopped && out.plan.choice) {
