@@ -21,7 +21,8 @@ target_link_libraries(adom_client_policy PUBLIC adom_proto)
 target_compile_options(adom_client_policy PRIVATE -Wall -Wextra)
 
 add_executable(adom_client main.cc requests.cc connection.cc commands.h create_command.cc
-                           clear_command.cc session_commands.cc view_command.cc)
+                           clear_command.cc session_commands.cc view_command.cc
+                           task_command.cc)
 set_target_properties(adom_client PROPERTIES OUTPUT_NAME adom-client)
 target_link_libraries(adom_client PRIVATE adom adom_grpc adom_health_proto adom_client_policy
                       CLI11::CLI11)

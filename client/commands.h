@@ -22,6 +22,9 @@ inline constexpr int kNotCleared = 3;
 /// Select and remove until the pile is gone; when the arm refuses a lift, the next attempt of
 /// the recovery policy (lift_attempts.h). 0 when cleared, else kNotCleared.
 int clear(Connection& c, const Options& o);
+/// A task on the server (RunTask): clear with --planner, or retrieve --target. 0 when its goal
+/// was reached, else kNotCleared.
+int run_task(Connection& c, const Options& o, bool retrieve);
 /// The session's events, one line each, until it closes.
 int watch(Connection& c, const Options& o);
 /// The session's pile as adom view's 3-D page (with a selector's ranks when one is named).

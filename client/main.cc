@@ -134,9 +134,34 @@ int main(int argc, char** argv) {
                    "then the next-ranked boxes (1: stop at the first refusal)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
-  clear_cmd->add_option("--max-steps", o.max_steps, "removals at most")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100000));
+  auto add_task = [&](CLI::App* cmd) {
+    cmd->add_option("--max-steps", o.max_steps, "removals at most")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 10000));
+    cmd->add_option("--planner-param", o.planner_params,
+                    "the planner's parameter key=value (repeatable; --param sets its selector's)");
+    cmd->add_option("--views", o.views, "views at most per step")->capture_default_str();
+    cmd->add_option("--step-seconds", o.step_seconds,
+                    "a step's time at most, s (0: the call's --timeout only)");
+    cmd->add_flag("--stop-when-unsafe", o.stop_when_unsafe,
+                  "end the task when the planner finds no safe option (else it takes the least "
+                  "bad and goes on)");
+    cmd->add_option("--out", o.task_out, "write the task's result as JSON here");
+  };
+  clear_cmd->add_option("--planner", o.planner,
+                        "run the whole task on the server with this planner (NAME or "
+                        "NAME:SELECTOR, `planners` lists them) instead of select and remove");
+  add_task(clear_cmd);
+  auto* retrieve_cmd = app.add_subcommand(
+      "retrieve", "free a target box with a planner on the server (RunTask, docs/planners.md)");
+  retrieve_cmd->add_option("--session", o.session, "an existing session (default: create one)");
+  add_pile(retrieve_cmd);
+  add_knowledge(retrieve_cmd);
+  retrieve_cmd->add_option("--target", o.target, "id of the box to retrieve")->required();
+  retrieve_cmd->add_option("--planner", o.planner, "NAME or NAME:SELECTOR (default: retrieve)");
+  retrieve_cmd->add_option("--param", o.params, "the planner's selector's parameter key=value");
+  add_task(retrieve_cmd);
+  auto* planners_cmd = app.add_subcommand("planners", "list the server's planners and traits");
   auto* watch_cmd = app.add_subcommand("watch", "print the session's events until it closes");
   add_session(watch_cmd);
   watch_cmd->add_option("--record-poses", o.poses,
@@ -168,7 +193,11 @@ int main(int argc, char** argv) {
     using namespace adom::v1;
     if (health_cmd->parsed()) return health(c);
     if (create_cmd->parsed()) std::printf("%s\n", create(c, o).c_str());
-    if (clear_cmd->parsed()) return clear(c, o);
+    if (clear_cmd->parsed()) return o.planner.empty() ? clear(c, o) : run_task(c, o, false);
+    if (retrieve_cmd->parsed()) return run_task(c, o, true);
+    if (planners_cmd->parsed())
+      print(c.call<ListPlannersRequest, PlannerList>("ListPlanners", {},
+                                                     &PileService::Stub::ListPlanners));
     if (watch_cmd->parsed()) return watch(c, o);
     if (view_cmd->parsed()) return view(c, o);
     if (observe_cmd->parsed()) {

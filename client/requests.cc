@@ -94,11 +94,8 @@ v1::CreateSessionRequest create_request(const Options& o) {
     for (const std::string& e : o.certify_engines) req.mutable_generator()->add_certify_engines(e);
   }
   if (!o.engine.empty()) req.mutable_physics()->set_engine(o.engine);
-  for (const std::string& p : o.physics) {
-    ParamValues values;
-    if (auto r = parse_param(p, values); !r) throw CLI::ValidationError("--physics", r.error());
-    for (const auto& [k, v] : values) (*req.mutable_physics()->mutable_params())[k] = v;
-  }
+  for (const auto& [k, v] : key_values(o.physics, "--physics"))
+    (*req.mutable_physics()->mutable_params())[k] = v;
   return req;
 }
 
@@ -107,12 +104,15 @@ v1::SelectObjectRequest select_request(const Options& o, const std::string& sess
   req.set_session_id(session);
   req.set_selector(o.selector);
   *req.mutable_knowledge() = knowledge_of(o);
-  for (const std::string& p : o.params) {
-    ParamValues values;
-    if (auto r = parse_param(p, values); !r) throw CLI::ValidationError("--param", r.error());
-    for (const auto& [k, v] : values) (*req.mutable_params())[k] = v;
-  }
+  for (const auto& [k, v] : key_values(o.params, "--param")) (*req.mutable_params())[k] = v;
   return req;
+}
+
+ParamValues key_values(const std::vector<std::string>& texts, const char* flag) {
+  ParamValues values;
+  for (const std::string& t : texts)
+    if (auto r = parse_param(t, values); !r) throw CLI::ValidationError(flag, r.error());
+  return values;
 }
 
 }  // namespace adom::client

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "adom/params.h"
 #include "adom/v1/pile_service.pb.h"
 
 namespace adom::client {
@@ -34,11 +35,19 @@ struct Options {
   std::string engine;                        // empty: the server's
   std::vector<std::string> physics;          // "key=value"
   std::vector<std::string> certify_engines;  // engines that must also certify a generated pile
+  // clear --planner / retrieve: a task on the server (RunTask)
+  std::string planner, task_out;
+  std::vector<std::string> planner_params;
+  int target = 0, views = 1;
+  double step_seconds = 0.0;
+  bool stop_when_unsafe = false;
 };
 
 v1::Knowledge knowledge_of(const Options& o);
 /// The pile (a scene file, a recording or the generator) and, with --backend hardware, the rig.
 v1::CreateSessionRequest create_request(const Options& o);
 v1::SelectObjectRequest select_request(const Options& o, const std::string& session);
+/// "key=value" flags as values; throws CLI::ValidationError naming `flag` on a bad one.
+ParamValues key_values(const std::vector<std::string>& texts, const char* flag);
 
 }  // namespace adom::client

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 add_library(adom_server_lib STATIC session.cc pile_service.cc create_session.cc
-            rig_request.cc malformed_request.cc server.cc)
+            rig_request.cc malformed_request.cc server.cc
+            session_removal.cc run_task.cc)
 target_include_directories(adom_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adom_server_lib PUBLIC adom adom_grpc adom_health_proto gRPC::grpc++ gRPC::grpc++_reflection ${CMAKE_DL_LIBS})
 target_compile_options(adom_server_lib PRIVATE -Wall -Wextra)

@@ -9,8 +9,10 @@
 #include <optional>
 #include <string>
 
+#include "adom/observation.h"
 #include "adom/quote.h"
 #include "adom/selector.h"
+#include "adom/v1/pile_service.pb.h"
 #include "deadline.h"
 #include "session.h"
 
@@ -50,5 +52,8 @@ inline grpc::Status stopped_status(const StopCondition& stop, const char* what, 
                                              adom::quoted(session->id) + " was closed"};
   return {grpc::StatusCode::CANCELLED, std::string(what) + " was cancelled"};
 }
+
+/// A request's knowledge as the core's observe options (viewpoint, noise, unknown space...).
+grpc::Status read_knowledge(const v1::Knowledge& knowledge, ObserveOptions& options);
 
 }  // namespace adom::server

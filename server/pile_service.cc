@@ -18,6 +18,7 @@
 #include "deadline.h"
 #include "handler_support.h"
 #include "rig_request.h"
+#include "session_removal.h"
 #include "status.h"
 
 namespace adom::server {
@@ -25,6 +26,8 @@ namespace {
 
 using grpc::Status;
 using grpc::StatusCode;
+
+}  // namespace
 
 Status read_knowledge(const v1::Knowledge& k, ObserveOptions& options) {
   switch (k.mode()) {
@@ -52,6 +55,8 @@ Status read_knowledge(const v1::Knowledge& k, ObserveOptions& options) {
   options.perception.refine_poses = k.refine_poses();
   return Status::OK;
 }
+
+namespace {
 
 // The time taken does not depend on where the strings differ (the length is not a secret).
 bool equal_in_constant_time(const std::string& a, const std::string& b) {
@@ -153,12 +158,11 @@ Status PileService::finish(const char* name, const std::string& session, Clock::
   return status;
 }
 
-Status PileService::with_session(grpc::ServerContext* ctx, const std::string& id,
+Status PileService::with_session(std::optional<Clock::time_point> deadline, const std::string& id,
                                  std::shared_ptr<Session>& session,
                                  std::unique_lock<std::timed_mutex>& lock) {
   if (Status s = sessions_.find(id, session); !s.ok()) return s;
   lock = std::unique_lock(session->busy, std::defer_lock);
-  const auto deadline = deadline_of(ctx);
   ++waiting_for_session_;
   const bool locked = deadline ? lock.try_lock_until(*deadline) : (lock.lock(), true);
   --waiting_for_session_;
@@ -175,7 +179,7 @@ Status PileService::observe_session(grpc::ServerContext* ctx, const std::string&
                                     std::unique_lock<std::timed_mutex>& lock, Observation& out) {
   ObserveOptions options;
   if (Status s = read_knowledge(knowledge, options); !s.ok()) return s;
-  if (Status s = with_session(ctx, id, session, lock); !s.ok()) return s;
+  if (Status s = with_session(deadline_of(ctx), id, session, lock); !s.ok()) return s;
   if (session->backend == v1::BACKEND_HARDWARE &&
       knowledge.mode() == v1::KNOWLEDGE_MODE_UNSPECIFIED)
     options.knowledge = Knowledge::kPerceived;
@@ -274,12 +278,10 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
       return invalid("max_du must be a finite number of J >= 0");
     std::shared_ptr<Session> session;
     std::unique_lock<std::timed_mutex> lock;
-    if (Status s = with_session(ctx, req->session_id(), session, lock); !s.ok()) return s;
+    if (Status s = with_session(deadline_of(ctx), req->session_id(), session, lock); !s.ok())
+      return s;
     const int id = req->object_id();
     if (id == 0) return invalid("object_id is required (a box id > 0)");
-    if (std::find(session->removed.begin(), session->removed.end(), id) != session->removed.end())
-      return {StatusCode::FAILED_PRECONDITION,
-              "box " + std::to_string(id) + " was already removed"};
     Eigen::Vector3d approach = Eigen::Vector3d::UnitZ();
     if (req->has_approach()) {
       const v1::Vec3& a = req->approach();
@@ -288,70 +290,27 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
         return invalid("approach must be a finite, non-zero direction");
     }
 
-    // Watchers hear how it starts and how it ends, failures too, on the session's one clock:
-    // it moves on with the removal's poses, and a failed removal's time is not given back.
-    const double started = session->sim_clock;
-    v1::WatchSessionResponse event;
-    event.set_kind(v1::SESSION_EVENT_KIND_REMOVING);
-    event.set_object_id(id);
-    {
-      std::lock_guard scene_lock(session->scene_mutex);
-      *event.mutable_scene() = io::to_proto(session->scene);
-    }
-    session->publish(event);
-    event.clear_scene();
     const StopCondition stop = stop_condition(call_end(ctx), session.get());
-    const auto removal =
-        session->pile->remove(id, approach.normalized(), stop, [&](const PilePoses& p) {
-          if (!session->watched()) return (void)session->advance_clock(started + p.sim_time);
-          v1::WatchSessionResponse poses;
-          poses.set_kind(v1::SESSION_EVENT_KIND_POSES);
-          poses.set_object_id(p.removing);
-          *poses.mutable_scene() = io::to_proto(p.scene);
-          session->publish(poses, started + p.sim_time);
-        });
-    session->touch();
-    if (!removal) {
-      const Status failed = stop.should_stop()
-                                ? stopped_status(stop, "the removal", stopping_, session.get())
-                                : status_of(removal.failure());
-      event.set_kind(v1::SESSION_EVENT_KIND_FAILED);
-      event.set_error(failed.error_message());
-      session->publish(event);
-      return failed;
+    const auto failure = [&](const Error& e) {
+      return (stop.should_stop() ? stopped_status(stop, "the removal", stopping_, session.get())
+                                 : status_of(e))
+          .error_message();
+    };
+    auto done = remove_from_session(*session, id, approach.normalized(), stop, failure);
+    if (!done)
+      return stop.should_stop() ? stopped_status(stop, "the removal", stopping_, session.get())
+                                : status_of(done.failure());
+    const SessionRemoval& removal = *done;
+    if (removal.removal.truth) {
+      *res->mutable_result() = removal.result;
+      res->set_within_threshold(removal.removal.truth->disturbance.max_dU <= threshold);
     }
-    const auto truth = session->pile->truth();
-    Scene shown;
-    if (truth) {
-      shown = *truth;
-    } else {
-      ObserveOptions perceived;
-      perceived.knowledge = Knowledge::kPerceived;
-      auto seen = session->pile->observe(perceived);
-      if (seen) shown = seen->as_scene();
+    if (removal.removal.observed) {
+      *res->mutable_observed() = removal.observed;
+      if (!removal.removal.truth)
+        res->set_within_threshold(removal.removal.observed->max_dU <= threshold);
     }
-    {
-      std::lock_guard scene_lock(session->scene_mutex);
-      session->scene = shown;
-      session->removed.push_back(id);
-    }
-    if (removal->truth) {
-      *res->mutable_result() = io::to_proto(*removal->truth);
-      res->set_within_threshold(removal->truth->disturbance.max_dU <= threshold);
-      if (session->pile_at_rest) res->mutable_result()->set_input_at_rest(*session->pile_at_rest);
-      session->pile_at_rest = removal->truth->rest;
-      session->advance_clock(started + simulated_time(removal->truth->phases));
-    }
-    if (removal->observed) {
-      *res->mutable_observed() = io::to_proto(id, *removal->observed);
-      if (!removal->truth) res->set_within_threshold(removal->observed->max_dU <= threshold);
-    }
-    *res->mutable_scene() = io::to_proto(shown);
-    event.set_kind(v1::SESSION_EVENT_KIND_SETTLED);
-    *event.mutable_scene() = res->scene();
-    *event.mutable_result() = removal->truth ? res->result() : res->observed();
-    session->publish(event);
-    session->touch();
+    *res->mutable_scene() = io::to_proto(removal.shown);
     return Status::OK;
   });
 }

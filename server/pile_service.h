@@ -35,7 +35,8 @@ struct ServiceLimits {
 // calls are synchronous: their work runs on the thread gRPC gives them.
 class PileService final
     : public v1::PileService::WithCallbackMethod_WatchSession<
-          v1::PileService::WithCallbackMethod_CreateSessionWatched<v1::PileService::Service>> {
+          v1::PileService::WithCallbackMethod_CreateSessionWatched<
+              v1::PileService::WithCallbackMethod_RunTask<v1::PileService::Service>>> {
  public:
   PileService(const SelectorRegistry& registry, const RigDrivers& drivers, ServiceLimits limits,
               PhysicsParams physics, std::string token);
@@ -68,6 +69,10 @@ class PileService final
                             v1::RemoveObjectResponse*) override;
   grpc::Status ListSelectors(grpc::ServerContext*, const v1::ListSelectorsRequest*,
                              v1::ListSelectorsResponse*) override;
+  grpc::ServerWriteReactor<v1::RunTaskResponse>* RunTask(grpc::CallbackServerContext*,
+                                                         const v1::RunTaskRequest*) override;
+  grpc::Status ListPlanners(grpc::ServerContext*, const v1::ListPlannersRequest*,
+                            v1::PlannerList*) override;
   grpc::Status GetScene(grpc::ServerContext*, const v1::GetSceneRequest*,
                         v1::GetSceneResponse*) override;
   grpc::Status CloseSession(grpc::ServerContext*, const v1::CloseSessionRequest*,
@@ -93,7 +98,8 @@ class PileService final
   // How every call ends: its status contained (adom::contained) and its one log line.
   static grpc::Status finish(const char* name, const std::string& session, Clock::time_point t0,
                              const grpc::Status& status);
-  grpc::Status with_session(grpc::ServerContext* ctx, const std::string& id,
+  // Finds the session and waits for its lock until `deadline`.
+  grpc::Status with_session(std::optional<Clock::time_point> deadline, const std::string& id,
                             std::shared_ptr<Session>& session,
                             std::unique_lock<std::timed_mutex>& lock);
   // Locks the session and observes its pile under `knowledge`.
@@ -112,6 +118,10 @@ class PileService final
   grpc::Status read_physics(const v1::CreateSessionRequest& req, PhysicsParams& physics) const;
   grpc::Status read_generator(const v1::GeneratorSpec& g, PileSpec& spec,
                               CertifyPolicy& certify) const;
+  // RunTask's work: `step` hears each step as it is made; `result` is the task's end.
+  using StepSink = std::function<void(const v1::TaskStep&)>;
+  grpc::Status run_task(const CallEnd& end, const v1::RunTaskRequest& req, const StepSink& step,
+                        v1::TaskResult& result);
   grpc::Status generate_for(const CallEnd& end, const PileSpec& spec, const CertifyPolicy& certify,
                             const PhysicsParams& physics, const GenerationSink& progress,
                             Session& session, Scene& out);
