@@ -3,6 +3,8 @@
 // not an answer while boxes remain, okba chooses as KBA where nothing is unknown, retrieval takes
 // only what it must, the oracle's shortcuts keep its verdicts, and bad input changes nothing.
 
+#include "adom/task.h"
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -10,7 +12,6 @@
 #include "adom/experiment.h"
 #include "adom/generator.h"
 #include "adom/selector_registry.h"
-#include "adom/task.h"
 #include "test_utilities/cli_run.h"
 #include "test_utilities/scenes.h"
 
@@ -64,9 +65,9 @@ Contact contact(int other, Eigen::Vector3d normal) {
 TEST(Okba, ChoosesAsKbaWhereNothingIsUnknown) {
   const double tilt = testing::deg(2.5);
   Observation obs;
-  obs.boxes.push_back(observed(aligned_box(1, {0.3, 0.3, 0.3}, 0, 0, 0),
-                               {contact(0, {0, 0, -1}),
-                                contact(0, {std::sin(tilt), 0, -std::cos(tilt)})}));
+  obs.boxes.push_back(
+      observed(aligned_box(1, {0.3, 0.3, 0.3}, 0, 0, 0),
+               {contact(0, {0, 0, -1}), contact(0, {std::sin(tilt), 0, -std::cos(tilt)})}));
   obs.boxes.push_back(observed(aligned_box(2, {0.3, 0.3, 0.3}, 1, 0, 0), {contact(0, {0, 0, -1})}));
   const auto kba = std::move(default_registry().create("kba")).value();
   const auto okba = std::move(default_registry().create("okba")).value();
@@ -101,8 +102,8 @@ Observation everything_carries() {
   Observation obs;
   obs.boxes.push_back(observed(aligned_box(1, {0.3, 0.3, 0.3}, 0, 0, 0),
                                {contact(0, {0, 0, -1}), contact(2, {0, 0, 1})}));
-  obs.boxes.push_back(observed(aligned_box(2, {0.3, 0.3, 0.3}, 0, 0, 0.3),
-                               {contact(1, {0, 0, 1})}));
+  obs.boxes.push_back(
+      observed(aligned_box(2, {0.3, 0.3, 0.3}, 0, 0, 0.3), {contact(1, {0, 0, 1})}));
   return obs;
 }
 
@@ -166,9 +167,8 @@ TEST(Task, LeavesThePileConsistentWhenCancelledMidway) {
   // Cancelled by the caller after two steps, and by the stop condition inside a later step.
   auto pile = simulated_pile(scene, mujoco());
   auto p = planner("greedy:kba");
-  const TaskOutcome two = *run_task(*pile, *p, {}, {}, {}, [](const TaskStep& t) {
-    return t.step < 2;
-  });
+  const TaskOutcome two =
+      *run_task(*pile, *p, {}, {}, {}, [](const TaskStep& t) { return t.step < 2; });
   ASSERT_EQ(two.steps.size(), 2u);
   EXPECT_EQ(two.stop_reason, "cancelled");
   EXPECT_EQ(scene_to_json(*pile->truth()), scene_to_json(*two.steps[1].after));
@@ -247,8 +247,9 @@ TEST(Oracle, ShortcutsKeepItsVerdicts) {
     const Scene scene = generate_pile(spec, mujoco())->pile;
     const Observation obs = *observe(scene, {});
     const Plan fast = planner("oracle", {{"seconds", 600}})->next({obs, {}, &scene}, {});
-    const Plan plain = planner("oracle", {{"seconds", 600}, {"subset_states", 0}, {"early_stop", 0}})
-                           ->next({obs, {}, &scene}, {});
+    const Plan plain =
+        planner("oracle", {{"seconds", 600}, {"subset_states", 0}, {"early_stop", 0}})
+            ->next({obs, {}, &scene}, {});
     ASSERT_TRUE(fast.collapse_free.has_value()) << seed;
     EXPECT_EQ(fast.collapse_free, plain.collapse_free) << seed;
     EXPECT_EQ(fast.choice, plain.choice) << seed;
@@ -266,7 +267,7 @@ TEST(Planners, RefuseBadNamesParametersAndSelectors) {
   EXPECT_FALSE(r.create({"lookahead", {{"depth", 0}}, {}}));
   EXPECT_FALSE(r.create({"lookahead", {{"width", 2.5}}, {}}));
   EXPECT_FALSE(r.create({"lookahead", {{"wdth", 2}}, {}}));
-  EXPECT_FALSE(r.create({"oracle", {}, {"kba", {}}}));    // it uses no selector
+  EXPECT_FALSE(r.create({"oracle", {}, {"kba", {}}}));     // it uses no selector
   EXPECT_FALSE(r.create({"lookahead", {}, {"kba", {}}}));  // KBA's sr are no disturbance
   EXPECT_FALSE(r.create({"greedy", {}, {"kbaa", {}}}));
   EXPECT_FALSE(planner_choice_from_string("greedy:"));
