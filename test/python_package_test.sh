@@ -38,6 +38,24 @@ try:
 except ValueError as e:
     assert "full, partial, perceived, not 'Partial'" in str(e), str(e)
 PY
+# A whole task on the server: each step heard as it is made, the result returned; a bad planner
+# is the server's INVALID_ARGUMENT.
+"$work/venv/bin/python" - "127.0.0.1:$port" <<'PY'
+import sys
+from adom.client import CallFailed, Client
+with Client(sys.argv[1]) as client:
+    assert any(p.name == "oracle" and p.traits.uses_truth for p in client.planners())
+    with client.create_session(seed=2, objects=6) as session:
+        heard = []
+        result = session.run_task("lookahead", on_step=heard.append)
+        assert result.cleared and len(heard) == len(result.steps) == 6, (result, len(heard))
+    with client.create_session(seed=2, objects=6) as session:
+        try:
+            session.run_task("nope")
+            raise SystemExit("a bad planner was accepted")
+        except CallFailed as e:
+            assert e.code.name == "INVALID_ARGUMENT" and "no planner named 'nope'" in e.details
+PY
 # --help is whole: the docstring's last sentence is in it.
 grep -q 'needs --system-site-packages to see them' <<<"$("$work/venv/bin/python" clear_pile.py --help)" ||
   { echo "--help is cut off"; exit 1; }

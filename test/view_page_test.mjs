@@ -29,6 +29,11 @@ run('remove', '--engine', 'mujoco', '--scene', join(work, 'pile.json'), '--objec
 run('view', '--scene', join(work, 'pile.json'), '--selector', 'kba', '--poses', join(work, 'poses.json'),
     '--out', join(work, 'pile.html'));
 const recording = JSON.parse(readFileSync(join(work, 'poses.json'), 'utf8'));
+// A whole clearing, played back step by step.
+run('clear', '--engine', 'mujoco', '--scene', join(work, 'pile.json'), '--scenes', '--out',
+    join(work, 'clear.json'));
+run('view', '--task', join(work, 'clear.json'), '--out', join(work, 'clear.html'));
+const clearing = JSON.parse(readFileSync(join(work, 'clear.json'), 'utf8'));
 const hostileName = '%ADOM_DATA%<img src=x onerror="window.pwned=2">%ADOM_IMPORTMAP%%ADOM_TITLE%.json';
 writeFileSync(join(work, hostileName), JSON.stringify(scene));
 run('--plugin-dir', pluginDir, 'view', '--scene', join(work, hostileName), '--selector', 'hostile',
@@ -79,6 +84,25 @@ try {
     const d = Math.hypot(p[0] - (q.x ?? 0), p[1] - (q.y ?? 0), p[2] - (q.z ?? 0));
     if (d > 1e-6) fail(`box ${o.id} ends ${d} m from the recording's last pose`);
   }
+
+  // The clearing: after its first step only that box is gone, the label names it; at the end
+  // no box is left.
+  const played = await browser.newPage();
+  played.on('pageerror', (e) => errors.push(String(e)));
+  await played.goto('file://' + join(work, 'clear.html'));
+  await played.waitForFunction('window.adom && window.adom.ready', { timeout: 30000 });
+  if (errors.length) fail(errors.join('; '));
+  const first = clearing.steps[0].removed;
+  await played.evaluate(() => window.adom.seek(1e-3));
+  const afterFirst = await played.evaluate(() => ({ shown: Object.keys(window.adom.positions()),
+    label: document.getElementById('clock').textContent }));
+  if (afterFirst.shown.includes(String(first)) || afterFirst.shown.length !== 2)
+    fail(`after step 1 (box ${first} removed) the page shows ${afterFirst.shown}`);
+  if (!afterFirst.label.includes(`removed box ${first}`)) fail(`step 1 is labelled '${afterFirst.label}'`);
+  await played.evaluate(() => window.adom.seek(1));
+  const atEnd = await played.evaluate(() => Object.keys(window.adom.positions()));
+  if (atEnd.length) fail(`boxes ${atEnd} are still shown after the clearing`);
+  console.log(`view page: a clearing of ${clearing.steps.length} steps plays back box by box`);
 
   const hostile = await browser.newPage();
   hostile.on('pageerror', (e) => errors.push(String(e)));

@@ -16,8 +16,11 @@ namespace adom {
 
 /// The boxes' poses at one instant of a recorded removal.
 struct PoseFrame {
-  double sim_time = 0.0;  // s since the removal began
+  double sim_time = 0.0;  // s since the removal began (a clearing: the step)
   std::vector<Box> boxes;
+  // A clearing played back step by step: the boxes removed by then, and what the step did.
+  std::vector<int> gone;
+  std::string label;
 };
 
 /// A recorded removal (`adom remove --record-poses`, `adom-client watch --record-poses`).
@@ -39,9 +42,11 @@ struct PageContent {
   // The unknown space's cells (centres) and their edge, m.
   std::vector<Eigen::Vector3d> unknown_cells;
   double unknown_resolution = 0.0;
-  // A removal to play back: the box removed and the poses of the others over time.
+  // A removal to play back: the box removed and the poses of the others over time; or a
+  // clearing (`clearing`): one frame per step, each naming the boxes gone and the step.
   int removed = 0;
   std::vector<PoseFrame> frames;
+  bool clearing = false;
 };
 
 /// The page, one HTML file of about 1 MB (three.js included).

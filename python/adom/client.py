@@ -16,6 +16,7 @@ import grpc
 from adom.v1 import pile_service_pb2 as api
 from adom.v1 import pile_service_pb2_grpc as api_grpc
 from adom.v1 import results_pb2 as results
+from adom.v1 import task_pb2 as tasks
 
 KNOWLEDGE = {"full": results.KNOWLEDGE_MODE_FULL, "partial": results.KNOWLEDGE_MODE_PARTIAL,
              "perceived": results.KNOWLEDGE_MODE_PERCEIVED}
@@ -75,6 +76,10 @@ class Client:
     def selectors(self):
         return [s.name for s in self.call("ListSelectors", api.ListSelectorsRequest()).selectors]
 
+    def planners(self):
+        """The server's planners (PlannerDescription: name, traits.uses_truth, params...)."""
+        return list(self.call("ListPlanners", api.ListPlannersRequest()).planners)
+
     def close(self):
         self.channel.close()
 
@@ -107,6 +112,34 @@ class Session:
         if approach is not None and approach.ByteSize():
             request.approach.CopyFrom(approach)
         return self.client.call("RemoveObject", request)
+
+    def run_task(self, planner="greedy:kba", task="clear", target=None, knowledge="full",
+                 on_step=None, **options):
+        """A whole task on the server (RunTask): `task` is "clear" or "retrieve" (with `target`,
+        a box id). `on_step(step)` hears each TaskStep as it is made; the TaskResult is returned.
+        `options` are RunTaskRequest fields (max_steps, views, stop_when_unsafe, step_seconds,
+        params, selector_params)."""
+        if task not in ("clear", "retrieve"):
+            raise ValueError(f"task is clear or retrieve, not {task!r:.40}")
+        request = api.RunTaskRequest(
+            session_id=self.id, planner=planner, knowledge=knowledge_mode(knowledge),
+            task=tasks.TASK_KIND_RETRIEVE if task == "retrieve" else tasks.TASK_KIND_CLEAR,
+            **options)
+        if target is not None:
+            request.target = target
+        result = None
+        try:
+            for update in self.client.stub.RunTask(request, timeout=self.client.timeout,
+                                                   metadata=self.client.metadata):
+                if update.HasField("step") and on_step:
+                    on_step(update.step)
+                if update.HasField("result"):
+                    result = update.result
+        except grpc.RpcError as e:
+            raise CallFailed("RunTask", e.code(), e.details()) from None
+        if result is None:
+            raise CallFailed("RunTask", grpc.StatusCode.INTERNAL, "the server sent no result")
+        return result
 
     def close(self):
         self.client.call("CloseSession", api.CloseSessionRequest(session_id=self.id))

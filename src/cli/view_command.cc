@@ -5,6 +5,7 @@
 #include "adom/observation.h"
 #include "adom/scene_io.h"
 #include "adom/selector_registry.h"
+#include "adom/v1/task.pb.h"
 #include "cli/bad_input.h"
 #include "cli/input_warning.h"
 
@@ -13,7 +14,7 @@ namespace adom::cli {
 void add_view_command(CLI::App& app, ViewCommand& c) {
   c.run = app.add_subcommand(
       "view", "write a pile as a 3-D page that opens offline in a browser (docs/view.md)");
-  c.run->add_option("--scene", c.scene, "scene file")->required();
+  c.run->add_option("--scene", c.scene, "scene file (with --task: the task's own pile by default)");
   c.run->add_option("--out", c.out, "HTML file to write")->required();
   c.run->add_option("--selector", c.selector, "colour the boxes by this selector's ranks");
   c.run
@@ -25,14 +26,56 @@ void add_view_command(CLI::App& app, ViewCommand& c) {
       ->delimiter(',');
   c.run->add_option("--poses", c.poses,
                     "a removal to play back: the file of `adom remove --record-poses`");
+  c.run->add_option("--task", c.task,
+                    "a clearing to play back step by step: the JSON of `adom clear --scenes --out "
+                    "F` (or retrieve)");
 }
+
+namespace {
+
+// The task's steps as frames: after step k, the pile its removal left and every box gone by then.
+void add_clearing(const std::string& path, PageContent& page) {
+  const std::string text = need(read_text_file(path));
+  v1::TaskResult result;
+  if (auto p = io::parse_json(text, result); !p)
+    throw BadInput{"--task: " + path + ": " + p.error()};
+  if (page.scene.boxes.empty() && result.has_before())
+    page.scene = need(io::validated_scene(result.before()));
+  std::vector<int> gone;
+  for (const v1::TaskStep& s : result.steps()) {
+    if (!s.has_after())
+      throw BadInput{"--task: " + path + " has no pile after step " + std::to_string(s.step()) +
+                     " (write it with adom clear --scenes)"};
+    gone.push_back(s.removed());
+    PoseFrame f;
+    f.sim_time = s.step() - 1;
+    f.boxes = need(io::from_proto(s.after())).boxes;
+    f.gone = gone;
+    char label[160];
+    std::snprintf(label, sizeof label, "step %d: removed box %d, max dU %.3g J, %d left", s.step(),
+                  s.removed(), s.max_du(), s.boxes_left());
+    f.label = label;
+    page.frames.push_back(std::move(f));
+  }
+  page.clearing = true;
+  page.title += (page.title.empty() ? "" : ", ") + result.planner() + " clearing, " +
+                std::to_string(result.steps_size()) + " steps";
+}
+
+}  // namespace
 
 int run_view_command(const ViewCommand& c, const PhysicsParams& physics) {
   check_writable(c.out, "--out");
+  if (c.scene.empty() && c.task.empty()) throw BadInput{"view needs --scene (or --task)"};
+  if (!c.poses.empty() && !c.task.empty())
+    throw BadInput{"--poses and --task: one playback a page"};
   PageContent page;
-  page.scene = need(load_scene(c.scene));
-  (void)accept_input(check_input(page.scene), c.strict);
-  page.title = c.scene;
+  if (!c.scene.empty()) {
+    page.scene = need(load_scene(c.scene));
+    (void)accept_input(check_input(page.scene), c.strict);
+    page.title = c.scene;
+  }
+  if (!c.task.empty()) add_clearing(c.task, page);
   if (!c.selector.empty()) {
     const SelectorRegistry& registry = default_registry();
     const auto selector = need(registry.create(c.selector, {}, {physics}));

@@ -13,7 +13,7 @@ namespace adom::cli {
 
 struct ViewCommand {
   CLI::App* run = nullptr;
-  std::string scene, out, selector, knowledge = "full", poses;
+  std::string scene, out, selector, knowledge = "full", poses, task;
   std::vector<double> viewpoint;
   bool strict = false;  // the global --strict
 };

@@ -87,9 +87,12 @@ std::string data_json(const PageContent& c) {
     j += (k ? "," : "") + std::string("{\"t\":") + num(c.frames[k].sim_time) + ",\"boxes\":[";
     for (size_t i = 0; i < c.frames[k].boxes.size(); ++i)
       j += (i ? "," : "") + box_json(c.frames[k].boxes[i]) + "}";
-    j += "]}";
+    j += "],\"gone\":[";
+    for (size_t i = 0; i < c.frames[k].gone.size(); ++i)
+      j += (i ? "," : "") + std::to_string(c.frames[k].gone[i]);
+    j += "],\"label\":" + text(c.frames[k].label) + "}";
   }
-  return j + "]}";
+  return j + "],\"clearing\":" + (c.clearing ? "true" : "false") + "}";
 }
 
 // Text inside an HTML element: the five characters markup is made of, escaped.
