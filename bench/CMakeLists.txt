@@ -28,3 +28,6 @@ add_executable(adom_bench_simbody_stepper simbody_stepper.cc)
 set_target_properties(adom_bench_simbody_stepper PROPERTIES CXX_STANDARD 17)
 target_include_directories(adom_bench_simbody_stepper SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_link_libraries(adom_bench_simbody_stepper PRIVATE adom ${Simbody_LIBRARIES} CLI11::CLI11)
+
+add_executable(adom_bench_planners planner_bench.cc)
+target_link_libraries(adom_bench_planners PRIVATE adom CLI11::CLI11)
