@@ -92,19 +92,8 @@ bool higher_wins(Connection& c, const std::string& selector) {
 int clear(Connection& c, const Options& o) {
   // A misspelt selector is refused before a pile is generated for it.
   const bool higher = higher_wins(c, o.selector);
-  if (!o.session.empty()) return clear_session(c, o, o.session, higher);
-  const std::string session = create(c, o);
-  try {
-    const int code = clear_session(c, o, session, higher);
-    close_session(c, session);
-    return code;
-  } catch (...) {
-    try {
-      close_session(c, session);
-    } catch (const CallFailed&) {  // the first failure is the one to report
-    }
-    throw;
-  }
+  return on_a_session(
+      c, o, [&](const std::string& session) { return clear_session(c, o, session, higher); });
 }
 
 }  // namespace adom::client

@@ -3,6 +3,7 @@
 // adom-client's subcommands, each over one Connection. They print their answer to stdout and
 // return the exit code; a failed call throws CallFailed.
 
+#include <functional>
 #include <string>
 
 #include "connection.h"
@@ -13,6 +14,10 @@ namespace adom::client {
 /// A new session (its generation's progress on stderr once it passes a few seconds); its id.
 std::string create(Connection& c, const Options& o);
 void close_session(Connection& c, const std::string& session);
+/// `work` on --session, or on a session made for it (create) and closed when it ends, also on an
+/// error (the first failure is the one reported). Returns its exit code.
+int on_a_session(Connection& c, const Options& o,
+                 const std::function<int(const std::string&)>& work);
 v1::RemoveObjectResponse remove(Connection& c, const Options& o, const std::string& session, int id,
                                 const v1::Vec3* approach = nullptr);
 

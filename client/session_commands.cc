@@ -30,6 +30,23 @@ void close_session(Connection& c, const std::string& session) {
                                                             &v1::PileService::Stub::CloseSession);
 }
 
+int on_a_session(Connection& c, const Options& o,
+                 const std::function<int(const std::string&)>& work) {
+  if (!o.session.empty()) return work(o.session);
+  const std::string session = create(c, o);
+  try {
+    const int code = work(session);
+    close_session(c, session);
+    return code;
+  } catch (...) {
+    try {
+      close_session(c, session);
+    } catch (const CallFailed&) {  // the first failure is the one to report
+    }
+    throw;
+  }
+}
+
 int watch(Connection& c, const Options& o) {
   grpc::ClientContext ctx;
   if (o.timeout > 0) c.prepare(ctx);

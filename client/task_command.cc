@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // `clear --planner P` and `retrieve --target ID`: a whole task on the server (RunTask), one line
-// per step as it is made. A session the command created is closed when it ends, also on an
-// error; a session it was given is left open.
+// per step as it is made, on --session or a session of its own (on_a_session).
 
 #include <cstdio>
 #include <fstream>
@@ -88,19 +87,8 @@ void check_planner(Connection& c, const std::string& label) {
 
 int run_task(Connection& c, const Options& o, bool retrieve) {
   if (!o.planner.empty()) check_planner(c, o.planner);
-  if (!o.session.empty()) return run_on(c, o, o.session, retrieve);
-  const std::string session = create(c, o);
-  try {
-    const int code = run_on(c, o, session, retrieve);
-    close_session(c, session);
-    return code;
-  } catch (...) {
-    try {
-      close_session(c, session);
-    } catch (const CallFailed&) {  // the first failure is the one to report
-    }
-    throw;
-  }
+  return on_a_session(c, o,
+                      [&](const std::string& session) { return run_on(c, o, session, retrieve); });
 }
 
 }  // namespace adom::client

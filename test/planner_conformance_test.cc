@@ -14,11 +14,7 @@ namespace {
 
 using testing::aligned_box;
 
-PhysicsParams mujoco() {
-  PhysicsParams p;
-  p.engine = "mujoco";
-  return p;
-}
+PhysicsParams mujoco() { return testing::mujoco_physics(); }
 
 // Planner plug-ins register into the default registry; loaded once, before the names are listed.
 std::vector<std::string> registered() {

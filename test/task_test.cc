@@ -20,11 +20,7 @@ namespace {
 
 using testing::aligned_box;
 
-PhysicsParams mujoco() {
-  PhysicsParams p;
-  p.engine = "mujoco";
-  return p;
-}
+PhysicsParams mujoco() { return testing::mujoco_physics(); }
 
 std::unique_ptr<Planner> planner(const std::string& label, ParamValues params = {}) {
   PlannerChoice choice = *planner_choice_from_string(label);

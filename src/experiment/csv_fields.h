@@ -3,10 +3,14 @@
 // The fields of results.csv and steps.csv: numbers in their shortest round-trip form, read back
 // exactly.
 
+#include <algorithm>
 #include <charconv>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "adom/result.h"
 
 namespace adom::csv {
 
@@ -30,6 +34,30 @@ inline std::vector<std::string_view> split(std::string_view line) {
     fields.push_back(line.substr(start, comma - start));
   fields.push_back(line.substr(start));
   return fields;
+}
+
+/// Every line of `csv` (a first line starting "pile,seed," is its header) as a Row read by
+/// `read(fields)`, which returns a Result<Row>; a line with a field count `widths` does not allow
+/// is an error naming `what` and the line.
+template <class Row, class Read>
+Result<std::vector<Row>> read_lines(std::string_view csv, const char* what,
+                                    const std::vector<size_t>& widths, Read read) {
+  std::vector<Row> rows;
+  std::istringstream in{std::string(csv)};
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (number == 1 && line.rfind("pile,seed,", 0) == 0) continue;
+    const auto fields = split(line);
+    const std::string where = std::string(what) + " line " + std::to_string(number) + ": ";
+    if (std::find(widths.begin(), widths.end(), fields.size()) == widths.end())
+      return Error{where + "expected " + std::to_string(widths.back()) + " fields"};
+    Result<Row> row = read(fields);
+    if (!row) return Error{where + row.error()};
+    rows.push_back(std::move(row).value());
+  }
+  return rows;
 }
 
 }  // namespace adom::csv

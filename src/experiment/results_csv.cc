@@ -2,9 +2,6 @@
 // results.csv: one row per pile x selector x mode x remaining box. Numbers are written in their
 // shortest round-trip form, so a merge that reads them back reproduces them bit for bit.
 
-#include <charconv>
-#include <sstream>
-
 #include "adom/experiment.h"
 #include "experiment/csv_fields.h"
 
@@ -62,21 +59,8 @@ std::string rows_to_csv(const std::vector<ResultRow>& rows, bool header) {
 }
 
 Result<std::vector<ResultRow>> rows_from_csv(std::string_view csv) {
-  std::vector<ResultRow> rows;
-  std::istringstream in{std::string(csv)};
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (number == 1 && line.rfind("pile,seed,", 0) == 0) continue;  // a header, either width
-    const auto fields = split(line);
-    if (fields.size() != kFields && fields.size() != kFieldsWithoutViews)
-      return Error{"results line " + std::to_string(number) + ": expected 13 fields"};
-    auto row = row_from(fields);
-    if (!row) return Error{"results line " + std::to_string(number) + ": " + row.error()};
-    rows.push_back(std::move(row).value());
-  }
-  return rows;
+  // Files written before the views column read as one view each.
+  return csv::read_lines<ResultRow>(csv, "results", {kFieldsWithoutViews, kFields}, row_from);
 }
 
 }  // namespace adom

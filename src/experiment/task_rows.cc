@@ -2,9 +2,6 @@
 // steps.csv: one row per pile x planner x mode x step, and one end row per task. Numbers in their
 // shortest round-trip form, as results.csv, so merges reproduce them bit for bit.
 
-#include <charconv>
-#include <sstream>
-
 #include "adom/experiment.h"
 #include "experiment/csv_fields.h"
 
@@ -80,21 +77,7 @@ std::string task_rows_to_csv(const std::vector<TaskRow>& rows, bool header) {
 }
 
 Result<std::vector<TaskRow>> task_rows_from_csv(std::string_view csv) {
-  std::vector<TaskRow> rows;
-  std::istringstream in{std::string(csv)};
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (number == 1 && line.rfind("pile,seed,", 0) == 0) continue;
-    const auto fields = split(line);
-    if (fields.size() != kFields)
-      return Error{"steps line " + std::to_string(number) + ": expected 21 fields"};
-    auto row = row_from(fields);
-    if (!row) return Error{"steps line " + std::to_string(number) + ": " + row.error()};
-    rows.push_back(std::move(row).value());
-  }
-  return rows;
+  return csv::read_lines<TaskRow>(csv, "steps", {kFields}, row_from);
 }
 
 }  // namespace adom

@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 
+#include "adom/physics.h"
 #include "adom/scene.h"
 
 namespace adom::testing {
@@ -15,6 +16,13 @@ namespace adom::testing {
 inline constexpr double kPi = 3.14159265358979323846;
 
 inline double deg(double d) { return d * kPi / 180.0; }
+
+/// The engine tests of whole tasks run on: the fastest of the three, defaults otherwise.
+inline PhysicsParams mujoco_physics() {
+  PhysicsParams p;
+  p.engine = "mujoco";
+  return p;
+}
 
 /// A concrete box resting with its faces aligned to the world axes (z the bottom at `bottom`).
 inline Box aligned_box(int id, Eigen::Vector3d size, double x, double y, double bottom,
