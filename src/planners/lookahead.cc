@@ -5,17 +5,17 @@
 // once by the selector (its ranks of every remaining box: an unheld load in N for sea/osea, a
 // predicted disturbance in J for dba); a move is safe when its rank is exact and at most
 // `safe_rank`. An order is worse the more unsafe moves it predicts, then (retrieval) the more
-// removals it needs, then the more its unsafe moves' ranks sum to, then, move by move, the further
-// down the selector's own preference its moves are. The `width` best orders of each length are
+// removals it needs, then, move by move, the further down the selector's own preference its moves
+// are, then the more its unsafe moves' ranks sum to. The `width` best orders of each length are
 // extended, `depth` removals deep; an order ending in a state with no safe move counts one more
 // unsafe move (a dead end).
 //
-// Statics cannot see a pile tip over, so with `verify` the moves of the best order that the
-// selector calls safe are simulated on the observed boxes (a rollout in the pile's engine, as DBA
-// does, ended once a box has moved kCollapseDU); a move the rollout finds unsafe is marked so and
-// the search runs again on the same scores, until the best order's moves all verify. The first
-// move of the best order is the choice; the task asks again after it, on the new observation.
-// docs/planners.md.
+// Statics cannot see a pile tip over, so with `verify` (on measured poses, not perceived ones) the
+// moves of the best order that the selector calls safe are simulated on the observed boxes (a
+// rollout in the pile's engine, as DBA does, ended once a box has moved kCollapseDU); a move the
+// rollout finds unsafe is marked so and the search runs again on the same scores, until the best
+// order's moves all verify. The first move of the best order is the choice; the task asks again
+// after it, on the new observation. docs/planners.md.
 
 #include <algorithm>
 #include <map>
@@ -34,7 +34,7 @@ struct LookaheadParams {
   int depth = 3;
   int width = 4;
   double safe_rank = 1.0;
-  bool verify = true;
+  int verify = 1;  // 0: never, 1: where the observed poses are measured exactly, 2: always
 };
 
 using Ids = std::vector<int>;
@@ -53,7 +53,7 @@ struct Order {
 // preference decides, move by move, so that lookahead chooses as its selector does until that
 // choice leads to an unsafe move within its depth.
 auto key(const Order& o) {
-  return std::tie(o.unsafe, o.estimate, o.unsafe_cost, o.positions, o.moves);
+  return std::tie(o.unsafe, o.estimate, o.positions, o.unsafe_cost, o.moves);
 }
 
 Ids with(Ids ids, int id) {
@@ -74,13 +74,18 @@ class Lookahead final : public Planner {
     if (in.observation.boxes.empty()) return plan;
     first_ = &in.observation;
     goal_ = in.goal;
+    // Perceived poses are off by millimetres, and boxes that overlap or float a little spring
+    // apart or drop in a rollout (DBA's perceived rows, docs/results): there rollouts would call
+    // every move unsafe, so by default only measured poses are simulated.
+    const bool simulate =
+        p_.verify == 2 || (p_.verify == 1 && in.observation.knowledge != Knowledge::kPerceived);
     std::optional<Order> best;
     std::map<int, double> root_peaks;  // the first move's rollouts, once simulated
     // Each round verifies the best order, or marks one more move by its rollout: bounded.
     for (;;) {
       best = search(stop);
       if (!best || stop.should_stop()) return stopped(plan);
-      if (!p_.verify) break;
+      if (!simulate) break;
       if (!verify(*best, stop)) {
         if (stop.should_stop()) return stopped(plan);
         continue;
@@ -239,14 +244,18 @@ class Lookahead final : public Planner {
     return nullptr;
   }
 
-  // The selector's order of preference: safe first, then the occlusion tier, its tie-break (the
-  // area of free directions for sea, the unseen mass for okba), the rank, the id. Among safe
-  // ranks this is the order best_of picks in, taking ranks within the safe bound as tied.
+  // The selector's order of preference, the order best_of picks in: safe first; among safe ranks
+  // (all within the safe bound, so tied) the occlusion tier, its tie-break (the area of free
+  // directions for sea, the unseen mass for okba), the rank, the id; among unsafe ones the tier,
+  // the rank, the tie-break, the id.
   Ids preference_of(const State& s) const {
     std::vector<Rank> ranks = s.selection.ranks;
     std::sort(ranks.begin(), ranks.end(), [&](const Rank& a, const Rank& b) {
       const bool sa = safe(s, a), sb = safe(s, b);
       if (sa != sb) return sa;
+      if (!sa)
+        return std::tie(a.tier, a.rank, a.tie_break, a.id) <
+               std::tie(b.tier, b.rank, b.tie_break, b.id);
       return std::tie(a.tier, a.tie_break, a.rank, a.id) <
              std::tie(b.tier, b.tie_break, b.rank, b.id);
     });
@@ -317,9 +326,10 @@ void register_lookahead(PlannerRegistry& registry) {
         {"width", "orders kept at each depth", 4, 1, 64, ParamType::kInteger},
         {"safe_rank", "a move is safe when its rank (J or N) is at most this", 1.0, 0.0, 1e6},
         {"verify",
-         "1: simulate the best order's moves on the observed boxes and search again when one "
-         "moves a box more than 1 J; 0: the selector's scores only",
-         1, 0, 1, ParamType::kBoolean}},
+         "simulate the best order's moves on the observed boxes and search again when one moves "
+         "a box more than 1 J: 0 never (the selector's scores only), 1 unless the poses are "
+         "perceived, 2 always",
+         1, 0, 2, ParamType::kInteger}},
        "osea",
        [](const ParamValues& p, const SelectorChoice& choice,
           const PlannerContext& context) -> Result<std::unique_ptr<Planner>> {
@@ -341,7 +351,7 @@ void register_lookahead(PlannerRegistry& registry) {
          return std::unique_ptr<Planner>(std::make_unique<Lookahead>(
              std::move(made).value(),
              LookaheadParams{static_cast<int>(p.at("depth")), static_cast<int>(p.at("width")),
-                             p.at("safe_rank"), p.at("verify") != 0.0},
+                             p.at("safe_rank"), static_cast<int>(p.at("verify"))},
              context.physics));
        }});
 }
