@@ -55,6 +55,10 @@ Status PileService::run_task(const CallEnd& end, const v1::RunTaskRequest& req,
   std::shared_ptr<Session> session;
   std::unique_lock<std::timed_mutex> lock;
   if (Status s = with_session(end.deadline, req.session_id(), session, lock); !s.ok()) return s;
+  if (session->backend == v1::BACKEND_HARDWARE &&
+      req.knowledge().mode() == v1::KNOWLEDGE_MODE_UNSPECIFIED)
+    options.observe.knowledge = Knowledge::kPerceived;  // the session's default, as Observe's
+  options.observe.unknown.stop = stop_condition(end, session.get());
   auto planner = default_planner_registry().create(*choice, {session->pile->physics()});
   if (!planner) return invalid(planner.error());
   const PlannerTraits traits = default_planner_registry().find(choice->name)->traits;

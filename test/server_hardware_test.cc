@@ -280,5 +280,33 @@ TEST(Rig, SweepFindsTheFirstBodyInTheWay) {
   EXPECT_EQ(sweep_blocker(s, 3, -Eigen::Vector3d::UnitZ()), kGroundId);
 }
 
+// A whole task on a hardware session: it plans on what the camera perceives and each removal is
+// the rig's arm's, as RemoveObject's.
+TEST(ServerHardware, RunsATaskOnWhatTheCameraSees) {
+  TestServer t(mujoco_server());
+  v1::CreateSessionResponse created;
+  ASSERT_TRUE(rpc(*t.stub, &Stub::CreateSession, simulated_rig_request(), created).ok());
+  v1::RunTaskRequest req;
+  req.set_session_id(created.session_id());
+  req.set_planner("greedy:okba");
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
+  auto reader = t.stub->RunTask(&ctx, req);
+  v1::RunTaskResponse m;
+  std::vector<int> removed;
+  std::optional<v1::TaskResult> result;
+  while (reader->Read(&m)) {
+    if (m.has_step()) removed.push_back(m.step().removed());
+    if (m.has_result()) result = m.result();
+  }
+  const grpc::Status status = reader->Finish();
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_TRUE(result);
+  EXPECT_EQ(result->knowledge(), v1::KNOWLEDGE_MODE_PERCEIVED);
+  EXPECT_TRUE(result->cleared()) << result->stop_reason();
+  ASSERT_EQ(removed.size(), 3u);
+  EXPECT_NE(removed[0], 1);  // not the support while it carries box 2
+}
+
 }  // namespace
 }  // namespace adom
