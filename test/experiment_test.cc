@@ -428,5 +428,36 @@ TEST(ExperimentFlags, BadFlagsGiveASentenceAndExitCode2) {
   EXPECT_NE(merge.err.find("not an experiment directory"), std::string::npos) << merge.err;
 }
 
+// A task experiment resumes, shards and merges as Table I does: two shards merged give the one
+// run's steps and table byte for byte, and every task ends in exactly one end row.
+TEST(TaskExperiment, TwoShardsMergedEqualOneRun) {
+  const std::string flags =
+      "experiment --task retrieve --piles 3 --seed 5 --min-objects 5 --max-objects 6 "
+      "--planners greedy:kba,retrieve --knowledge full --engine mujoco --no-timing --out ";
+  const std::string one = fresh_dir("task-one"), a = fresh_dir("task-a"), b = fresh_dir("task-b");
+  ASSERT_EQ(adom(flags + one).code, 0);
+  ASSERT_EQ(adom(flags + a + " --shard 0/2").code, 0);
+  ASSERT_EQ(adom(flags + b + " --shard 1/2").code, 0);
+  const std::string merged = fresh_dir("task-merged");
+  const CliRun m = adom("experiment merge " + a + " " + b + " --out " + merged);
+  ASSERT_EQ(m.code, 0) << m.err;
+  EXPECT_NE(m.out.find("tasks.md"), std::string::npos);
+  EXPECT_EQ(read(merged + "/steps.csv"), read(one + "/steps.csv"));
+  EXPECT_EQ(read(merged + "/tasks.md"), read(one + "/tasks.md"));
+  const auto rows = *task_rows_from_csv(read(one + "/steps.csv"));
+  std::map<std::pair<int, std::string>, int> ends;
+  for (const TaskRow& r : rows)
+    if (r.end()) {
+      ++ends[{r.pile, r.planner}];
+      EXPECT_TRUE(r.target_removed) << r.pile << " " << r.planner;
+    }
+  EXPECT_EQ(ends.size(), 6u);
+  for (const auto& [key, n] : ends) EXPECT_EQ(n, 1);
+  // Each flag belongs to one kind of experiment.
+  EXPECT_EQ(adom("experiment --task clear --selectors kba --out " + fresh_dir("x")).code, 2);
+  EXPECT_EQ(adom("experiment --planners greedy --out " + fresh_dir("x")).code, 2);
+  EXPECT_EQ(adom("experiment --task clear --planners nope --out " + fresh_dir("x")).code, 2);
+}
+
 }  // namespace
 }  // namespace adom

@@ -43,6 +43,13 @@ ExperimentSpec spec_from(const ExperimentCommand& c) {
   for (const std::string& name : c.selectors) spec.selectors.push_back({name, {}});
   spec.knowledge.clear();
   for (const std::string& k : c.knowledge) spec.knowledge.push_back(need(knowledge_from_string(k)));
+  // Each flag is for one kind of experiment: given to the other, it would be silently unused.
+  if (c.task == "select" && c.run->count("--planners"))
+    throw BadInput{"--planners is for --task clear or retrieve (select ranks with --selectors)"};
+  if (c.task != "select" && c.run->count("--selectors"))
+    throw BadInput{
+        "--selectors is for --task select; a task's planners are named with --planners "
+        "(greedy:kba, lookahead:osea, ...)"};
   if (c.task != "select") {
     spec.task = need(task_from_string(c.task));
     for (const std::string& p : c.planners)
