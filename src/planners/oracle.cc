@@ -199,7 +199,8 @@ class Oracle final : public Planner {
         return plan;
       }
       plan.ranks.push_back({id, r.peak, true});
-      if (r.peak < best || (r.peak == best && id < *plan.choice)) best = r.peak, plan.choice = id;
+      if (r.peak < best || (r.peak == best && plan.choice && id < *plan.choice))
+        best = r.peak, plan.choice = id;
     }
     plan.safe = best <= kCollapseDU;
     plan.note = std::string(found == Found::kNo ? "no order without a collapse exists"
