@@ -136,6 +136,7 @@ add_library(adom
   planners/lookahead.cc
   planners/retrieve.cc
   planners/oracle.cc
+  planners/removal_rollout.cc
   task/run_task.cc
   experiment/trials.cc
   experiment/results_csv.cc

@@ -21,10 +21,10 @@
 #include <map>
 #include <tuple>
 
-#include "adom/metrics.h"
 #include "adom/planner.h"
 #include "adom/task.h"
 #include "planners/planner_selector.h"
+#include "planners/removal_rollout.h"
 #include "planners/support_graph.h"
 
 namespace adom {
@@ -191,16 +191,7 @@ class Lookahead final : public Planner {
   // The largest dU of another observed box while the state settles without `id`; the rollout
   // ends once it passes `bound` (then it is a lower bound above `bound`).
   double rollout_peak(const State& s, int id, double bound, const StopCondition& stop) const {
-    const Scene observed = s.observation.as_scene();
-    double peak = 0.0;
-    const SettleOutcome out = settle(
-        without_box(observed, id), physics_,
-        [&](const Simulation& sim) {
-          peak = std::max(peak, measure_disturbance(observed, sim.scene()).max_dU);
-          return peak <= bound;
-        },
-        stop);
-    return std::max(peak, measure_disturbance(observed, out.scene).max_dU);
+    return planning::removal_rollout(s.observation.as_scene(), id, physics_, bound, stop).peak;
   }
 
   // Every relevant first move simulated (each rollout ends once it is worse than both 1 J and the

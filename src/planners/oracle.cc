@@ -17,11 +17,11 @@
 #include <map>
 #include <set>
 
-#include "adom/metrics.h"
 #include "adom/observation.h"
 #include "adom/planner.h"
 #include "adom/selector_registry.h"
 #include "adom/task.h"
+#include "planners/removal_rollout.h"
 #include "planners/support_graph.h"
 
 namespace adom {
@@ -134,19 +134,9 @@ class Oracle final : public Planner {
   }
 
   Rollout rollout(const Scene& state, int id, bool early_stop, const StopCondition& stop) const {
-    Rollout r;
-    const SettleOutcome out = settle(
-        without_box(state, id), physics_,
-        [&](const Simulation& sim) {
-          r.peak = std::max(r.peak, measure_disturbance(state, sim.scene()).max_dU);
-          return !(early_stop && r.peak > kCollapseDU);
-        },
-        stop);
-    r.peak = std::max(r.peak, measure_disturbance(state, out.scene).max_dU);
-    r.stopped = out.stopped && stop.should_stop();
-    r.safe = !r.stopped && r.peak <= kCollapseDU;
-    r.after = out.scene;
-    return r;
+    planning::RemovalRollout r =
+        planning::removal_rollout(state, id, physics_, early_stop ? kCollapseDU : INFINITY, stop);
+    return {!r.stopped && r.peak <= kCollapseDU, r.stopped, r.peak, std::move(r.after)};
   }
 
   Found dfs(const std::vector<int>& removed, const Scene& state, std::vector<int>& path,
