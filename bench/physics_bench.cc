@@ -39,10 +39,15 @@ int main(int argc, char** argv) {
   app.add_option("--removals", removals, "boxes removed from the 15-box pile (and DBA runs)")
       ->capture_default_str();
   app.add_option("--first-seed", first_seed)->capture_default_str();
+  adom::CertifyPolicy policy;
+  app.add_option("--drop-engine", policy.drop_engine,
+                 "the engine that drops every pile (default: each engine's default hand-off)");
   CLI11_PARSE(app, argc, argv);
   const std::string cache = adom::bench::pile_cache();
 
-  std::printf("generate+settle+certify (drop, settle in walls, settle without, re-settle check)\n");
+  std::printf(
+      "generate+settle+certify (drop, settle in walls, settle without, hand-off, re-settle "
+      "checks)\n");
   std::printf(
       "(sim s: simulated seconds of every phase, the certificate's too; s/sim s: wall time per\n"
       "simulated second; medians over the seeds)\n");
@@ -59,7 +64,7 @@ int main(int argc, char** argv) {
         spec.objects = n;
         spec.seed = first_seed + k;
         const auto t0 = std::chrono::steady_clock::now();
-        const auto g = adom::generate_pile(spec, params);
+        const auto g = adom::generate_pile(spec, params, policy);
         wall.push_back(seconds_since(t0));
         if (!g) {
           std::printf("%8s %8d seed %d: %s\n", engine.c_str(), n, first_seed + k,

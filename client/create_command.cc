@@ -19,8 +19,12 @@ class GenerationLine {
     if (std::chrono::duration<double>(now - last_).count() < (tty_ ? 0.5 : 5.0)) return;
     last_ = now;
     const double wall = std::chrono::duration<double>(now - start_).count();
-    std::fprintf(stderr, "%sgenerating the pile of session %s: %.1f s simulated in %.0f s%s",
-                 tty_ ? "\r" : "", p.session_id().c_str(), p.sim_time(), wall, tty_ ? "  " : "\n");
+    const std::string working =
+        p.engine().empty() ? "" : ", " + p.engine() + " " + p.phase() + " now";
+    const std::string left = p.left().empty() ? "" : "; " + p.left();
+    std::fprintf(stderr, "%sgenerating the pile of session %s: %.1f s simulated in %.0f s%s%s%s",
+                 tty_ ? "\r" : "", p.session_id().c_str(), p.sim_time(), wall, working.c_str(),
+                 left.c_str(), tty_ ? "\033[K" : "\n");
     shown_ = true;
   }
   ~GenerationLine() {

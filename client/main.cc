@@ -73,6 +73,9 @@ int main(int argc, char** argv) {
     cmd->add_option("--certify-engines", o.certify_engines,
                     "engines that must also certify the generated pile at rest (e.g. mujoco,ode)")
         ->delimiter(',');
+    cmd->add_option("--drop-engine", o.drop_engine,
+                    "the engine that drops the boxes before the session's engine settles them on "
+                    "(default: mujoco for a simbody session, the session's own otherwise)");
     cmd->add_option("--engine", o.engine, "the session's physics engine (default: the server's)");
     cmd->add_option("--backend", o.backend, "simulated|hardware (a camera and an arm)")
         ->capture_default_str()

@@ -35,6 +35,7 @@ struct Options {
   std::string engine;                        // empty: the server's
   std::vector<std::string> physics;          // "key=value"
   std::vector<std::string> certify_engines;  // engines that must also certify a generated pile
+  std::string drop_engine;                   // empty: the server's default for the engine
   // clear --planner / retrieve: a task on the server (RunTask)
   std::string planner, task_out;
   std::vector<std::string> planner_params;

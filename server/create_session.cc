@@ -2,6 +2,8 @@
 // CreateSession: a pile from a scene, a generator (in a session reserved while it is generated,
 // so that it can be watched) or a rig, and the session that holds it.
 
+#include <spdlog/spdlog.h>
+
 #include <thread>
 
 #include "adom/generator.h"
@@ -32,6 +34,7 @@ Status PileService::read_physics(const v1::CreateSessionRequest& req,
 Status PileService::read_generator(const v1::GeneratorSpec& g, PileSpec& spec,
                                    CertifyPolicy& certify) const {
   certify.other_engines.assign(g.certify_engines().begin(), g.certify_engines().end());
+  certify.drop_engine = g.drop_engine();
   if (auto e = certify.invalid_reason(); !e.empty()) return invalid("generator: " + e);
   spec.seed = g.seed();
   spec.objects = g.objects();
@@ -54,11 +57,19 @@ Status PileService::generate_for(const CallEnd& end, const PileSpec& spec,
   double next_event = 0.0;
   const StopCondition stop = stop_condition(end, &session);
   const double started = session.sim_clock;
+  v1::GenerationProgress told;
+  told.set_session_id(session.id);
+  const auto phase_started = [&](const std::string& phase, const std::string& engine) {
+    told.set_phase(phase);
+    told.set_engine(engine);
+    told.set_left(generation_left(phase, physics, certify));
+  };
   const auto monitor = [&](const Simulation& sim) {
     const double simulated = clock(sim);
     if (simulated < next_event) return true;
     next_event = simulated + 0.05;
-    if (progress) progress(session, simulated);
+    told.set_sim_time(simulated);
+    if (progress) progress(told);
     if (session.watched()) {
       v1::WatchSessionResponse poses;
       poses.set_kind(v1::SESSION_EVENT_KIND_GENERATING);
@@ -67,10 +78,12 @@ Status PileService::generate_for(const CallEnd& end, const PileSpec& spec,
     }
     return true;
   };
-  auto made = generate_pile(spec, physics, certify, monitor, stop);
+  auto made = generate_pile(spec, physics, certify, monitor, stop, phase_started);
   if (!made && stop.should_stop())
     return stopped_status(stop, "generating the pile", stopping_, &session);
   if (!made) return invalid("generator: " + made.error());
+  spdlog::info("session {}: {} boxes generated from seed {} ({} redraws): {}", session.id,
+               made->pile.boxes.size(), spec.seed, made->redraws, describe_phases(made->phases));
   session.advance_clock(started + simulated_time(made->phases));
   out = std::move(made->pile);
   return Status::OK;
@@ -141,10 +154,9 @@ grpc::ServerWriteReactor<v1::CreateSessionProgress>* PileService::CreateSessionW
   }
   std::thread([this, stream, delivery, t0, req = *req, deadline = deadline_of(ctx)] {
     const CallEnd end{deadline, [stream] { return stream->gone(); }};
-    const auto progress = [&stream](const Session& session, double sim_time) {
+    const auto progress = [&stream](const v1::GenerationProgress& generating) {
       v1::CreateSessionProgress p;
-      p.mutable_generating()->set_session_id(session.id);
-      p.mutable_generating()->set_sim_time(sim_time);
+      *p.mutable_generating() = generating;
       stream->send(p);
     };
     v1::CreateSessionProgress last;

@@ -108,8 +108,8 @@ class PileService final
                                std::unique_lock<std::timed_mutex>& lock, Observation& out);
   /// Stops on the deadline, the client leaving, shutdown, or `session` being closed.
   StopCondition stop_condition(const CallEnd& end, const Session* session = nullptr) const;
-  // Told how far a generation got (simulated s) in the session reserved for it.
-  using GenerationSink = std::function<void(const Session&, double sim_time)>;
+  // Told how far a generation got in the session reserved for it (simulated s, the phase).
+  using GenerationSink = std::function<void(const v1::GenerationProgress&)>;
   // Both CreateSession calls: `progress` (may be empty) hears the generation as watchers do.
   grpc::Status create_session(const CallEnd& end, const v1::CreateSessionRequest& req,
                               const GenerationSink& progress, v1::CreateSessionResponse& res);

@@ -5,6 +5,7 @@ add_executable(adom_tests
   contacts_test.cc
   engine_conformance_test.cc
   generator_test.cc
+  handoff_test.cc
   removal_test.cc
   cli_test.cc
   input_check_test.cc

@@ -247,6 +247,9 @@ TEST(Cli, GenerateAndRemoveReportWhereTheTimeWent) {
   const v1::PhysicsPhase& last = generated.phases(generated.phases_size() - 1);
   EXPECT_EQ(last.name(), "certify");
   EXPECT_NEAR(last.simulated_time(), 1.0, 0.011);
+  for (const v1::PhysicsPhase& p : generated.phases()) EXPECT_EQ(p.engine(), "mujoco") << p.name();
+  EXPECT_EQ(generated.drop_engine(), "mujoco");
+  EXPECT_EQ(generated.handoff_drift(), 0.0);
 
   const CliRun r = adom("remove --scene " + pile + " --object 1 --engine mujoco");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -304,6 +307,11 @@ INSTANTIATE_TEST_SUITE_P(
                 "unknown physics engine 'bullet'"},
         BadArgs{"unknown_certify_engine", "generate --objects 5 --certify-engines mujoco,bullet", 2,
                 "--certify-engines: unknown engine 'bullet' to certify with"},
+        BadArgs{"unknown_drop_engine", "generate --objects 5 --drop-engine bullet", 2,
+                "--drop-engine: unknown drop engine 'bullet'"},
+        BadArgs{"experiment_unknown_drop_engine",
+                "experiment --piles 1 --drop-engine bullet --out /tmp/never", 2,
+                "--drop-engine: unknown drop engine 'bullet'"},
         BadArgs{"experiment_unknown_certify_engine",
                 "experiment --piles 1 --certify-engines bullet --out /tmp/never", 2,
                 "--certify-engines: unknown engine 'bullet' to certify with"},

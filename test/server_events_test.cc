@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <thread>
 
 #include "test_utilities/scenes.h"
@@ -92,6 +93,40 @@ TEST(WatchEvents, TellTheBoxCountAFailureAndOneClockThatNeverRunsBack) {
   EXPECT_EQ(events.back().kind(), v1::SESSION_EVENT_KIND_CLOSED);
   EXPECT_DOUBLE_EQ(events.back().sim_time(), ended);
   EXPECT_TRUE(reader->Finish().ok());
+}
+
+// A simbody session's pile is dropped in mujoco (the default hand-off): the progress says which
+// engine runs each phase, in the generator's order, and what is left.
+TEST(CreateSessionWatched, SaysWhichEngineRunsEachPhase) {
+  TestServer t;
+  v1::CreateSessionRequest req;
+  req.mutable_generator()->set_seed(3);
+  req.mutable_generator()->set_objects(5);
+  req.mutable_physics()->set_engine("simbody");
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
+  auto reader = t.stub->CreateSessionWatched(&ctx, req);
+  v1::CreateSessionProgress p;
+  std::vector<std::string> seen;  // "engine phase", each once, in order
+  bool told_left = false;
+  while (reader->Read(&p)) {
+    if (!p.has_generating()) continue;
+    const std::string now = p.generating().engine() + " " + p.generating().phase();
+    if (seen.empty() || seen.back() != now) seen.push_back(now);
+    if (p.generating().phase() == "drop")
+      told_left = told_left || p.generating().left().find("simbody handoff") != std::string::npos;
+  }
+  ASSERT_TRUE(reader->Finish().ok());
+  const std::vector<std::string> order{"mujoco drop", "mujoco settle", "simbody handoff",
+                                       "simbody certify", "mujoco certify:mujoco"};
+  // Reports come every 50 ms simulated: a phase shorter than that may go unreported.
+  auto at = order.begin();
+  for (const std::string& s : seen) {
+    at = std::find(at, order.end(), s);
+    ASSERT_NE(at, order.end()) << s << " out of order";
+  }
+  EXPECT_EQ(seen.front(), "mujoco drop");
+  EXPECT_TRUE(told_left);
 }
 
 TEST(CreateSessionWatched, ReportsTheGenerationThenTheSessionItMade) {

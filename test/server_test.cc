@@ -158,6 +158,12 @@ TEST(Server, ASessionRunsOnTheEngineItAsksForAndBadPhysicsIsRefused) {
   EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(s.error_message().find("unknown engine 'bullet' to certify with"), std::string::npos)
       << s.error_message();
+  bad.mutable_generator()->clear_certify_engines();
+  bad.mutable_generator()->set_drop_engine("bullet");
+  const grpc::Status drop = rpc(*t.stub, &Stub::CreateSession, bad, res);
+  EXPECT_EQ(drop.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(drop.error_message().find("generator: unknown drop engine 'bullet'"), std::string::npos)
+      << drop.error_message();
 }
 
 TEST(Server, CreatesAGeneratedPileAndObservesItPartially) {
@@ -165,13 +171,16 @@ TEST(Server, CreatesAGeneratedPileAndObservesItPartially) {
   v1::CreateSessionRequest req;
   req.mutable_generator()->set_seed(5);
   req.mutable_generator()->set_objects(5);
+  req.mutable_generator()->set_drop_engine("simbody");  // the pile below was chosen before hand-off
   v1::CreateSessionResponse res;
   ASSERT_TRUE(rpc(*t.stub, &Stub::CreateSession, req, res).ok());
-  // The same pile the library generates from that seed.
+  // The same pile the library generates from that seed and drop engine.
   PileSpec spec;
   spec.seed = 5;
   spec.objects = 5;
-  const auto pile = generate_pile(spec, PhysicsParams{});
+  CertifyPolicy dropped_in_simbody;
+  dropped_in_simbody.drop_engine = "simbody";
+  const auto pile = generate_pile(spec, PhysicsParams{}, dropped_in_simbody);
   ASSERT_TRUE(pile);
   EXPECT_EQ(scene_to_json(*io::from_proto(res.scene())), scene_to_json(pile->pile));
 

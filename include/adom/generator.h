@@ -39,9 +39,18 @@ struct GeneratedPile {
   RestCertificate certificate;  // the check that passed (or the last that failed)
   int engine_rejections = 0;    // draws certified by params' engine that another engine rejected
   std::vector<PhysicsPhase> phases;  // every simulation run, redrawn piles' too, in order
+  std::string drop_engine;           // the engine that dropped the boxes (params' own: no hand-off)
+  /// The largest move of any box while the pile's engine settled the drop engine's pile (m,
+  /// the last draw; 0 without a hand-off).
+  Drift handoff_drift;
 };
 
-/// How hard generate_pile tries before it gives up.
+/// The engine that drops a pile of `engine` unless told otherwise: mujoco for simbody (a drop is
+/// seconds of bouncing nobody studies, and Simbody's price for it is ten times MuJoCo's), the
+/// engine itself for the others. docs/generator.md, "Hand-off".
+std::string default_drop_engine(const std::string& engine);
+
+/// How a pile is made and how hard generate_pile tries before it gives up.
 struct CertifyPolicy {
   int max_resettles = 3;  // settles after a failed certificate, per draw
   int max_redraws = 5;    // further draws, box set k from derive_seed(seed, k)
@@ -52,9 +61,16 @@ struct CertifyPolicy {
   /// m: the certify_drift of the other engines. Another contact model sinks a pile by fractions
   /// of a millimetre and tilts a tall stack by 1-2 mm; a fall is centimetres.
   double other_drift = 0.01;
+  /// The engine that drops the boxes and settles them inside and without the walls, with its
+  /// own default parameters and the pile's rest criteria; "" is default_drop_engine. When it is
+  /// not the pile's engine, that engine settles the pile on from the dropped poses (the hand-off),
+  /// certifies it, and the drop engine must certify the result too.
+  std::string drop_engine;
 
   /// Why this policy cannot be used (an unknown engine), or "".
   std::string invalid_reason() const;
+  /// drop_engine, or the default for a pile of `engine`.
+  std::string drop_engine_for(const std::string& engine) const;
 };
 
 /// `engine`'s certificate (its default parameters, `rest` with certify_drift = policy.other_drift)
@@ -78,15 +94,31 @@ class GenerationClock {
   double finished_ = 0.0, previous_ = 0.0;
 };
 
-/// Drops, settles inside the walls, removes them and settles again; then certifies the pile at
-/// rest with a fresh simulation, settling again while that fails, and redrawing the pile (from
-/// seeds derived from spec.seed, so still reproducible) when it keeps failing. Fails when no draw
-/// came to certified rest (in every engine of the policy), and with kUnavailable as soon as
-/// `monitor` returns false or `stop` fires (a deadline, a cancelled call; polled inside the
-/// engines).
+/// Told as each simulation of a generation begins: its phase (drop, settle, handoff, certify,
+/// resettle, certify:ENGINE) and the engine running it. For progress lines.
+using PhaseStarted = std::function<void(const std::string& phase, const std::string& engine)>;
+
+/// For progress lines: what a generation of `params`' pile still has to do once `phase` began
+/// (e.g. "then simbody handoff (<= 20 s simulated), simbody certify (1 s)"); "" after the last.
+/// Resettles and redraws are not foreseen.
+std::string generation_left(const std::string& phase, const PhysicsParams& params,
+                            const CertifyPolicy& policy);
+
+/// For logs: each phase's engine, name, simulated and wall time, e.g. "mujoco drop 2.1 s
+/// simulated in 0.9 s, ...", and the wall time in all.
+std::string describe_phases(const std::vector<PhysicsPhase>& phases);
+
+/// Drops and settles inside the walls, removes them and settles again (in the policy's drop
+/// engine), hands the pile to params' engine to settle on when that is another; then certifies
+/// the pile at rest with a fresh simulation, settling again while that fails, and redrawing the
+/// pile (from seeds derived from spec.seed, so still reproducible) when it keeps failing. Fails
+/// when no draw came to certified rest (in every engine of the policy), with kInvalidArgument
+/// when an engine cannot model the pile, and with kUnavailable as soon as `monitor` returns false
+/// or `stop` fires (a deadline, a cancelled call; polled inside the engines).
 Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& params,
                                     const CertifyPolicy& policy = {},
                                     const SettleMonitor& monitor = {},
-                                    const StopCondition& stop = {});
+                                    const StopCondition& stop = {},
+                                    const PhaseStarted& started = {});
 
 }  // namespace adom

@@ -171,10 +171,11 @@ RestCertificate certify_rest(const Scene& scene, const PhysicsParams& params,
 /// One simulation of a job that settles and certifies (generate, settle, remove), for the phase
 /// report: where the simulated time, the engine's work and the wall time went.
 struct PhysicsPhase {
-  std::string name;      // "drop" (inside the walls), "settle", "certify", "resettle"
+  std::string name;      // "drop" (inside the walls), "settle", "handoff", "certify", "resettle"
   double time = 0.0;     // simulated s
   long work = 0;         // the engine's work units
   double seconds = 0.0;  // wall time
+  std::string engine;    // the engine that ran it (generations name it; "": the job's engine)
 };
 PhysicsPhase phase(std::string name, const SettleOutcome& outcome);
 PhysicsPhase phase(std::string name, const RestCertificate& certificate);

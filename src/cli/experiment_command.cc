@@ -82,7 +82,7 @@ ExperimentSpec spec_from(const ExperimentCommand& c) {
   spec.max_steps = c.max_steps;
   spec.depth_noise = c.depth_noise;
   spec.physics = physics_from(c.physics);
-  spec.certify = certify_policy_from(c.certify_engines);
+  spec.certify = certify_policy_from(c.generation);
   if (auto e = spec.invalid_reason(); !e.empty()) throw BadInput{e};
   return spec;
 }
@@ -176,7 +176,7 @@ void add_experiment_command(CLI::App& app, ExperimentCommand& c) {
                   "record runtimes as 0 so that outputs compare byte for byte");
   c.run->add_option("--out", c.out, "output directory (rerun with the same flags to resume)");
   add_physics_options(c.run, c.physics);
-  add_certify_engines_option(c.run, c.certify_engines);
+  add_generation_options(c.run, c.generation);
   c.merge = c.run->add_subcommand("merge", "combine shard directories into one report");
   c.merge->add_option("dirs", c.merge_dirs, "shard output directories")->required();
   c.merge->add_option("--out", c.out, "directory for the merged report")->required();

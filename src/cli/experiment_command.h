@@ -27,7 +27,8 @@ struct ExperimentCommand {
   std::vector<std::string> planners{"greedy:kba", "lookahead", "oracle"};
   int max_steps = 200;
   double depth_noise = 0.0;
-  std::vector<std::string> merge_dirs, certify_engines;
+  std::vector<std::string> merge_dirs;
+  GenerationOptions generation;
   PhysicsOptions physics;
 };
 

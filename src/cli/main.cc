@@ -31,7 +31,7 @@
 
 namespace {
 
-using adom::cli::add_certify_engines_option;
+using adom::cli::add_generation_options;
 using adom::cli::BadInput;
 using adom::cli::need;
 using adom::cli::PhysicsOptions;
@@ -104,6 +104,8 @@ adom::v1::GenerateResult summary_of(const adom::GeneratedPile& g, const std::str
   const adom::StaticEquilibrium statics = adom::static_equilibrium(g.pile);
   m.set_static_residual(std::max(statics.force_residual, statics.torque_residual));
   m.set_engine_rejections(g.engine_rejections);
+  m.set_drop_engine(g.drop_engine);
+  m.set_handoff_drift(g.handoff_drift.distance);
   for (const adom::PhysicsPhase& p : g.phases) *m.add_phases() = adom::io::to_proto(p);
   return m;
 }
@@ -152,7 +154,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 
   PhysicsOptions physics_options;
-  std::vector<std::string> certify_engines;
+  adom::cli::GenerationOptions generation;
   adom::PileSpec spec;
   std::string scene_path, out_path;
   double tolerance = adom::kDefaultContactTolerance;
@@ -167,7 +169,7 @@ int main(int argc, char** argv) {
       ->check(adom::cli::kSeedCheck);
   gen->add_option("--out", out_path, "scene file to write (default: print the scene)");
   add_physics_options(gen, physics_options);
-  add_certify_engines_option(gen, certify_engines);
+  add_generation_options(gen, generation);
 
   auto* run =
       app.add_subcommand("run", "the main job: generate the default pile and print its summary");
@@ -175,7 +177,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(adom::cli::kSeedCheck);
   add_physics_options(run, physics_options);
-  add_certify_engines_option(run, certify_engines);
+  add_generation_options(run, generation);
 
   auto* set = app.add_subcommand("settle", "let a scene come to rest");
   set->add_option("--scene", scene_path, "scene file")->required();
@@ -267,17 +269,17 @@ int main(int argc, char** argv) {
       adom::cli::check_writable(out_path, "--out");
     if (rem->parsed()) adom::cli::check_writable(record_poses, "--record-poses");
     if (gen->parsed() || run->parsed()) {
+      const adom::CertifyPolicy policy = adom::cli::certify_policy_from(generation);
+      const auto progress = adom::cli::generation_progress(
+          "generating the pile of seed " + std::to_string(spec.seed), physics, policy);
       const auto pile =
-          need(adom::generate_pile(spec, physics, adom::cli::certify_policy_from(certify_engines),
-                                   adom::cli::generation_progress("generating the pile of seed " +
-                                                                  std::to_string(spec.seed))));
+          need(adom::generate_pile(spec, physics, policy, progress.monitor, {}, progress.started));
       adom::cli::end_progress_line();
       spdlog::info(
           "generated {} boxes from seed {} with {} (certified at rest: {}, {} resettles, {} "
-          "redraws, "
-          "{:.2f} s simulated)",
+          "redraws, {:.2f} s simulated): {}",
           pile.pile.boxes.size(), spec.seed, physics.engine, pile.rest, pile.resettles,
-          pile.redraws, pile.settle_time);
+          pile.redraws, pile.settle_time, adom::describe_phases(pile.phases));
       if (gen->parsed() && !out_path.empty())
         write_or_print(out_path, adom::scene_to_json(pile.pile));
       if (gen->parsed() && out_path.empty())

@@ -26,17 +26,26 @@ PhysicsParams physics_from(const PhysicsOptions& o) {
   return p;
 }
 
-void add_certify_engines_option(CLI::App* cmd, std::vector<std::string>& engines) {
-  cmd->add_option("--certify-engines", engines,
+void add_generation_options(CLI::App* cmd, GenerationOptions& options) {
+  cmd->add_option("--drop-engine", options.drop_engine,
+                  "the engine that drops and settles the boxes before the pile's engine settles "
+                  "them on and certifies them (default: mujoco for a simbody pile, the pile's "
+                  "own engine otherwise; docs/generator.md)");
+  cmd->add_option("--certify-engines", options.certify_engines,
                   "engines that must also certify each generated pile at rest, each started "
                   "fresh from it (e.g. simbody,mujoco,ode); a pile one rejects is redrawn")
       ->delimiter(',');
 }
 
-CertifyPolicy certify_policy_from(const std::vector<std::string>& engines) {
+CertifyPolicy certify_policy_from(const GenerationOptions& options) {
   CertifyPolicy policy;
-  policy.other_engines = engines;
-  if (auto e = policy.invalid_reason(); !e.empty()) throw BadInput{"--certify-engines: " + e};
+  policy.drop_engine = options.drop_engine;
+  policy.other_engines = options.certify_engines;
+  if (auto e = policy.invalid_reason(); !e.empty())
+    throw BadInput{(policy.drop_engine.empty() || engine_registry().find(policy.drop_engine)
+                        ? "--certify-engines: "
+                        : "--drop-engine: ") +
+                   e};
   return policy;
 }
 

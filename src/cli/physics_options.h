@@ -30,10 +30,14 @@ void add_physics_options(CLI::App* cmd, PhysicsOptions& options);
 /// unknown key or a value out of range.
 PhysicsParams physics_from(const PhysicsOptions& options);
 
-/// `--certify-engines A,B` on commands that generate piles: engines that must certify them too.
-void add_certify_engines_option(CLI::App* cmd, std::vector<std::string>& engines);
+/// How the commands that generate piles make them: `--drop-engine E` and `--certify-engines A,B`.
+struct GenerationOptions {
+  std::string drop_engine;  // "": the default for the pile's engine
+  std::vector<std::string> certify_engines;
+};
+void add_generation_options(CLI::App* cmd, GenerationOptions& options);
 
-/// The generator's policy with those engines; throws BadInput on an unknown one.
-CertifyPolicy certify_policy_from(const std::vector<std::string>& engines);
+/// The generator's policy of those options; throws BadInput on an unknown engine.
+CertifyPolicy certify_policy_from(const GenerationOptions& options);
 
 }  // namespace adom::cli

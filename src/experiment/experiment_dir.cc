@@ -66,6 +66,9 @@ v1::ExperimentManifest manifest_of(const ExperimentSpec& spec) {
   m.set_engine(spec.physics.engine);
   m.set_piles_from(spec.piles_from);
   for (const std::string& e : spec.certify.other_engines) m.add_certify_engines(e);
+  if (const std::string drop = spec.certify.drop_engine_for(spec.physics.engine);
+      spec.piles_from.empty() && drop != spec.physics.engine)
+    m.set_drop_engine(drop);
   for (const auto& [key, value] : physics_param_list(spec.physics))
     m.add_physics(key_value(key, value));
   if (spec.depth_noise != 0.0) m.set_depth_noise(spec.depth_noise);
@@ -107,6 +110,8 @@ ExperimentSpec spec_of(const v1::ExperimentManifest& m) {
   spec.views = std::max(1, m.views());
   spec.refine_poses = m.refine_poses();
   spec.physics.engine = m.engine();
+  spec.certify.other_engines.assign(m.certify_engines().begin(), m.certify_engines().end());
+  spec.certify.drop_engine = m.drop_engine().empty() ? m.engine() : m.drop_engine();
   spec.depth_noise = m.depth_noise();
   if (!m.task().empty()) {
     spec.task = task_from_string(m.task()).value();

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <utility>
 
 #include "adom/generator.h"
@@ -102,13 +103,23 @@ Scene drop_boxes(const PileSpec& spec) {
   return scene;
 }
 
+std::string default_drop_engine(const std::string& engine) {
+  return engine == "simbody" ? "mujoco" : engine;
+}
+
 std::string CertifyPolicy::invalid_reason() const {
   if (max_resettles < 0 || max_redraws < 0) return "resettles and redraws must be >= 0";
   if (!(other_drift > 0.0 && other_drift <= 1.0)) return "other_drift must be in (0, 1] m";
+  if (!drop_engine.empty() && !engine_registry().find(drop_engine))
+    return "unknown drop engine '" + drop_engine + "' (adom engines lists them)";
   for (const std::string& e : other_engines)
     if (!engine_registry().find(e))
       return "unknown engine '" + e + "' to certify with (adom engines lists them)";
   return "";
+}
+
+std::string CertifyPolicy::drop_engine_for(const std::string& engine) const {
+  return drop_engine.empty() ? default_drop_engine(engine) : drop_engine;
 }
 
 RestCertificate certify_in_other_engine(const Scene& pile, const std::string& engine,
@@ -119,45 +130,141 @@ RestCertificate certify_in_other_engine(const Scene& pile, const std::string& en
   return certify_rest(pile, checker, monitor, stop);
 }
 
+namespace {
+
+// The engines that certify a pile after its own: the policy's, and the drop engine of a hand-off
+// (the pile passed through it), each once.
+std::vector<std::string> other_certifiers(const CertifyPolicy& policy, const std::string& own,
+                                          const std::string& drop) {
+  std::vector<std::string> engines;
+  for (const std::string& e : policy.other_engines)
+    if (e != own && std::find(engines.begin(), engines.end(), e) == engines.end())
+      engines.push_back(e);
+  if (drop != own && std::find(engines.begin(), engines.end(), drop) == engines.end())
+    engines.push_back(drop);
+  return engines;
+}
+
+// An engine that cannot model the pile (its memory, its limits) is the caller's to fix, not a
+// failure of the generation: said before anything is simulated.
+std::string cannot_model(const Scene& dropped, const PhysicsParams& params, const char* role) {
+  auto sim = start_simulation(dropped, params);
+  if (sim) return "";
+  return std::string(role) + " engine '" + params.engine +
+         "' cannot model this pile: " + sim.error();
+}
+
+}  // namespace
+
+std::string generation_left(const std::string& phase, const PhysicsParams& params,
+                            const CertifyPolicy& policy) {
+  const std::string drop = policy.drop_engine_for(params.engine);
+  std::vector<std::pair<std::string, std::string>> plan{{"drop", drop}, {"settle", drop}};
+  if (drop != params.engine) plan.emplace_back("handoff", params.engine);
+  plan.emplace_back("certify", params.engine);
+  for (const std::string& e : other_certifiers(policy, params.engine, drop))
+    plan.emplace_back("certify:" + e, e);
+  const auto find = [&](const std::string& name) {
+    return std::find_if(plan.begin(), plan.end(), [&](const auto& p) { return p.first == name; });
+  };
+  // A resettle is followed by the certificate again.
+  auto next = phase == "resettle" ? find("certify") : find(phase);
+  if (phase != "resettle" && next != plan.end()) ++next;
+  std::string left;
+  for (auto it = next; it != plan.end(); ++it) {
+    const bool certificate = it->first.rfind("certify", 0) == 0;
+    char bound[48];
+    std::snprintf(bound, sizeof bound, certificate ? " (%g s)" : " (<= %g s simulated)",
+                  certificate ? params.rest.certify_time : params.rest.max_time);
+    left += (left.empty() ? "then " : ", ") + it->second + " " +
+            (certificate ? std::string("certify") : it->first) + bound;
+  }
+  return left;
+}
+
+std::string describe_phases(const std::vector<PhysicsPhase>& phases) {
+  std::string text;
+  double wall = 0.0;
+  for (const PhysicsPhase& p : phases) {
+    char line[160];
+    std::snprintf(line, sizeof line, "%s%s%s %.2f s simulated in %.2f s", text.empty() ? "" : ", ",
+                  p.engine.empty() ? "" : (p.engine + " ").c_str(), p.name.c_str(), p.time,
+                  p.seconds);
+    text += line;
+    wall += p.seconds;
+  }
+  char total[64];
+  std::snprintf(total, sizeof total, " (%.2f s in all)", wall);
+  return text + total;
+}
+
 Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& params,
                                     const CertifyPolicy& policy, const SettleMonitor& monitor,
-                                    const StopCondition& stop) {
+                                    const StopCondition& stop, const PhaseStarted& started) {
   if (auto e = spec.invalid_reason(); !e.empty()) return Error{e};
   if (auto e = params.invalid_reason(); !e.empty()) return Error{e};
   if (auto e = policy.invalid_reason(); !e.empty()) return Error{e};
+  GeneratedPile g;
+  g.drop_engine = policy.drop_engine_for(params.engine);
+  const bool handoff = g.drop_engine != params.engine;
+  // The drop engine runs with its own defaults: the pile's parameters are its engine's.
+  const PhysicsParams dropper = handoff ? PhysicsParams{g.drop_engine, params.rest, {}} : params;
+  {
+    const Scene dropped = drop_boxes(spec);
+    for (const auto& [p, role] :
+         {std::pair{&dropper, "the drop"}, std::pair{&params, "the pile's"}})
+      if (auto e = cannot_model(dropped, *p, role); !e.empty()) return Error{e};
+  }
   bool stopped = false;
   const SettleMonitor watch = [&](const Simulation& sim) {
     return !(stopped = stopped || (monitor && !monitor(sim)));
   };
+  const auto begin = [&](const std::string& name, const std::string& engine) {
+    if (started) started(name, engine);
+  };
   // A settle the engine stopped returns at once; `stopped` then says why the pile is unfinished.
-  const auto settled = [&](const Scene& scene) {
-    SettleOutcome out = settle(scene, params, watch, stop);
+  const auto settled = [&](const std::string& name, const Scene& scene, const PhysicsParams& p) {
+    begin(name, p.engine);
+    SettleOutcome out = settle(scene, p, watch, stop);
     stopped = stopped || out.stopped;
+    g.phases.push_back(phase(name, out));
+    g.phases.back().engine = p.engine;
     return out;
   };
+  const auto certified = [&](const std::string& name, const std::string& engine, auto certify) {
+    begin(name, engine);
+    RestCertificate c = certify();
+    g.phases.push_back(phase(name, c));
+    g.phases.back().engine = engine;
+    return c;
+  };
+  const std::vector<std::string> others = other_certifiers(policy, params.engine, g.drop_engine);
   const Error stopped_error{"the generation was stopped", ErrorCode::kUnavailable};
-  GeneratedPile g;
   std::pair<std::string, RestCertificate> last_failure;  // the engine and its certificate
   for (g.redraws = 0; g.redraws <= policy.max_redraws; ++g.redraws) {
     PileSpec draw = spec;
     if (g.redraws > 0) draw.seed = derive_seed(spec.seed, static_cast<uint64_t>(g.redraws));
-    const SettleOutcome boxed = settled(drop_boxes(draw));
-    g.phases.push_back(phase("drop", boxed));
+    const SettleOutcome boxed = settled("drop", drop_boxes(draw), dropper);
     if (stopped) return stopped_error;
     Scene freed = boxed.scene;
     freed.walls.clear();
-    SettleOutcome standing = settled(freed);
-    g.phases.push_back(phase("settle", standing));
+    SettleOutcome standing = settled("settle", freed, dropper);
     g.settle_time = boxed.time + standing.time;
+    g.handoff_drift = {};
+    if (handoff && !stopped) {
+      const Scene dropped = standing.scene;
+      standing = settled("handoff", dropped, params);
+      g.settle_time += standing.time;
+      g.handoff_drift = max_drift(dropped, standing.scene);
+    }
     for (g.resettles = 0;; ++g.resettles) {
       if (stopped) return stopped_error;
-      g.certificate = certify_rest(standing.scene, params, watch, stop);
-      g.phases.push_back(phase("certify", g.certificate));
+      g.certificate = certified("certify", params.engine,
+                                [&] { return certify_rest(standing.scene, params, watch, stop); });
       if (stopped || g.certificate.stopped) return stopped_error;
       g.rest = standing.rest && g.certificate.at_rest;
       if (g.rest || g.resettles == policy.max_resettles) break;
-      standing = settled(standing.scene);
-      g.phases.push_back(phase("resettle", standing));
+      standing = settled("resettle", standing.scene, params);
       g.settle_time += standing.time;
     }
     g.pile = standing.scene;
@@ -165,11 +272,11 @@ Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& p
     // Resettling would not help here: the pile is at rest in params' engine, so it would not
     // move there, and the other engine's verdict would stay the same.
     last_failure = {params.engine, g.certificate};
-    for (const std::string& engine : policy.other_engines) {
-      if (!g.rest || engine == params.engine) continue;
-      const RestCertificate other =
-          certify_in_other_engine(g.pile, engine, params.rest, policy, watch, stop);
-      g.phases.push_back(phase("certify:" + engine, other));
+    for (const std::string& engine : others) {
+      if (!g.rest) break;
+      const RestCertificate other = certified("certify:" + engine, engine, [&] {
+        return certify_in_other_engine(g.pile, engine, params.rest, policy, watch, stop);
+      });
       if (stopped || other.stopped) return stopped_error;
       if (!other.at_rest) {
         g.rest = false;

@@ -154,6 +154,7 @@ v1::PhysicsPhase to_proto(const PhysicsPhase& p) {
   m.set_simulated_time(p.time);
   m.set_work(p.work);
   m.set_seconds(p.seconds);
+  m.set_engine(p.engine);
   return m;
 }
 

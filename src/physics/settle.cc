@@ -222,11 +222,11 @@ RestCertificate certify_rest(const Scene& scene, const PhysicsParams& params,
 }
 
 PhysicsPhase phase(std::string name, const SettleOutcome& outcome) {
-  return {std::move(name), outcome.time, outcome.work, outcome.seconds};
+  return {std::move(name), outcome.time, outcome.work, outcome.seconds, {}};
 }
 
 PhysicsPhase phase(std::string name, const RestCertificate& certificate) {
-  return {std::move(name), certificate.time, certificate.work, certificate.seconds};
+  return {std::move(name), certificate.time, certificate.work, certificate.seconds, {}};
 }
 
 double simulated_time(const std::vector<PhysicsPhase>& phases) {
