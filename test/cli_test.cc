@@ -255,9 +255,11 @@ TEST(Cli, GenerateAndRemoveReportWhereTheTimeWent) {
   ASSERT_EQ(r.code, 0) << r.err;
   v1::RemoveResult removed;
   ASSERT_TRUE(io::parse_json(r.out, removed));
-  ASSERT_EQ(removed.phases_size(), removed.rest() ? 2 : 1);
-  EXPECT_EQ(removed.phases(0).name(), "settle");
-  EXPECT_DOUBLE_EQ(removed.phases(0).simulated_time(), removed.settle_time());
+  ASSERT_EQ(removed.phases_size(), removed.rest() ? 3 : 2);
+  EXPECT_EQ(removed.phases(0).name(), "collapse");
+  EXPECT_EQ(removed.phases(1).name(), "settle");
+  EXPECT_NEAR(removed.phases(0).simulated_time() + removed.phases(1).simulated_time(),
+              removed.settle_time(), 1e-9);
 }
 
 TEST(Cli, SameSeedTwiceWritesIdenticalFiles) {

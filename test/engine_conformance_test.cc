@@ -124,22 +124,26 @@ TEST_P(Engine, PhaseReportOfARemovalHasTheAnalyticSettleTimes) {
   stack.boxes.push_back(aligned_box(2, {0.4, 0.4, 0.2}, 0, 0, 0.2));
   stack.boxes.push_back(far);
   const double fall = std::sqrt(2 * 0.5 / kGravity);
+  // The collapse is the fall (and any bounce); the settle after it, the rest criterion's hold.
   for (const auto& [scene, earliest, latest] :
-       {std::tuple{dropped, fall + c.rest_hold, fall + c.rest_hold + 0.15 + c.check_interval},
-        std::tuple{stack, c.rest_hold, c.rest_hold + 0.05 + c.check_interval}}) {
+       {std::tuple{dropped, fall - c.check_interval, fall + 0.15 + c.check_interval},
+        std::tuple{stack, 0.0, 0.05 + c.check_interval}}) {
     const auto r = remove_box(scene, 9, params());
     ASSERT_TRUE(r) << r.error();
     ASSERT_TRUE(r->rest);
-    ASSERT_EQ(r->phases.size(), 2u);
-    EXPECT_EQ(r->phases[0].name, "settle");
+    ASSERT_EQ(r->phases.size(), 3u);
+    EXPECT_EQ(r->phases[0].name, "collapse");
     EXPECT_GE(r->phases[0].time, earliest);
     EXPECT_LE(r->phases[0].time, latest);
-    EXPECT_EQ(r->phases[0].time, r->settle_time);
-    EXPECT_EQ(r->phases[1].name, "certify");
-    EXPECT_NEAR(r->phases[1].time, c.certify_time, c.check_interval);
+    EXPECT_EQ(r->phases[1].name, "settle");
+    EXPECT_NEAR(r->phases[1].time, c.rest_hold, c.check_interval + 1e-9);
+    EXPECT_NEAR(r->phases[0].time + r->phases[1].time, r->settle_time, 1e-12);
+    EXPECT_EQ(r->phases[2].name, "certify");
+    EXPECT_NEAR(r->phases[2].time, c.certify_time, c.check_interval);
     for (const PhysicsPhase& p : r->phases) {
       EXPECT_GT(p.work, 0) << p.name;
       EXPECT_GT(p.seconds, 0.0) << p.name;
+      EXPECT_EQ(p.engine, GetParam()) << p.name;
     }
   }
 }

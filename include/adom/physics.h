@@ -133,6 +133,11 @@ struct SettleOutcome {
   double max_speed = 0.0;  // m/s, fastest box at the end
   long work = 0;           // the engine's work units
   double seconds = 0.0;    // wall time it took
+  /// Of the above, until the last calm window opened: the boxes moving. What follows is the
+  /// rest criterion's hold (rest_hold). All of it when no rest was reached.
+  double moving_time = 0.0;
+  long moving_work = 0;
+  double moving_seconds = 0.0;
 };
 
 /// Called every check_interval; returning false stops the settle early.
@@ -178,6 +183,8 @@ struct PhysicsPhase {
   std::string engine;    // the engine that ran it (generations name it; "": the job's engine)
 };
 PhysicsPhase phase(std::string name, const SettleOutcome& outcome);
+/// A settle in two phases: "collapse" (the boxes moving) and "settle" (the rest criterion's hold).
+std::vector<PhysicsPhase> collapse_and_hold(const SettleOutcome& outcome);
 PhysicsPhase phase(std::string name, const RestCertificate& certificate);
 /// The simulated seconds of a job's phases, one after the other.
 double simulated_time(const std::vector<PhysicsPhase>& phases);

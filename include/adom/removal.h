@@ -18,7 +18,8 @@ struct Removal {
   bool stopped = false;      // the stop condition or the monitor ended it: not a result
   Disturbance disturbance;
   Scene after;
-  std::vector<PhysicsPhase> phases;  // the settle, then the certificate when it ran
+  // collapse (the boxes moving), settle (the rest criterion's hold), certify (when it ran)
+  std::vector<PhysicsPhase> phases;
 };
 
 /// Fails when `id` is not a box of `pile`. The monitor sees the settle and then the certifying

@@ -9,11 +9,12 @@ Result<Removal> remove_box(const Scene& pile, int id, const PhysicsParams& param
   SettleOutcome settled = settle(without_box(pile, id), params, monitor, stop);
   Removal r;
   r.removed = id;
-  r.phases.push_back(phase("settle", settled));
+  r.phases = collapse_and_hold(settled);
   if (settled.rest) {
     r.certificate = certify_rest(settled.scene, params, monitor, stop);
     r.phases.push_back(phase("certify", r.certificate));
   }
+  for (PhysicsPhase& p : r.phases) p.engine = params.engine;
   r.rest = settled.rest && r.certificate.at_rest;
   r.stopped = settled.stopped || r.certificate.stopped;
   r.settle_time = settled.time;

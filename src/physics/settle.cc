@@ -172,6 +172,9 @@ SettleOutcome settle(const Scene& scene, const PhysicsParams& params, const Sett
     if (calm_since < 0.0) {
       calm_since = sim->time();
       window_start = sim->scene();
+      out.moving_time = sim->time();
+      out.moving_work = sim->work();
+      out.moving_seconds = seconds_since(t0);
       continue;
     }
     if (sim->time() - calm_since < c.rest_hold - 1e-12) continue;
@@ -182,12 +185,20 @@ SettleOutcome settle(const Scene& scene, const PhysicsParams& params, const Sett
     }
     calm_since = sim->time();
     window_start = std::move(now);
+    out.moving_time = sim->time();
+    out.moving_work = sim->work();
+    out.moving_seconds = seconds_since(t0);
   }
   out.scene = sim->scene();
   out.time = sim->time();
   out.max_speed = sim->max_speed();
   out.work = sim->work();
   out.seconds = seconds_since(t0);
+  if (!out.rest) {
+    out.moving_time = out.time;
+    out.moving_work = out.work;
+    out.moving_seconds = out.seconds;
+  }
   return out;
 }
 
@@ -223,6 +234,12 @@ RestCertificate certify_rest(const Scene& scene, const PhysicsParams& params,
 
 PhysicsPhase phase(std::string name, const SettleOutcome& outcome) {
   return {std::move(name), outcome.time, outcome.work, outcome.seconds, {}};
+}
+
+std::vector<PhysicsPhase> collapse_and_hold(const SettleOutcome& o) {
+  return {
+      {"collapse", o.moving_time, o.moving_work, o.moving_seconds, {}},
+      {"settle", o.time - o.moving_time, o.work - o.moving_work, o.seconds - o.moving_seconds, {}}};
 }
 
 PhysicsPhase phase(std::string name, const RestCertificate& certificate) {
