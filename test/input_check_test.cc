@@ -8,6 +8,7 @@
 
 #include "adom/io/proto.h"
 #include "adom/scene_io.h"
+#include "adom/statics.h"
 #include "test_utilities/cli_run.h"
 #include "test_utilities/scenes.h"
 
@@ -48,6 +49,21 @@ TEST(InputCheck, AFloatingBoxIsNamedWithItsWholeWeightUnbalanced) {
   EXPECT_EQ(c.worst, 4);
   EXPECT_NEAR(c.residual, 1.0, 1e-6);  // nothing touches it: all of its weight
   EXPECT_NE(c.problem().find("box 4 cannot be held"), std::string::npos) << c.problem();
+}
+
+// "Cannot be held" is a claim about Coulomb's cone, not about the pyramid inside it. On a slope
+// whose tangent is 0.97 mu, friction holds the box; the inscribed 8-sided pyramid, which reaches
+// at most cos(pi/8) = 0.92 mu in any direction, would not, and the input check must not say the
+// box falls. At 1.1 mu nothing holds it, not even the pyramid about the cone (at most
+// 1/cos(pi/8) = 1.08 mu).
+TEST(InputCheck, ABoxFrictionCanHoldIsNotFlaggedNorOneItCannot) {
+  const double mu = Scene{}.friction;
+  for (const auto& [ratio, holds] : {std::pair{0.97, true}, std::pair{1.1, false}}) {
+    const Scene slope = testing::incline(std::atan(ratio * mu)).scene;
+    EXPECT_EQ(check_input(slope).balanced, holds) << ratio;
+    EXPECT_FALSE(static_equilibrium(slope).balanced())
+        << ratio << ": the inner pyramid is stricter";
+  }
 }
 
 // Both checks, independent of each other, agree that a box on a frictionless 30 degree slope

@@ -15,6 +15,10 @@ namespace adom {
 struct StaticsOptions {
   double contact_tolerance = 2e-3;  // m: bodies this close may push on each other
   int cone_sides = 8;  // the friction cone is replaced by the pyramid inscribed in it (stricter)
+  /// The pyramid circumscribed about the cone instead (more lenient than Coulomb): a box
+  /// unbalanced then cannot be held by any force Coulomb allows. For claims that a scene is not
+  /// at rest; the inscribed pyramid is for claims that it is.
+  bool outside_cone = false;
 };
 
 struct StaticEquilibrium {

@@ -72,7 +72,7 @@ StaticEquilibrium static_equilibrium(const Scene& scene, const StaticsOptions& o
     col.segment<3>(6 * body + 3) = (p - b.centroid).cross(f) / (b.mass * kGravity * b.scale);
   };
   for (const PointContact& c : contacts)
-    for (const Eigen::Vector3d& f : statics::pyramid_edges(c, sides)) {
+    for (const Eigen::Vector3d& f : statics::pyramid_edges(c, sides, options.outside_cone)) {
       Eigen::VectorXd col = Eigen::VectorXd::Zero(6 * static_cast<int>(nb));
       add(col, c.body, c.point, f);
       if (c.other >= 0) add(col, c.other, c.point, -f);

@@ -26,7 +26,12 @@ std::string InputCheck::problem() const {
 }
 
 InputCheck check_input(const Scene& scene) {
-  const StaticEquilibrium statics = static_equilibrium(scene);
+  // The warning says a box cannot be held: that must be so for Coulomb's cone itself, not only
+  // for the stricter pyramid inside it (a mujoco pile that stands 10 s in all three engines was
+  // 2% out of balance with the inner one; docs/physics.md).
+  StaticsOptions lenient;
+  lenient.outside_cone = true;
+  const StaticEquilibrium statics = static_equilibrium(scene, lenient);
   InputCheck c;
   c.balanced = statics.balanced();
   c.worst = statics.worst;
