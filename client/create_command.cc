@@ -46,25 +46,30 @@ std::string create(Connection& c, const Options& o) {
   c.prepare(ctx);
   auto reader = c.stub().CreateSessionWatched(&ctx, req);
   v1::CreateSessionProgress update;
-  std::string id;
+  v1::CreateSessionResponse created;
   {
     GenerationLine line;
     while (reader->Read(&update)) {
       if (update.has_generating()) line.show(update.generating());
-      if (update.has_created()) id = update.created().session_id();
+      if (update.has_created()) created = update.created();
     }
   }
   const grpc::Status s = reader->Finish();
   if (s.error_code() == grpc::StatusCode::UNIMPLEMENTED)  // a server older than the streaming call
-    return c
-        .call<v1::CreateSessionRequest, v1::CreateSessionResponse>(
-            "CreateSession", req, &v1::PileService::Stub::CreateSession)
-        .session_id();
-  if (!s.ok()) throw CallFailed{"CreateSession", s};
-  if (id.empty())
+    created = c.call<v1::CreateSessionRequest, v1::CreateSessionResponse>(
+        "CreateSession", req, &v1::PileService::Stub::CreateSession);
+  else if (!s.ok())
+    throw CallFailed{"CreateSession", s};
+  if (created.session_id().empty())
     throw CallFailed{"CreateSession",
                      {grpc::StatusCode::INTERNAL, "the server ended the call without a session"}};
-  return id;
+  // As adom warns of a scene that does not stand (--strict had the server refuse it).
+  if (created.has_input_at_rest() && !created.input_at_rest())
+    std::fprintf(stderr,
+                 "warning: %s; what follows counts that motion too (--strict refuses such a "
+                 "scene)\n",
+                 created.input_problem().c_str());
+  return created.session_id();
 }
 
 }  // namespace adom::client

@@ -88,6 +88,7 @@ v1::CreateSessionRequest create_request(const Options& o) {
     auto scene = load_scene(o.scene_path);
     if (!scene) throw std::runtime_error(scene.error());
     *req.mutable_scene() = io::to_proto(*scene);
+    req.set_strict(o.strict);
   } else {
     req.mutable_generator()->set_seed(o.seed);
     req.mutable_generator()->set_objects(o.objects);

@@ -36,6 +36,7 @@ struct Options {
   std::vector<std::string> physics;          // "key=value"
   std::vector<std::string> certify_engines;  // engines that must also certify a generated pile
   std::string drop_engine;                   // empty: the server's default for the engine
+  bool strict = false;  // refuse a --scene that is not at rest instead of warning
   // clear --planner / retrieve: a task on the server (RunTask)
   std::string planner, task_out;
   std::vector<std::string> planner_params;
