@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "adom/bearer_token.h"
+#include "adom/exit_codes.h"
 #include "adom/scene_io.h"
 
 namespace adom::client {
@@ -21,39 +22,12 @@ std::string need_file(const std::string& path) {
 }  // namespace
 
 const char* status_name(grpc::StatusCode code) {
-  static const char* const names[] = {"OK",
-                                      "CANCELLED",
-                                      "UNKNOWN",
-                                      "INVALID_ARGUMENT",
-                                      "DEADLINE_EXCEEDED",
-                                      "NOT_FOUND",
-                                      "ALREADY_EXISTS",
-                                      "PERMISSION_DENIED",
-                                      "RESOURCE_EXHAUSTED",
-                                      "FAILED_PRECONDITION",
-                                      "ABORTED",
-                                      "OUT_OF_RANGE",
-                                      "UNIMPLEMENTED",
-                                      "INTERNAL",
-                                      "UNAVAILABLE",
-                                      "DATA_LOSS",
-                                      "UNAUTHENTICATED"};
-  const int i = static_cast<int>(code);
-  return i >= 0 && i < static_cast<int>(std::size(names)) ? names[i] : "UNKNOWN";
+  for (const FailureKind& k : kFailureKinds)
+    if (k.grpc_code == static_cast<int>(code)) return k.grpc_name;
+  return "UNKNOWN";
 }
 
-int exit_code_of(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::INVALID_ARGUMENT:
-    case grpc::StatusCode::NOT_FOUND:
-    case grpc::StatusCode::FAILED_PRECONDITION:
-    case grpc::StatusCode::OUT_OF_RANGE:
-    case grpc::StatusCode::ALREADY_EXISTS:
-      return 2;
-    default:
-      return 1;
-  }
-}
+int exit_code_of(grpc::StatusCode code) { return exit_code_of_grpc(static_cast<int>(code)); }
 
 Connection::Connection(const Options& o) : o_(o) {
   std::shared_ptr<grpc::ChannelCredentials> creds = grpc::InsecureChannelCredentials();

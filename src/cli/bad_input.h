@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// How the CLI's commands report bad input: thrown, caught once in main, exit code 2.
+// How the CLI's commands report a failure: thrown, caught once in main, exit code 2 for bad input
+// (or the exit code of the core error's kind, adom/exit_codes.h).
 
 #include <unistd.h>
 
@@ -10,17 +11,19 @@
 #include <string>
 #include <vector>
 
+#include "adom/exit_codes.h"
 #include "adom/result.h"
 
 namespace adom::cli {
 
 struct BadInput {
   std::string message;
+  int exit_code = 2;
 };
 
 template <class T>
 T need(Result<T> r) {
-  if (!r) throw BadInput{r.error()};
+  if (!r) throw BadInput{r.error(), exit_code_of(r.code())};
   return std::move(r).value();
 }
 

@@ -374,7 +374,7 @@ int main(int argc, char** argv) {
   } catch (const BadInput& e) {
     adom::cli::end_progress_line();
     std::cerr << "adom: " << e.message << "\n";
-    return 2;
+    return e.exit_code;
   } catch (const adom::SimulationDiverged& e) {  // the physics asked for: bad input
     adom::cli::end_progress_line();
     std::cerr << "adom: " << e.what() << "\n";
