@@ -27,3 +27,5 @@ set_target_properties(adom_client PROPERTIES OUTPUT_NAME adom-client)
 target_link_libraries(adom_client PRIVATE adom adom_grpc adom_health_proto adom_client_policy
                       CLI11::CLI11)
 target_compile_options(adom_client PRIVATE -Wall -Wextra)
+# The command-line parse errors, worded as adom words them (src/cli/parse_errors.h).
+target_include_directories(adom_client PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -13,6 +13,7 @@
 
 #include "adom/io/proto.h"
 #include "adom/version.h"
+#include "cli/parse_errors.h"
 #include "commands.h"
 
 namespace {
@@ -258,7 +259,10 @@ int main(int argc, char** argv) {
       print(c.call<ListSelectorsRequest, ListSelectorsResponse>("ListSelectors", {},
                                                                 &PileService::Stub::ListSelectors));
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    const std::string sentence = adom::cli::parse_error_sentence(app, e, argc, argv, "adom-client");
+    if (sentence.empty()) return app.exit(e);  // --help, --version
+    std::cerr << sentence << "\n";
+    return 2;
   } catch (const CallFailed& f) {
     std::cerr << "adom-client: " << f.what << " failed: " << f.status.error_message() << " ("
               << adom::client::status_name(f.status.error_code()) << ")\n";

@@ -84,5 +84,22 @@ TEST(ExitCodes, TheSameMistakeExitsTheSameOnBothPaths) {
   EXPECT_EQ(testing::wait_exit(server.pid, 30.0, seconds), 0);
 }
 
+// The client words a command line it cannot parse as adom does (src/cli/parse_errors.h).
+TEST(ExitCodes, AClientCommandLineMistakeIsOneSentenceAndExitsTwo) {
+  for (const auto& [args, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"craete", "adom-client: no command 'craete' (did you mean 'create'?)"},
+           {"create --objetcs 5",
+            "adom-client create: no option '--objetcs' (did you mean "
+            "'--objects'?)"},
+           {"create --objects abc",
+            "adom-client create: --objects takes a whole number, not "
+            "'abc'"},
+           {"", "adom-client: say which command"}}) {
+    const auto r = testing::run(std::string(ADOM_CLIENT) + " " + args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_EQ(r.err.rfind(expected, 0), 0u) << args << ": " << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace adom

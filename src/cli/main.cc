@@ -23,6 +23,7 @@
 #include "cli/bad_input.h"
 #include "cli/experiment_command.h"
 #include "cli/input_warning.h"
+#include "cli/parse_errors.h"
 #include "cli/physics_options.h"
 #include "cli/progress.h"
 #include "cli/rig_commands.h"
@@ -35,50 +36,6 @@ using adom::cli::add_generation_options;
 using adom::cli::BadInput;
 using adom::cli::need;
 using adom::cli::PhysicsOptions;
-
-// Edit distance, for naming the command a misspelt one was meant to be.
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diagonal = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
-// When no command was recognised: the first word that is not an option (or a global option's
-// value) named none, so say so, with the nearest command, instead of CLI11's "A subcommand is
-// required".
-std::string unknown_command_sentence(const CLI::App& app, int argc, char** argv) {
-  if (!app.get_subcommands().empty()) return "";
-  for (int i = 1; i < argc; ++i) {
-    const std::string word = argv[i];
-    if (word.empty() || word[0] == '-') {
-      // A global option that takes a value (--plugin-dir DIR) takes the next word with it.
-      const CLI::Option* global = app.get_option_no_throw(word);
-      if (global && global->get_items_expected_min() > 0) ++i;
-      continue;
-    }
-    std::string nearest;
-    size_t best = 3;  // farther than this is no spelling of it
-    std::string names;
-    for (const CLI::App* sub : app.get_subcommands({})) {
-      names += (names.empty() ? "" : ", ") + sub->get_name();
-      if (const size_t d = edit_distance(word, sub->get_name()); d < best)
-        best = d, nearest = sub->get_name();
-    }
-    return "adom: no command '" + word + "'" +
-           (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") + "; the commands are " +
-           names;
-  }
-  return "";
-}
 
 void write_or_print(const std::string& path, const std::string& text) {
   if (path.empty()) {
@@ -250,12 +207,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    if (const std::string unknown = unknown_command_sentence(app, argc, argv); !unknown.empty()) {
-      std::cerr << unknown << "\n";
-      return 2;
-    }
-    const int code = app.exit(e);  // prints help, or the parse error as a sentence
-    return code == 0 ? 0 : 2;
+    const std::string sentence = adom::cli::parse_error_sentence(app, e, argc, argv, "adom");
+    if (sentence.empty()) return app.exit(e);  // --help, --version
+    std::cerr << sentence << "\n";
+    return 2;
   }
   spdlog::set_level(spdlog::level::from_str(log_level));
 
