@@ -27,6 +27,23 @@ const char* status_name(grpc::StatusCode code) {
   return "UNKNOWN";
 }
 
+std::string failure_sentence(const CallFailed& f, const Options& o) {
+  const std::string& detail = f.status.error_message();
+  std::string cause;
+  if (f.status.error_code() == grpc::StatusCode::UNAVAILABLE) {
+    if (detail.find("Connection refused") != std::string::npos)
+      cause = "nothing listens at " + o.server + "; ";
+    else if (detail.find("Socket closed") != std::string::npos && o.tls_ca.empty())
+      cause = "the server at " + o.server +
+              " closed the connection: if it serves TLS, give --tls-ca with its CA; ";
+    else if (detail.find("handshake") != std::string::npos ||
+             detail.find("SSL") != std::string::npos)
+      cause = "the TLS handshake with " + o.server + " failed (--tls-ca, the server's name); ";
+  }
+  return "adom-client: " + f.what + " failed: " + cause + detail + " (" +
+         status_name(f.status.error_code()) + ")";
+}
+
 int exit_code_of(grpc::StatusCode code) { return exit_code_of_grpc(static_cast<int>(code)); }
 
 Connection::Connection(const Options& o) : o_(o) {
@@ -34,6 +51,10 @@ Connection::Connection(const Options& o) : o_(o) {
   if (!o.tls_ca.empty()) {
     grpc::SslCredentialsOptions ssl;
     ssl.pem_root_certs = need_file(o.tls_ca);
+    // gRPC would only log that it loaded no root certificate, then fail every call as
+    // "empty address list".
+    if (ssl.pem_root_certs.find("-----BEGIN CERTIFICATE-----") == std::string::npos)
+      throw std::runtime_error("--tls-ca " + o.tls_ca + " holds no PEM certificate");
     creds = grpc::SslCredentials(ssl);
   }
   if (!o.token_file.empty()) {

@@ -18,6 +18,10 @@ struct CallFailed {
   grpc::Status status;
 };
 
+/// What went wrong, one sentence of ours first: where a transport failure has a likely cause (a
+/// TLS server asked in plaintext, nothing listening), it is named before gRPC's own text.
+std::string failure_sentence(const CallFailed& f, const Options& o);
+
 /// The status code's name as the proto spells it ("INVALID_ARGUMENT").
 const char* status_name(grpc::StatusCode code);
 

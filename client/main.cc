@@ -13,6 +13,7 @@
 
 #include "adom/io/proto.h"
 #include "adom/version.h"
+#include "cli/grpc_log.h"
 #include "cli/parse_errors.h"
 #include "commands.h"
 
@@ -31,6 +32,7 @@ void print(const google::protobuf::Message& m) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  adom::cli::route_grpc_log_to_debug();
   CLI::App app{"adom-client: scripted sessions against adom-server"};
   app.set_version_flag("--version", std::string(adom::version_line()) + " (adom-client)");
   app.require_subcommand(1);
@@ -264,8 +266,7 @@ int main(int argc, char** argv) {
     std::cerr << sentence << "\n";
     return 2;
   } catch (const CallFailed& f) {
-    std::cerr << "adom-client: " << f.what << " failed: " << f.status.error_message() << " ("
-              << adom::client::status_name(f.status.error_code()) << ")\n";
+    std::cerr << adom::client::failure_sentence(f, o) << "\n";
     return adom::client::exit_code_of(f.status.error_code());
   } catch (const std::exception& e) {
     std::cerr << "adom-client: " << e.what() << "\n";

@@ -14,10 +14,12 @@
 #include "adom/limits.h"
 #include "adom/version.h"
 #include "cli/bad_input.h"
+#include "cli/grpc_log.h"
 #include "cli/physics_options.h"
 #include "server.h"
 
 int main(int argc, char** argv) {
+  adom::cli::route_grpc_log_to_debug();
   // Signals are taken by sigwait in this thread only; every thread started later inherits the mask.
   sigset_t signals;
   sigemptyset(&signals);

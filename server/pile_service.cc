@@ -110,9 +110,13 @@ Status PileService::authorize(const grpc::ServerContextBase* ctx) const {
   const auto& md = ctx->client_metadata();
   const auto it = md.find("authorization");
   const std::string given = it == md.end() ? "" : std::string(it->second.data(), it->second.size());
-  if (!equal_in_constant_time(given, "Bearer " + token_))
+  if (given.empty())
     return {StatusCode::UNAUTHENTICATED,
-            "this server needs the metadata 'authorization: Bearer <token>'"};
+            "this server needs a token: the metadata 'authorization: Bearer <token>' "
+            "(adom-client --token-file)"};
+  // Whether a token came is no secret; which bytes of it were wrong stays one.
+  if (!equal_in_constant_time(given, "Bearer " + token_))
+    return {StatusCode::UNAUTHENTICATED, "the token was refused: it is not this server's"};
   return Status::OK;
 }
 

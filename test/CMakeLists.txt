@@ -80,7 +80,7 @@ add_executable(adom_server_tests server_test.cc server_hardening_test.cc server_
                server_recordings_test.cc server_untrusted_test.cc server_events_test.cc
                server_streams_test.cc server_perception_test.cc server_tasks_test.cc
                lift_attempts_test.cc client_input_check_test.cc
-               exit_codes_test.cc)
+               exit_codes_test.cc client_transport_test.cc)
 target_link_libraries(adom_server_tests PRIVATE adom_server_lib adom_health_proto adom_client_policy
                       GTest::gtest_main)
 target_include_directories(adom_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})

@@ -79,6 +79,14 @@ TEST(ExitCodes, TheSameMistakeExitsTheSameOnBothPaths) {
   const auto anonymous = testing::run(std::string(ADOM_CLIENT) + at + "create --objects 5");
   EXPECT_EQ(anonymous.code, table_exit_code("UNAUTHENTICATED")) << anonymous.err;
   EXPECT_NE(anonymous.err.find("UNAUTHENTICATED"), std::string::npos) << anonymous.err;
+  EXPECT_NE(anonymous.err.find("this server needs a token"), std::string::npos) << anonymous.err;
+  // A wrong token reads as refused, not as missing.
+  const std::string wrong = (testing::scratch() / "wrong-token").string();
+  ASSERT_TRUE(write_text_file(wrong, "not-the-token\n"));
+  const auto refused =
+      testing::run(std::string(ADOM_CLIENT) + at + "--token-file " + wrong + " create --objects 5");
+  EXPECT_EQ(refused.code, table_exit_code("UNAUTHENTICATED")) << refused.err;
+  EXPECT_NE(refused.err.find("the token was refused"), std::string::npos) << refused.err;
   kill(server.pid, SIGTERM);
   double seconds = 0.0;
   EXPECT_EQ(testing::wait_exit(server.pid, 30.0, seconds), 0);
