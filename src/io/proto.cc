@@ -4,6 +4,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "adom/limits.h"
 #include "io/read_fields.h"
@@ -291,9 +292,23 @@ Result<bool> parse_json(std::string_view json, google::protobuf::Message& msg) {
   options.ignore_unknown_fields = false;
   const auto status = google::protobuf::util::JsonStringToMessage(
       google::protobuf::StringPiece(json.data(), json.size()), &msg, options);
-  if (!status.ok())
-    return Error{"not valid " + msg.GetTypeName() + " JSON: " + std::string(status.message())};
-  return true;
+  if (status.ok()) return true;
+  const std::string what = "not valid " + msg.GetTypeName() + " JSON: ";
+  // Protobuf's parser says what it expected and draws a caret under an empty line; where the
+  // text is not JSON at all, say where it breaks instead (nlohmann's parser counts the bytes).
+  try {
+    (void)nlohmann::json::parse(json.begin(), json.end());
+  } catch (const nlohmann::json::parse_error& e) {
+    size_t line = 1, column = 1;
+    for (size_t i = 0; i + 1 < e.byte && i < json.size(); ++i)
+      json[i] == '\n' ? (++line, column = 1) : ++column;
+    const std::string full = e.what();  // "[json.exception.parse_error.101] parse error at ..."
+    const size_t cause = full.find(": ", full.find("parse error"));
+    return Error{what + "line " + std::to_string(line) + ", column " + std::to_string(column) +
+                 ": " + (cause == std::string::npos ? full : full.substr(cause + 2))};
+  }
+  const std::string message(status.message());
+  return Error{what + message.substr(0, message.find('\n'))};
 }
 
 Result<RemovalPlayback> from_proto(const v1::PoseRecording& msg) {
