@@ -70,3 +70,24 @@ TEST(ClientTransport, TlsAndPortMistakesAreOurSentences) {
 
 }  // namespace
 }  // namespace adom
+
+namespace adom {
+namespace {
+
+// The log credits a plug-in with the drivers it added, not the built-in ones (issue 34).
+TEST(PluginLog, ADriverPluginIsCreditedWithItsOwnDriversOnly) {
+  const std::string log = (testing::scratch() / "server.log").string();
+  const testing::Child server =
+      testing::spawn_server({"--plugin-dir", ADOM_PLUGIN_DIR, "--log-level", "info"}, log);
+  ASSERT_GT(server.port, 0);
+  kill(server.pid, SIGTERM);
+  double seconds = 0.0;
+  EXPECT_EQ(testing::wait_exit(server.pid, 30.0, seconds), 0);
+  const auto text = read_text_file(log);
+  ASSERT_TRUE(text) << text.error();
+  EXPECT_NE(text->find("one_box_camera.so: cameras [one_box], arms []"), std::string::npos)
+      << *text;
+}
+
+}  // namespace
+}  // namespace adom

@@ -46,15 +46,21 @@ std::string register_planners(void* handle, const std::string& name) {
 std::string register_drivers(void* handle, const std::string& name, RigDrivers& drivers) {
   auto entry = reinterpret_cast<AdomRegisterRigDrivers>(dlsym(handle, kRigPluginEntryPoint));
   if (!entry) return "";
-  const size_t before = drivers.cameras.list().size() + drivers.arms.list().size();
+  const size_t cameras = drivers.cameras.list().size(), arms = drivers.arms.list().size();
   const int abi = entry(&drivers);
   if (abi != kRigPluginAbiVersion)
     return "plug-in " + name + " was built for rig driver ABI " + std::to_string(abi) +
            ", this server has " + std::to_string(kRigPluginAbiVersion);
-  if (drivers.cameras.list().size() + drivers.arms.list().size() == before)
+  if (drivers.cameras.list().size() + drivers.arms.list().size() == cameras + arms)
     return "plug-in " + name + " registered no driver";
-  spdlog::info("plug-in {}: cameras [{}], arms [{}]", name, drivers.cameras.names(),
-               drivers.arms.names());
+  // Only what this plug-in added: the built-in drivers are not its.
+  const auto added = [](const auto& list, size_t from) {
+    std::string names;
+    for (size_t i = from; i < list.size(); ++i) names += (names.empty() ? "" : ", ") + list[i].name;
+    return names;
+  };
+  spdlog::info("plug-in {}: cameras [{}], arms [{}]", name, added(drivers.cameras.list(), cameras),
+               added(drivers.arms.list(), arms));
   return "";
 }
 
