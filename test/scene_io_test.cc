@@ -55,6 +55,23 @@ TEST(SceneIo, RoundTripIsBitExact) {
   EXPECT_EQ(scene_to_json(*back), scene_to_json(s));
 }
 
+// A seed is a uint64: printed as a JSON string, as protobuf's mapping prescribes, and read as a
+// string or a number (docs/api.md).
+TEST(SceneIo, ASeedReadsAsAStringOrANumber) {
+  Scene s;
+  s.boxes.push_back(testing::aligned_box(1, {0.3, 0.3, 0.2}, 0, 0, 0));
+  s.seed = 7;
+  const std::string printed = scene_to_json(s);
+  ASSERT_NE(printed.find("\"seed\": \"7\""), std::string::npos) << printed;
+  std::string as_number = printed;
+  as_number.replace(as_number.find("\"7\""), 3, "7");
+  for (const std::string& text : {printed, as_number}) {
+    const auto back = scene_from_json(text);
+    ASSERT_TRUE(back) << back.error();
+    EXPECT_EQ(back->seed, 7u);
+  }
+}
+
 TEST(SceneIo, NearlyUnitQuaternionsAreNormalised) {
   const std::string pose =
       R"({"position": {"x": 0, "y": 0, "z": 0.5}, "orientation": {"w": 0.7071, "x": 0.7071, "y": 0, "z": 0}})";
