@@ -69,6 +69,11 @@ int clear_session(Connection& c, const Options& o, const std::string& session, b
         rem->within_threshold() ? "within threshold" : "OVER threshold",
         rem->scene().objects_size(), refused.c_str());
     std::fflush(stdout);
+    if (!rem->within_threshold() && o.stop_over_threshold) {
+      std::printf("stopped: step %d moved a box by %.4g J, over --max-du %g; not cleared\n", step,
+                  r.max_du(), o.max_du);
+      return kNotCleared;
+    }
   }
   std::printf("stopped after %d removals (--max-steps); not cleared\n", o.max_steps);
   return kNotCleared;

@@ -135,7 +135,13 @@ int main(int argc, char** argv) {
   clear_cmd->add_option("--session", o.session, "an existing session (default: create one)");
   add_pile(clear_cmd);
   add_selection(clear_cmd);
-  clear_cmd->add_option("--max-du", o.max_du, "perturbation threshold, J")->capture_default_str();
+  clear_cmd
+      ->add_option("--max-du", o.max_du,
+                   "perturbation threshold, J: a step that moves a box more is marked OVER "
+                   "threshold, and clear goes on unless --stop-over-threshold")
+      ->capture_default_str();
+  clear_cmd->add_flag("--stop-over-threshold", o.stop_over_threshold,
+                      "stop after the first step over --max-du (exit 3, not cleared)");
   clear_cmd
       ->add_option("--attempts", o.attempts,
                    "lifts tried per step: the pick along the selector's direction, straight up, "

@@ -46,5 +46,28 @@ TEST(ClientInputCheck, AFloatingBoxIsWarnedOfAndRefusedUnderStrict) {
   EXPECT_EQ(testing::wait_exit(server.pid, 30.0, seconds), 0);
 }
 
+// `clear` marks a step over --max-du and goes on; --stop-over-threshold stops there (exit 3).
+TEST(ClientClear, GoesOnOverTheThresholdUnlessToldToStop) {
+  const std::string file = (testing::scratch() / "pile.json").string();
+  ASSERT_TRUE(write_text_file(file, scene_to_json(testing::support_and_lone_box())));
+  const testing::Child server = testing::spawn_server({});
+  ASSERT_GT(server.port, 0);
+  // The first removal of this pile moves the others by more than 1e-30 J (integration buzz).
+  const std::string clear = std::string(ADOM_CLIENT) +
+                            " --server 127.0.0.1:" + std::to_string(server.port) +
+                            " clear --engine mujoco --selector kba --max-du 1e-30 --scene " + file;
+  const auto on = testing::run(clear);
+  EXPECT_EQ(on.code, 0) << on.err;
+  EXPECT_NE(on.out.find("OVER threshold"), std::string::npos) << on.out;
+  EXPECT_NE(on.out.find("step 3:"), std::string::npos) << on.out;
+  const auto stopped = testing::run(clear + " --stop-over-threshold");
+  EXPECT_EQ(stopped.code, 3) << stopped.err;
+  EXPECT_NE(stopped.out.find("stopped: step 1 moved a box by"), std::string::npos) << stopped.out;
+  EXPECT_EQ(stopped.out.find("step 2:"), std::string::npos) << stopped.out;
+  kill(server.pid, SIGTERM);
+  double seconds = 0.0;
+  EXPECT_EQ(testing::wait_exit(server.pid, 30.0, seconds), 0);
+}
+
 }  // namespace
 }  // namespace adom
