@@ -292,6 +292,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadArgs{"malformed_json", "settle --scene " + write("bad.json", "{\"objects\": ["), 2,
                 "JSON"},
         BadArgs{"missing_file", "contacts --scene /nonexistent.json", 2, "cannot read"},
+        BadArgs{"render_not_png", "render --scene " + support_scene() + " --out x.jpg", 2,
+                "--out x.jpg: render writes PNG; name the file *.png"},
         BadArgs{"truncated_json",
                 "contacts --scene " + write("truncated.json", "{\n \"objects\": ["), 2,
                 "not valid adom.v1.Scene JSON: line 2, column 14: syntax error"},

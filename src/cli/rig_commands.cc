@@ -294,6 +294,10 @@ void add_rig_commands(CLI::App& app, RigCommands& c) {
 int run_rig_command(const RigCommands& c) {
   if (!c.perceive->parsed() && !c.record->parsed())
     check_writable(c.out, "--out");  // perceive's and record's --out are folders
+  // render writes PNG bytes only: a name that says otherwise would be a file that lies.
+  if (c.render->parsed() && !std::filesystem::path(c.out).extension().empty() &&
+      std::filesystem::path(c.out).extension() != ".png")
+    throw BadInput{"--out " + c.out + ": render writes PNG; name the file *.png"};
   std::optional<Scene> scene;
   if (!c.scene.empty()) {
     scene = need(load_scene(c.scene));
