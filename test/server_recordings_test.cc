@@ -147,6 +147,34 @@ TEST(Recordings, HeadersThatPromiseMoreThanTheIntrinsicsAreRefusedBeforeDecoding
   EXPECT_LT(testing::proc_status(server.child.pid, "VmHWM"), 300 * 1024) << "kB at the peak";
 }
 
+// A recording has no truth: a planner that reads it is refused (FAILED_PRECONDITION) before
+// anything is removed, and one that does not can still run there.
+TEST(Recordings, APlannerThatReadsTheTruthIsRefusedOnARecording) {
+  Recordings r;
+  Binary server({"--recordings-dir", r.root.string()});
+  v1::CreateSessionResponse made;
+  ASSERT_TRUE(rpc(*server.stub, &Stub::CreateSession, r.request("good"), made).ok());
+  v1::RunTaskRequest req;
+  req.set_session_id(made.session_id());
+  req.set_planner("oracle");
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  auto reader = server.stub->RunTask(&ctx, req);
+  v1::RunTaskResponse m;
+  int steps = 0;
+  while (reader->Read(&m)) steps += m.has_step();
+  const grpc::Status s = reader->Finish();
+  EXPECT_EQ(s.error_code(), StatusCode::FAILED_PRECONDITION) << s.error_message();
+  EXPECT_NE(s.error_message().find("planner 'oracle' reads the truth"), std::string::npos)
+      << s.error_message();
+  EXPECT_EQ(steps, 0);
+  v1::GetSceneRequest scene_req;
+  scene_req.set_session_id(made.session_id());
+  v1::GetSceneResponse scene;
+  ASSERT_TRUE(rpc(*server.stub, &Stub::GetScene, scene_req, scene).ok());
+  EXPECT_EQ(scene.scene().objects_size(), made.scene().objects_size());  // nothing removed
+}
+
 TEST(Recordings, AFrameOverTheSessionBudgetIsRefusedBeforeItIsRead) {
   Recordings r;
   // camera.json promises 8192 x 8192 (470 MB a frame held); the PNGs are never opened.
