@@ -6,6 +6,7 @@ add_executable(adom_tests
   engine_conformance_test.cc
   generator_test.cc
   handoff_test.cc
+  docs_match_code_test.cc
   removal_test.cc
   cli_test.cc
   input_check_test.cc
