@@ -49,3 +49,13 @@ add_custom_target(adom_python ALL DEPENDS ${ADOM_PYTHON_STUBS})
 # class and the project file, at the project's version.
 configure_file(${PROJECT_SOURCE_DIR}/python/pyproject.toml.in ${ADOM_PYTHON_OUT}/pyproject.toml @ONLY)
 configure_file(${PROJECT_SOURCE_DIR}/python/adom/client.py ${ADOM_PYTHON_OUT}/adom/client.py COPYONLY)
+# The same package as a wheel, build/dist/adom-VERSION-py3-none-any.whl: what a venv of any
+# Python installs (README, "Python").
+set(ADOM_WHEEL ${PROJECT_BINARY_DIR}/dist/adom-${PROJECT_VERSION}-py3-none-any.whl)
+add_custom_command(
+  OUTPUT ${ADOM_WHEEL}
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/build-wheel ${ADOM_PYTHON_OUT} ${PROJECT_BINARY_DIR}/dist
+  DEPENDS ${ADOM_PYTHON_STUBS} ${ADOM_PYTHON_OUT}/pyproject.toml ${ADOM_PYTHON_OUT}/adom/client.py
+          ${PROJECT_SOURCE_DIR}/scripts/build-wheel
+  COMMENT "Building the adom wheel in ${PROJECT_BINARY_DIR}/dist")
+add_custom_target(adom_python_wheel ALL DEPENDS ${ADOM_WHEEL})

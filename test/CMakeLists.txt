@@ -115,7 +115,7 @@ set_tests_properties(examples_clear_pile PROPERTIES TIMEOUT 300 PASS_REGULAR_EXP
 # clears a pile with the example.
 add_test(NAME python_package_clears_a_pile
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_package_test.sh $<TARGET_FILE:adom_server>
-                 ${PROJECT_BINARY_DIR}/python ${PROJECT_SOURCE_DIR}/examples)
+                 ${PROJECT_BINARY_DIR}/python ${PROJECT_SOURCE_DIR}/examples ${PROJECT_BINARY_DIR}/dist)
 set_tests_properties(python_package_clears_a_pile PROPERTIES TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "python package: ")
 

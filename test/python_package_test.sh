@@ -1,19 +1,22 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# The adom Python package as a user installs it: a fresh venv seeing the system's packages
-# (Debian's grpcio and protobuf), `pip install` of the build's package with no network, and the
-# example run from outside the checkout (so only the installed package can serve it) clearing a
-# pile on a fresh adom-server.
-#   python_package_test.sh ADOM_SERVER BUILD_PYTHON_DIR EXAMPLES_DIR
+# The adom Python package as a user installs it: the build's wheel into a fresh venv seeing the
+# system's packages (Debian's grpcio and protobuf) with no network, and the example run from
+# outside the checkout (so only the installed package can serve it) clearing a pile on a fresh
+# adom-server; then into a venv that is not the system's (no system packages, no setuptools: a
+# wheel needs neither), whose grpcio and protobuf come from elsewhere. Neither install writes
+# into the build tree.
+#   python_package_test.sh ADOM_SERVER BUILD_PYTHON_DIR EXAMPLES_DIR DIST_DIR
 set -euo pipefail
-server=$1 package=$2 examples=$3
+server=$1 package=$2 examples=$3 dist=$4
+wheel=$(ls "$dist"/adom-*-py3-none-any.whl)
 work=$(mktemp -d)
 "$server" --listen 127.0.0.1:0 --log-level warn --engine mujoco >"$work/server.txt" &
 pid=$!
 trap 'kill "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true; rm -rf "$work"' EXIT
 /usr/bin/python3 -m venv --system-site-packages "$work/venv"
-cp -r "$package" "$work/package"  # pip builds in place: not in the build tree
-"$work/venv/bin/pip" install --quiet --no-index --no-build-isolation "$work/package"
+before=$(find "$package" | sort)
+"$work/venv/bin/pip" install --quiet --no-index "$wheel"
 "$work/venv/bin/pip" show adom >"$work/show.txt"
 grep -q '^Version: [0-9]' "$work/show.txt" || { echo "adom is not installed"; cat "$work/show.txt"; exit 1; }
 cp "$examples/python/clear_pile.py" "$work/"
@@ -63,4 +66,25 @@ grep -q 'needs --system-site-packages to see them' <<<"$("$work/venv/bin/python"
 /usr/bin/python3 -m venv --without-pip "$work/bare"
 if "$work/bare/bin/python" clear_pile.py 2>"$work/err.txt"; then echo "ran without grpc"; exit 1; fi
 grep -q "the Python at $work/bare/bin/python has no grpc module" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
-echo "python package: installed into a venv, cleared a pile"
+# A venv that is not the system's: none of its packages, no setuptools. The wheel installs; pip
+# says what it needs; with grpcio and protobuf put within its reach (here Debian's, as a user's
+# `pip install grpcio protobuf` would), the client talks to the server.
+/usr/bin/python3 -m venv "$work/own"
+"$work/own/bin/pip" uninstall --quiet --yes setuptools 2>/dev/null || true
+"$work/own/bin/python" -c 'import setuptools' 2>/dev/null && { echo "setuptools is still there"; exit 1; }
+"$work/own/bin/pip" install --quiet --no-index --no-deps "$wheel"
+shown=$("$work/own/bin/pip" show adom)
+grep -q '^Requires: grpcio, protobuf' <<<"$shown" ||
+  { echo "the wheel does not declare grpcio and protobuf: $shown"; exit 1; }
+site=$("$work/own/bin/python" -c 'import sysconfig; print(sysconfig.get_path("purelib"))')
+/usr/bin/python3 -c 'import google.protobuf, grpc, os; print(os.path.dirname(os.path.dirname(grpc.__file__)))' >"$site/debian-grpc.pth"
+"$work/own/bin/python" - "127.0.0.1:$port" <<'PY'
+import sys
+import adom.client
+from adom.client import Client
+assert adom.client.__file__.startswith(sys.prefix), adom.client.__file__
+with Client(sys.argv[1]) as client:
+    assert any(p.name == "lookahead" for p in client.planners())
+PY
+[[ $(find "$package" | sort) == "$before" ]] || { echo "an install wrote into $package"; exit 1; }
+echo "python package: the wheel installed into a venv and into one that is not the system's, cleared a pile"
