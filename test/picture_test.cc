@@ -10,6 +10,7 @@
 
 #include "adom/io/png.h"
 #include "adom/markers.h"
+#include "adom/perception.h"
 #include "adom/render.h"
 #include "adom/scene_io.h"
 #include "test_utilities/cli_run.h"
@@ -119,6 +120,28 @@ TEST(Picture, TheDepthPictureRunsBlueNearToRedFarAndBlackWhereNothingReturns) {
   EXPECT_EQ(rgb[3 * none] + rgb[3 * none + 1] + rgb[3 * none + 2], 0);
   EXPECT_GT(rgb[3 * near + 2], rgb[3 * near]);  // blue over red
   EXPECT_GT(rgb[3 * far], rgb[3 * far + 2]);    // red over blue
+}
+
+// Scaled to the pile, not to the floor and the horizon: the pile's nearer pixels are blue and its
+// farther ones red, where a scale from the nearest to the farthest return of the whole frame
+// would paint the whole pile within a few shades.
+TEST(Picture, TheDepthPictureSpreadsItsScaleOverThePile) {
+  const Scene s = testing::fig10b_scene();
+  const Eigen::Vector3d eye(3, 1.5, 1.5);
+  const CameraModel camera = *scene_camera(s, eye);
+  const DimensionTable table = *marker_table_for(s, eye);
+  const Frame f = render_frame(s, camera, &table);
+  const auto seen = perceive(f, camera, table);
+  ASSERT_TRUE(seen) << seen.error();
+  std::vector<std::pair<float, size_t>> pile;
+  for (size_t i = 0; i < f.depth.size(); ++i)
+    if (seen->label[i] >= 0 && f.depth[i] > 0) pile.emplace_back(f.depth[i], i);
+  ASSERT_GT(pile.size(), 1000u);
+  std::sort(pile.begin(), pile.end());
+  const size_t nearer = pile[pile.size() / 20].second, farther = pile[pile.size() * 19 / 20].second;
+  const std::vector<uint8_t> rgb = depth_picture(f, &seen->label);
+  EXPECT_GT(rgb[3 * nearer + 2], rgb[3 * nearer] + 60) << "the pile's near side is blue";
+  EXPECT_GT(rgb[3 * farther], rgb[3 * farther + 2] + 60) << "the pile's far side is red";
 }
 
 // adom render --selector: the selector's pick is drawn striped (both stripe colours on it) and a

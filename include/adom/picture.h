@@ -3,6 +3,7 @@
 // Pictures of piles for people (adom render): an illustration frame with each box's id written
 // at its centre and, optionally, an arrow along a removal direction from one box.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,8 +34,10 @@ void draw_unknown(std::vector<uint8_t>& rgb, const CameraModel& camera,
                   const std::vector<Eigen::Vector3d>& cells, double resolution);
 
 /// The depth frame for a person (RGB): near blue through green and yellow to far red (OpenCV's
-/// turbo map over the frame's nearest to farthest return), no return black.
-std::vector<uint8_t> depth_picture(const Frame& frame);
+/// turbo map) over the pile's depth range, the 2nd to 98th percentile of the returns of `pile`'s
+/// pixels (a perception's labels: >= 0 on a box; every return when null), nearer and farther
+/// clamped; no return black; a colour bar down the right edge with its ends in metres.
+std::vector<uint8_t> depth_picture(const Frame& frame, const std::vector<int16_t>* pile = nullptr);
 
 /// `camera` with its focal lengths scaled and its principal point moved so that the scene's boxes
 /// and their shadows straight below fill about `fill` of the image, centred in it (no empty band

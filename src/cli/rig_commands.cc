@@ -192,7 +192,7 @@ int perceive(const RigCommands& c, const Scene* scene) {
   need(io::write_png(
       (dir / "depth.png").string(),
       io::Image<uint16_t>{frame.width, frame.height, 1, io::depth_to_tum(frame.depth)}));
-  write_rgb((dir / "depth_colour.png").string(), frame, depth_picture(frame));
+  write_rgb((dir / "depth_colour.png").string(), frame, depth_picture(frame, &perception.label));
   write_rgb((dir / "segmentation.png").string(), frame,
             segmentation_overlay(frame, camera, table, perception));
   need(write_text_file((dir / "camera.json").string(), io::to_json(io::to_proto(camera))));

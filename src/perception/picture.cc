@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <opencv2/core.hpp>
@@ -48,21 +49,63 @@ std::vector<uint8_t> annotated_picture(const Frame& frame, const std::vector<int
   return {image.data, image.data + image.total() * 3};
 }
 
-std::vector<uint8_t> depth_picture(const Frame& frame) {
-  float near = std::numeric_limits<float>::infinity(), far = 0.0f;
-  for (const float z : frame.depth)
-    if (z > 0) near = std::min(near, z), far = std::max(far, z);
+std::vector<uint8_t> depth_picture(const Frame& frame, const std::vector<int16_t>* pile) {
+  // The scale spans the pile's depths, not the floor's to the horizon's: the 2nd to 98th
+  // percentile of the pile's returns (of every return where no pile is given), so that a pile
+  // is many shades and one stray pixel does not stretch it.
+  std::vector<float> depths;
+  for (size_t i = 0; i < frame.depth.size(); ++i)
+    if (frame.depth[i] > 0 && (!pile || (i < pile->size() && (*pile)[i] >= 0)))
+      depths.push_back(frame.depth[i]);
+  if (depths.empty())
+    for (const float z : frame.depth)
+      if (z > 0) depths.push_back(z);
+  float near = 0.0f, far = 1.0f;
+  if (!depths.empty()) {
+    const auto at = [&](double q) {
+      auto it = depths.begin() + static_cast<long>(q * static_cast<double>(depths.size() - 1));
+      std::nth_element(depths.begin(), it, depths.end());
+      return *it;
+    };
+    near = at(0.02), far = at(0.98);
+  }
+  const float span = std::max(far - near, 1e-3f);
   cv::Mat grey(frame.height, frame.width, CV_8UC1, cv::Scalar(0));
   for (size_t i = 0; i < frame.depth.size(); ++i)
     if (frame.depth[i] > 0)
       grey.data[i] = static_cast<uint8_t>(
-          std::lround(255.0 * (frame.depth[i] - near) / std::max(far - near, 1e-6f)));
+          std::lround(255.0 * std::clamp((frame.depth[i] - near) / span, 0.0f, 1.0f)));
+  // The colour bar: a strip down the right edge, near (top) to far (bottom), its ends in metres.
+  const int bar = std::max(8, frame.width / 40), top = frame.height / 10,
+            bottom = frame.height - frame.height / 10;
+  const int left = frame.width - bar - std::max(4, frame.width / 100);
+  for (int v = top; v < bottom; ++v)
+    for (int u = left; u < left + bar; ++u)
+      grey.at<uint8_t>(v, u) =
+          static_cast<uint8_t>(255 * (v - top) / std::max(1, bottom - top - 1));
   cv::Mat colour;
   cv::applyColorMap(grey, colour, cv::COLORMAP_TURBO);  // BGR
   cv::cvtColor(colour, colour, cv::COLOR_BGR2RGB);
-  for (size_t i = 0; i < frame.depth.size(); ++i)
-    if (!(frame.depth[i] > 0))
+  for (size_t i = 0; i < frame.depth.size(); ++i) {
+    const int u = static_cast<int>(i % frame.width), v = static_cast<int>(i / frame.width);
+    const bool in_bar = u >= left && u < left + bar && v >= top && v < bottom;
+    if (!(frame.depth[i] > 0) && !in_bar)
       colour.data[3 * i] = colour.data[3 * i + 1] = colour.data[3 * i + 2] = 0;
+  }
+  const double text = std::max(0.35, frame.width / 1600.0);
+  const auto label = [&](float metres, int v) {
+    char buf[24];
+    std::snprintf(buf, sizeof buf, "%.2f m", metres);
+    int base = 0;
+    const cv::Size size = cv::getTextSize(buf, cv::FONT_HERSHEY_SIMPLEX, text, 1, &base);
+    const cv::Point at(left - size.width - 4, v + size.height / 2);
+    cv::putText(colour, buf, at, cv::FONT_HERSHEY_SIMPLEX, text, cv::Scalar(0, 0, 0), 3,
+                cv::LINE_AA);
+    cv::putText(colour, buf, at, cv::FONT_HERSHEY_SIMPLEX, text, cv::Scalar(255, 255, 255), 1,
+                cv::LINE_AA);
+  };
+  label(near, top);
+  label(far, bottom - 1);
   return {colour.data, colour.data + colour.total() * 3};
 }
 
