@@ -55,7 +55,16 @@ TEST(RigCli, PerceiveWritesTheFramesAndReportsErrorsAgainstTheTruth) {
   const Eigen::Vector3d eye(3, 1.5, 1.5), c = testing::fig10b_scene().bounds().center();
   const double expected = (c - eye).norm() * 1.5 / (1.5 - c.z()) * 5000;
   EXPECT_NEAR(depth->data[240 * 640 + 320], expected, 0.01 * expected);
-  EXPECT_TRUE(io::read_rgb_png((dir / "segmentation.png").string()));
+  // The frame, then below it the strip that lists the unseen boxes (it covers none of the frame):
+  // the frame's rows are the dimmed frame's, not the strip's pale grey.
+  const auto segmented = io::read_rgb_png((dir / "segmentation.png").string());
+  ASSERT_TRUE(segmented) << segmented.error();
+  EXPECT_EQ(segmented->width, 640);
+  EXPECT_GT(segmented->height, 480);
+  EXPECT_LT(segmented->height, 480 + 60);
+  const size_t last_frame_row = 479 * 640 * 3, strip_row = (segmented->height - 1) * 640 * 3;
+  EXPECT_LT(segmented->data[last_frame_row], 200);  // dimmed to a third: at most 85
+  EXPECT_GT(segmented->data[strip_row], 200);       // the pale strip
   EXPECT_TRUE(io::read_rgb_png((dir / "depth_colour.png").string()));
   EXPECT_TRUE(std::filesystem::exists(dir / "camera.json"));
   EXPECT_TRUE(std::filesystem::exists(dir / "markers.json"));

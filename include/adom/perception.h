@@ -52,7 +52,8 @@ Result<Perception> perceive(const Frame& frame, const CameraModel& camera,
                             const DimensionTable& table, const PerceptionOptions& options = {});
 
 /// The frame dimmed, with each perceived marker's pixels in its code colour and its id written
-/// beside it: what the segmentation saw. RGB, the frame's size.
+/// beside it: what the segmentation saw; below the frame a strip lists the boxes not seen. RGB,
+/// the frame's width, its height plus the strip's (size / (3 width) rows).
 std::vector<uint8_t> segmentation_overlay(const Frame& frame, const CameraModel& camera,
                                           const DimensionTable& table,
                                           const Perception& perception);

@@ -193,8 +193,10 @@ int perceive(const RigCommands& c, const Scene* scene) {
       (dir / "depth.png").string(),
       io::Image<uint16_t>{frame.width, frame.height, 1, io::depth_to_tum(frame.depth)}));
   write_rgb((dir / "depth_colour.png").string(), frame, depth_picture(frame, &perception.label));
-  write_rgb((dir / "segmentation.png").string(), frame,
-            segmentation_overlay(frame, camera, table, perception));
+  std::vector<uint8_t> segmented = segmentation_overlay(frame, camera, table, perception);
+  const int rows = static_cast<int>(segmented.size() / (3 * static_cast<size_t>(frame.width)));
+  need(io::write_png((dir / "segmentation.png").string(),
+                     io::Image<uint8_t>{frame.width, rows, 3, std::move(segmented)}));
   need(write_text_file((dir / "camera.json").string(), io::to_json(io::to_proto(camera))));
   need(write_text_file((dir / "markers.json").string(), io::to_json(io::to_proto(table))));
 

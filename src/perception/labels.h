@@ -53,6 +53,17 @@ inline void place(cv::Mat& image, const std::map<int, PixelSum>& seen, double sc
 }
 
 /// A caption on a pale strip along the bottom edge.
+/// The caption as a pale strip added below the image (which grows by it), so that it covers
+/// nothing drawn in the frame.
+inline void caption_below(cv::Mat& image, const std::string& text, double scale) {
+  int baseline = 0;
+  const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline);
+  cv::Mat strip(size.height + baseline + 12, image.cols, image.type(), cv::Scalar(235, 235, 235));
+  cv::putText(strip, text, cv::Point(8, strip.rows - baseline - 6), cv::FONT_HERSHEY_SIMPLEX, scale,
+              cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
+  cv::vconcat(image, strip, image);
+}
+
 inline void caption(cv::Mat& image, const std::string& text, double scale) {
   int baseline = 0;
   const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline);

@@ -234,7 +234,7 @@ std::vector<uint8_t> segmentation_overlay(const Frame& frame, const CameraModel&
       out.data[3 * i + c] = k >= 0 ? table.codes[k].colour[c] : frame.rgb[3 * i + c] / 3;
   }
   // Each id at the centre of its own marker's pixels (not at the perceived box's centre, which
-  // can fall on another marker); the boxes of the table not seen are listed at the bottom.
+  // can fall on another marker); the boxes of the table not seen are listed below the frame.
   std::map<int, labels::PixelSum> seen;
   for (int v = 0; v < frame.height; ++v)
     for (int u = 0; u < frame.width; ++u)
@@ -245,7 +245,7 @@ std::vector<uint8_t> segmentation_overlay(const Frame& frame, const CameraModel&
   std::string unseen;
   for (const int id : perception.unseen)
     unseen += (unseen.empty() ? "" : ", ") + std::to_string(id);
-  labels::caption(out, unseen.empty() ? "every box seen" : "not seen: " + unseen, scale);
+  labels::caption_below(out, unseen.empty() ? "every box seen" : "not seen: " + unseen, scale);
   return {out.data, out.data + out.total() * 3};
 }
 
