@@ -42,6 +42,7 @@ class GenerationLine {
 
 std::string create(Connection& c, const Options& o) {
   const v1::CreateSessionRequest req = create_request(o);
+  const auto t0 = std::chrono::steady_clock::now();
   grpc::ClientContext ctx;
   c.prepare(ctx);
   auto reader = c.stub().CreateSessionWatched(&ctx, req);
@@ -69,6 +70,14 @@ std::string create(Connection& c, const Options& o) {
                  "warning: %s; what follows counts that motion too (--strict refuses such a "
                  "scene)\n",
                  created.input_problem().c_str());
+  // A generation the user waited for should not be lost to an expiry nobody mentioned.
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (waited > 30.0 && created.idle_expiry_seconds() > 0)
+    std::fprintf(stderr,
+                 "adom-client: session %s is closed after %.0f s without a call (create "
+                 "--idle-expiry asks for longer)\n",
+                 created.session_id().c_str(), created.idle_expiry_seconds());
   return created.session_id();
 }
 

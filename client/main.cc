@@ -73,6 +73,9 @@ int main(int argc, char** argv) {
             "SEED"));
     cmd->add_option("--objects", o.objects, "boxes (0: uniform in [5, 25])")->capture_default_str();
     cmd->add_option("--scene", o.scene_path, "scene file instead of a generated pile");
+    cmd->add_option("--idle-expiry", o.idle_expiry,
+                    "seconds the session may stay without a call before the server closes it "
+                    "(default: the server's --idle-expiry; at most its --max-idle-expiry)");
     cmd->add_flag("--strict", o.strict,
                   "refuse a --scene that is not at rest (exit 2) instead of warning");
     cmd->add_option("--certify-engines", o.certify_engines,

@@ -98,6 +98,7 @@ v1::CreateSessionRequest create_request(const Options& o) {
   if (!o.engine.empty()) req.mutable_physics()->set_engine(o.engine);
   for (const auto& [k, v] : key_values(o.physics, "--physics"))
     (*req.mutable_physics()->mutable_params())[k] = v;
+  req.set_idle_expiry_seconds(o.idle_expiry);
   return req;
 }
 

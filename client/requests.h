@@ -37,7 +37,8 @@ struct Options {
   std::vector<std::string> physics;          // "key=value"
   std::vector<std::string> certify_engines;  // engines that must also certify a generated pile
   std::string drop_engine;                   // empty: the server's default for the engine
-  bool strict = false;  // refuse a --scene that is not at rest instead of warning
+  bool strict = false;     // refuse a --scene that is not at rest instead of warning
+  double idle_expiry = 0;  // s the session may stay unused; 0: the server's
   // clear --planner / retrieve: a task on the server (RunTask)
   std::string planner, task_out;
   std::vector<std::string> planner_params;

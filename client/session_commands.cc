@@ -83,6 +83,9 @@ int watch(Connection& c, const Options& o) {
       std::printf(" max_du=%.4g sum_du=%.4g rest=%s", event.result().max_du(),
                   event.result().sum_du(), event.result().rest() ? "true" : "false");
     if (!event.error().empty()) std::printf(" error=\"%s\"", event.error().c_str());
+    if (!event.reason().empty()) std::printf(" reason=\"%s\"", event.reason().c_str());
+    if (event.idle_expiry_seconds() > 0)
+      std::printf(" idle_expiry=%.0f", event.idle_expiry_seconds());
     std::printf("\n");
     std::fflush(stdout);
     if (!o.poses.empty() && started >= 0 && event.kind() == v1::SESSION_EVENT_KIND_SETTLED) {

@@ -186,6 +186,16 @@ Status PileService::create_session(const CallEnd& end, const v1::CreateSessionRe
   if (!hardware && req.has_rig()) return invalid("a rig is for BACKEND_HARDWARE sessions only");
   PhysicsParams physics;
   if (Status s = read_physics(req, physics); !s.ok()) return s;
+  const double most = static_cast<double>(limits_.max_idle_expiry.count());
+  if (req.idle_expiry_seconds() != 0.0 &&
+      !(req.idle_expiry_seconds() >= 1.0 && req.idle_expiry_seconds() <= most))
+    return invalid("idle_expiry_seconds must be in [1, " +
+                   std::to_string(limits_.max_idle_expiry.count()) +
+                   "] (this server's --max-idle-expiry), or 0 for its --idle-expiry");
+  const long life = req.idle_expiry_seconds() != 0.0
+                        ? static_cast<long>(req.idle_expiry_seconds())
+                        : static_cast<long>(limits_.idle_expiry.count());
+  res.set_idle_expiry_seconds(static_cast<double>(life));
   std::optional<Scene> scene;
   std::optional<bool> at_rest;  // a given scene's check; a generated pile is certified
   // A generated pile's session exists (listed, watchable, busy) while it is generated; it is
@@ -221,6 +231,7 @@ Status PileService::create_session(const CallEnd& end, const v1::CreateSessionRe
     if (Status s = engine_builds(drop_boxes(spec), physics); !s.ok()) return s;
     if (Status s = sessions_.reserve(backend, physics.engine, reserved); !s.ok()) return s;
     busy = std::unique_lock(reserved->busy, std::adopt_lock);
+    reserved->idle_expiry = life;
     scene.emplace();
     at_rest = true;
     if (Status s = generate_for(end, spec, certify, physics, progress, *reserved, *scene); !s.ok())
@@ -259,6 +270,7 @@ Status PileService::create_session(const CallEnd& end, const v1::CreateSessionRe
     v1::WatchSessionResponse ready;
     ready.set_kind(v1::SESSION_EVENT_KIND_GENERATED);
     *ready.mutable_scene() = io::to_proto(shown);
+    ready.set_idle_expiry_seconds(static_cast<double>(life));
     session->publish(ready);
     session->touch();
   } else if (Status s = sessions_.add(std::move(pile), shown, backend, session); !s.ok()) {
@@ -266,6 +278,7 @@ Status PileService::create_session(const CallEnd& end, const v1::CreateSessionRe
   } else {
     std::lock_guard lock(session->busy);  // listed already: a removal may be waiting for it
     session->pile_at_rest = at_rest;
+    session->idle_expiry = life;
   }
   res.set_session_id(session->id);
   *res.mutable_scene() = io::to_proto(shown);

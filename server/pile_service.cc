@@ -95,6 +95,7 @@ void PileService::stop_watches(std::chrono::milliseconds grace) {
   watches_ending_ = true;
   v1::WatchSessionResponse bye;
   bye.set_kind(v1::SESSION_EVENT_KIND_CLOSED);
+  bye.set_reason("the server is stopping");
   for (const auto& s : sessions_.list()) s->publish(bye);
   // Each stream finishes once CLOSED is written; one whose client does not read is cancelled by
   // the stall bound, or by the shutdown after the grace.
@@ -345,6 +346,8 @@ grpc::ServerWriteReactor<v1::WatchSessionResponse>* PileService::WatchSession(
     v1::WatchSessionResponse event;
     event.set_kind(session->closed ? v1::SESSION_EVENT_KIND_CLOSED
                                    : v1::SESSION_EVENT_KIND_WATCHING);
+    if (!session->closed && session->idle_expiry > 0)
+      event.set_idle_expiry_seconds(static_cast<double>(session->idle_expiry.load()));
     std::lock_guard lock(session->scene_mutex);
     *event.mutable_scene() = io::to_proto(session->scene);
     return event;

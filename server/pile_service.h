@@ -25,6 +25,7 @@ struct ServiceLimits {
   int max_boxes = kMaxBoxes;  // per pile, at most kMaxBoxes
   int max_watchers = 16384;   // open WatchSession streams, all sessions together
   std::chrono::seconds idle_expiry{600};
+  std::chrono::seconds max_idle_expiry{86400};  // the most a CreateSession may ask for
   // How long a stream's write may wait for its client to read before the call is cancelled.
   std::chrono::milliseconds stall{20000};
   RigLimits rig;  // recorded frames' folder and a hardware session's frame budget

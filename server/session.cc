@@ -101,10 +101,12 @@ grpc::Status SessionStore::find(const std::string& id, std::shared_ptr<Session>&
   return grpc::Status::OK;
 }
 
-void SessionStore::close_locked(std::map<std::string, std::shared_ptr<Session>>::iterator it) {
+void SessionStore::close_locked(std::map<std::string, std::shared_ptr<Session>>::iterator it,
+                                const std::string& reason) {
   it->second->closed = true;
   v1::WatchSessionResponse bye;
   bye.set_kind(v1::SESSION_EVENT_KIND_CLOSED);
+  bye.set_reason(reason);
   it->second->publish(bye);
   sessions_.erase(it);
 }
@@ -113,7 +115,7 @@ grpc::Status SessionStore::close(const std::string& id) {
   std::lock_guard lock(mutex_);
   auto it = sessions_.find(id);
   if (it == sessions_.end()) return {grpc::StatusCode::NOT_FOUND, "no session " + quoted(id)};
-  close_locked(it);
+  close_locked(it, "closed by CloseSession");
   return grpc::Status::OK;
 }
 
@@ -131,9 +133,10 @@ int SessionStore::expire_idle() {
     auto next = std::next(it);
     // A session with a call running is in use, however long the call takes.
     Session& s = *it->second;
-    if (s.idle_seconds() > static_cast<double>(idle_expiry_.count()) && s.busy.try_lock()) {
+    const long life = s.idle_expiry > 0 ? s.idle_expiry.load() : idle_expiry_.count();
+    if (s.idle_seconds() > static_cast<double>(life) && s.busy.try_lock()) {
       s.busy.unlock();
-      close_locked(it), ++n;
+      close_locked(it, "expired: no call for " + std::to_string(life) + " s"), ++n;
     }
     it = next;
   }
@@ -142,7 +145,7 @@ int SessionStore::expire_idle() {
 
 void SessionStore::close_all() {
   std::lock_guard lock(mutex_);
-  while (!sessions_.empty()) close_locked(sessions_.begin());
+  while (!sessions_.empty()) close_locked(sessions_.begin(), "the server is stopping");
 }
 
 }  // namespace adom::server

@@ -50,6 +50,8 @@ struct Session {
   // next removal's input_at_rest; absent where there is no truth to check.
   std::optional<bool> pile_at_rest;
   std::atomic<Clock::rep> last_used{0};
+  // s without a call before the store closes it; 0 until CreateSession sets it: the store's own.
+  std::atomic<long> idle_expiry{0};
   std::atomic<bool> closed{false};
 
   void touch() { last_used = Clock::now().time_since_epoch().count(); }
@@ -90,7 +92,8 @@ class SessionStore {
   void close_all();
 
  private:
-  void close_locked(std::map<std::string, std::shared_ptr<Session>>::iterator it);
+  void close_locked(std::map<std::string, std::shared_ptr<Session>>::iterator it,
+                    const std::string& reason);
   grpc::Status insert_locked(std::shared_ptr<Session>& out);
 
   const int max_sessions_;

@@ -6,6 +6,7 @@
 
 #include <thread>
 
+#include "adom/io/proto.h"
 #include "test_utilities/scenes.h"
 #include "test_utilities/test_server.h"
 
@@ -44,6 +45,52 @@ TEST(Server, ASessionInUseDoesNotExpire) {
   ASSERT_GT(took, 1.5);  // the expiry and a reaper round passed while the call ran
   v1::GetSceneRequest g;
   g.set_session_id(id);
+  v1::GetSceneResponse scene;
+  EXPECT_TRUE(rpc(*t.stub, &Stub::GetScene, g, scene).ok());
+}
+
+// A session's life is said and can be asked for (issue 34): CreateSession answers with it, the
+// watch stream's first event carries it, and CLOSED says the session expired; more than the
+// server's --max-idle-expiry is refused.
+TEST(Server, ASessionSaysWhenItExpiresAndMayAskForLonger) {
+  server::ServerOptions o;
+  o.limits.idle_expiry = std::chrono::seconds(600);
+  o.limits.max_idle_expiry = std::chrono::seconds(3600);
+  TestServer t(o);
+  v1::CreateSessionRequest req;
+  *req.mutable_scene() = io::to_proto(testing::support_and_lone_box());
+  req.mutable_physics()->set_engine("mujoco");
+  v1::CreateSessionResponse made;
+  ASSERT_TRUE(rpc(*t.stub, &Stub::CreateSession, req, made).ok());
+  EXPECT_EQ(made.idle_expiry_seconds(), 600.0);  // the server's
+
+  req.set_idle_expiry_seconds(7200);
+  v1::CreateSessionResponse refused;
+  const grpc::Status s = rpc(*t.stub, &Stub::CreateSession, req, refused);
+  EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("idle_expiry_seconds must be in [1, 3600]"), std::string::npos)
+      << s.error_message();
+
+  req.set_idle_expiry_seconds(1);
+  v1::CreateSessionResponse brief;
+  ASSERT_TRUE(rpc(*t.stub, &Stub::CreateSession, req, brief).ok());
+  EXPECT_EQ(brief.idle_expiry_seconds(), 1.0);
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(20));
+  v1::WatchSessionRequest w;
+  w.set_session_id(brief.session_id());
+  auto reader = t.stub->WatchSession(&ctx, w);
+  v1::WatchSessionResponse event;
+  ASSERT_TRUE(reader->Read(&event));
+  EXPECT_EQ(event.kind(), v1::SESSION_EVENT_KIND_WATCHING);
+  EXPECT_EQ(event.idle_expiry_seconds(), 1.0);
+  while (reader->Read(&event) && event.kind() != v1::SESSION_EVENT_KIND_CLOSED) {
+  }
+  EXPECT_EQ(event.kind(), v1::SESSION_EVENT_KIND_CLOSED);
+  EXPECT_EQ(event.reason(), "expired: no call for 1 s");
+  // The session of the server's life is still there.
+  v1::GetSceneRequest g;
+  g.set_session_id(made.session_id());
   v1::GetSceneResponse scene;
   EXPECT_TRUE(rpc(*t.stub, &Stub::GetScene, g, scene).ok());
 }
