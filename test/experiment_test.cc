@@ -15,7 +15,9 @@
 #include <set>
 #include <sstream>
 
+#include "adom/io/proto.h"
 #include "adom/scene_io.h"
+#include "adom/v1/experiment.pb.h"
 #include "test_utilities/cli_run.h"
 
 namespace adom {
@@ -179,6 +181,19 @@ TEST_F(Experiment, TwoShardsMergedEqualOneRun) {
 
   EXPECT_NE(read(shards[0] + "/experiment.json").find("\"pilesFrom\": \"" + fixture() + "\""),
             std::string::npos);
+  // The piles are named by how they were made, not only by the folder: the fixture's own seed,
+  // count, box range and engine; a run reading the shard's piles names the same origin.
+  v1::ExperimentManifest source, shard;
+  ASSERT_TRUE(io::parse_json(read(fixture() + "/experiment.json"), source));
+  ASSERT_TRUE(io::parse_json(read(shards[0] + "/experiment.json"), shard));
+  ASSERT_TRUE(shard.has_piles_origin());
+  EXPECT_EQ(shard.piles_origin().seed(), source.seed());
+  EXPECT_EQ(shard.piles_origin().piles(), source.piles());
+  EXPECT_EQ(shard.piles_origin().min_objects(), source.min_objects());
+  EXPECT_EQ(shard.piles_origin().max_objects(), source.max_objects());
+  EXPECT_EQ(shard.piles_origin().engine(), source.engine());
+  EXPECT_EQ(shard.piles_origin().physics_size(), source.physics_size());
+  EXPECT_FALSE(source.has_piles_origin());
 
   // A failed merge leaves nothing behind.
   const std::string half_dir = fresh_dir("half");

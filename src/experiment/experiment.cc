@@ -75,6 +75,7 @@ Result<ExperimentOutcome> run_experiment(const ExperimentSpec& spec, const std::
   if (auto e = spec.invalid_reason(); !e.empty()) return Error{e};
   if (!spec.piles_from.empty() && !fs::is_directory(spec.piles_from))
     return Error{"--piles-from: " + spec.piles_from + " is not a readable directory"};
+  v1::ExperimentManifest manifest = manifest_of(spec);
   if (!spec.piles_from.empty() && fs::exists(spec.piles_from + "/experiment.json")) {
     auto source = read_manifest(spec.piles_from);
     if (!source) return Error{"--piles-from: " + source.error()};
@@ -82,8 +83,9 @@ Result<ExperimentOutcome> run_experiment(const ExperimentSpec& spec, const std::
       return Error{"--piles-from: " + spec.piles_from + " holds the piles of seed " +
                    std::to_string(source->seed()) + ", not of this experiment's seed " +
                    std::to_string(spec.seed)};
+    *manifest.mutable_piles_origin() = pile_origin_of(*source);
   }
-  if (auto p = prepare(dir, manifest_of(spec)); !p) return Error{p.error()};
+  if (auto p = prepare(dir, manifest); !p) return Error{p.error()};
 
   std::vector<int> mine, todo;
   for (int k = 1; k <= spec.piles; ++k)

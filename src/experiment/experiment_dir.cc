@@ -86,6 +86,20 @@ v1::ExperimentManifest manifest_of(const ExperimentSpec& spec) {
   return m;
 }
 
+v1::PileOrigin pile_origin_of(const v1::ExperimentManifest& source) {
+  if (source.has_piles_origin()) return source.piles_origin();  // it read them from elsewhere too
+  v1::PileOrigin o;
+  o.set_seed(source.seed());
+  o.set_piles(source.piles());
+  o.set_min_objects(source.min_objects());
+  o.set_max_objects(source.max_objects());
+  o.set_engine(source.engine());
+  o.mutable_physics()->CopyFrom(source.physics());
+  o.mutable_certify_engines()->CopyFrom(source.certify_engines());
+  o.set_drop_engine(source.drop_engine());
+  return o;
+}
+
 Result<v1::ExperimentManifest> read_manifest(const std::string& dir) {
   const auto text = read_text_file(dir + "/experiment.json");
   if (!text) return Error{dir + " is not an experiment directory: " + text.error()};

@@ -22,6 +22,8 @@ v1::ExperimentManifest manifest_of(const ExperimentSpec& spec);
 Result<v1::ExperimentManifest> read_manifest(const std::string& dir);
 /// The spec a manifest describes, as far as the report needs it.
 ExperimentSpec spec_of(const v1::ExperimentManifest& m);
+/// The generation options of the piles an experiment holds (its own, or the origin it recorded).
+v1::PileOrigin pile_origin_of(const v1::ExperimentManifest& source);
 /// The first field (other than the shard) in which two manifests differ, as "seed: 5 -> 6"
 /// (a's value -> b's), or "" for the same experiment.
 std::string experiment_difference(const v1::ExperimentManifest& a, const v1::ExperimentManifest& b);
