@@ -41,9 +41,7 @@ TEST(ClientInputCheck, AFloatingBoxIsWarnedOfAndRefusedUnderStrict) {
   const auto quiet = testing::run(client + standing + " --strict");
   EXPECT_EQ(quiet.code, 0) << quiet.err;
   EXPECT_EQ(quiet.err.find("warning"), std::string::npos) << quiet.err;
-  kill(server.pid, SIGTERM);
-  double seconds = 0.0;
-  EXPECT_EQ(testing::wait_exit(server.pid, 30.0, seconds), 0);
+  testing::stop_server(server);
 }
 
 // `clear` marks a step over --max-du and goes on; --stop-over-threshold stops there (exit 3).
@@ -64,9 +62,7 @@ TEST(ClientClear, GoesOnOverTheThresholdUnlessToldToStop) {
   EXPECT_EQ(stopped.code, 3) << stopped.err;
   EXPECT_NE(stopped.out.find("stopped: step 1 moved a box by"), std::string::npos) << stopped.out;
   EXPECT_EQ(stopped.out.find("step 2:"), std::string::npos) << stopped.out;
-  kill(server.pid, SIGTERM);
-  double seconds = 0.0;
-  EXPECT_EQ(testing::wait_exit(server.pid, 30.0, seconds), 0);
+  testing::stop_server(server);
 }
 
 }  // namespace

@@ -63,9 +63,7 @@ TEST(ClientTransport, TlsAndPortMistakesAreOurSentences) {
   const auto nobody = testing::run(std::string(ADOM_CLIENT) + " --server 127.0.0.1:1 info");
   EXPECT_EQ(nobody.code, 1) << nobody.err;
   EXPECT_NE(nobody.err.find("nothing listens at 127.0.0.1:1"), std::string::npos) << nobody.err;
-  kill(server.pid, SIGTERM);
-  double seconds = 0.0;
-  EXPECT_EQ(testing::wait_exit(server.pid, 30.0, seconds), 0);
+  testing::stop_server(server);
 }
 
 }  // namespace
@@ -80,9 +78,7 @@ TEST(PluginLog, ADriverPluginIsCreditedWithItsOwnDriversOnly) {
   const testing::Child server =
       testing::spawn_server({"--plugin-dir", ADOM_PLUGIN_DIR, "--log-level", "info"}, log);
   ASSERT_GT(server.port, 0);
-  kill(server.pid, SIGTERM);
-  double seconds = 0.0;
-  EXPECT_EQ(testing::wait_exit(server.pid, 30.0, seconds), 0);
+  testing::stop_server(server);
   const auto text = read_text_file(log);
   ASSERT_TRUE(text) << text.error();
   EXPECT_NE(text->find("one_box_camera.so: cameras [one_box], arms []"), std::string::npos)

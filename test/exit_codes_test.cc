@@ -87,9 +87,7 @@ TEST(ExitCodes, TheSameMistakeExitsTheSameOnBothPaths) {
       testing::run(std::string(ADOM_CLIENT) + at + "--token-file " + wrong + " create --objects 5");
   EXPECT_EQ(refused.code, table_exit_code("UNAUTHENTICATED")) << refused.err;
   EXPECT_NE(refused.err.find("the token was refused"), std::string::npos) << refused.err;
-  kill(server.pid, SIGTERM);
-  double seconds = 0.0;
-  EXPECT_EQ(testing::wait_exit(server.pid, 30.0, seconds), 0);
+  testing::stop_server(server);
 }
 
 // The client words a command line it cannot parse as adom does (src/cli/parse_errors.h).

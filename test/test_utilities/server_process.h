@@ -74,6 +74,13 @@ inline int wait_exit(pid_t pid, double timeout_s, double& seconds) {
   }
 }
 
+/// Stops a spawned server with SIGTERM and expects it to exit 0 within 30 s.
+inline void stop_server(const Child& server) {
+  kill(server.pid, SIGTERM);
+  double seconds = 0.0;
+  EXPECT_EQ(wait_exit(server.pid, 30.0, seconds), 0);
+}
+
 /// CPU seconds (user + system) the process has used so far.
 inline double cpu_seconds(pid_t pid) {
   std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
