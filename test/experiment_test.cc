@@ -18,6 +18,7 @@
 #include "adom/io/proto.h"
 #include "adom/scene_io.h"
 #include "adom/v1/experiment.pb.h"
+#include "experiment/experiment_dir.h"
 #include "test_utilities/cli_run.h"
 
 namespace adom {
@@ -149,6 +150,21 @@ TEST_F(Experiment, TableMeansEqualMeansRecomputedFromTheCsv) {
         << name;  // the table prints 3 digits
     EXPECT_EQ(std::stoi(moved[c]), static_cast<int>(disturbed[name].size())) << name;
   }
+}
+
+// Every figure says which run made it (issue 34): its title's second line is the run.
+TEST_F(Experiment, EveryFigureNamesTheRunThatMadeIt) {
+  const std::string gp = read(fixture() + "/plots.gp");
+  const std::string caption = experiment_dir::run_caption(fixture_spec());
+  EXPECT_NE(caption.find("seed 11"), std::string::npos) << caption;
+  size_t titles = 0;
+  for (size_t at = gp.find("set title"); at != std::string::npos;
+       at = gp.find("set title", at + 1)) {
+    ++titles;
+    EXPECT_NE(gp.substr(at, gp.find('\n', at) - at).find(caption), std::string::npos)
+        << gp.substr(at, 200);
+  }
+  EXPECT_GE(titles, 2u);  // Fig. 6 and Fig. 7, in png and svg
 }
 
 TEST_F(Experiment, SameSeedTwiceGivesTheSameTable) {

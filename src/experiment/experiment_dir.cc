@@ -11,6 +11,7 @@
 
 #include "adom/io/proto.h"
 #include "adom/scene_io.h"
+#include "adom/version.h"
 
 namespace adom::experiment_dir {
 namespace fs = std::filesystem;
@@ -147,6 +148,12 @@ std::string experiment_difference(const v1::ExperimentManifest& a,
   const std::string first = report.substr(0, report.find('\n'));
   const size_t colon = first.find(": ");
   return colon == std::string::npos ? first : first.substr(colon + 2);
+}
+
+std::string run_caption(const ExperimentSpec& spec) {
+  return std::to_string(spec.piles) + " piles of " + std::to_string(spec.min_objects) + "-" +
+         std::to_string(spec.max_objects) + " boxes, seed " + std::to_string(spec.seed) + ", " +
+         spec.physics.engine + "; " + version_line();
 }
 
 Result<std::vector<ResultRow>> read_rows(const std::string& path) {

@@ -29,6 +29,10 @@ v1::PileOrigin pile_origin_of(const v1::ExperimentManifest& source);
 std::string experiment_difference(const v1::ExperimentManifest& a, const v1::ExperimentManifest& b);
 
 Result<std::vector<ResultRow>> read_rows(const std::string& path);
+
+/// The run a figure comes from, for its title: "500 piles of 5-25 boxes, seed 2013, mujoco;
+/// adom 0.2.0 (git 64d6dfe)".
+std::string run_caption(const ExperimentSpec& spec);
 /// Whether a pile's rows file reads as the spec's kind of rows (results or task steps).
 Result<bool> check_rows(const std::string& path, const ExperimentSpec& spec);
 /// From the rows files of `piles` in `dir`: results.csv, table1.md and the plots, or for a task

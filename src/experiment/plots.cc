@@ -11,6 +11,7 @@
 
 #include "adom/experiment.h"
 #include "adom/scene_io.h"
+#include "experiment/experiment_dir.h"
 
 namespace adom {
 namespace {
@@ -168,7 +169,8 @@ std::string script(const ExperimentSpec& spec, double fig6_floor,
     const std::string term =
         std::string(format) == "png" ? "pngcairo size 900,600" : "svg size 900,600";
     s += "set terminal " + term + "\nset output 'fig6." + format + "'\n";
-    s += "set title 'Fig. 6: mean individual dU against the number of piles'\n";
+    s += "set title \"Fig. 6: mean individual dU against the number of piles\\n" +
+         experiment_dir::run_caption(spec) + "\"\n";
     s += "set xlabel 'piles'\nset ylabel 'mean dU (J)'\nunset logscale\nset format x '%g'\n";
     if (fig6_floor > 0) {
       char range[64];
@@ -184,7 +186,8 @@ std::string script(const ExperimentSpec& spec, double fig6_floor,
       for (size_t i = 0; i < spec.selectors.size(); ++i) fig7_series.push_back(i);
       const std::string name = to_string(k);
       s += "set output 'fig7-" + name + "." + format + "'\n";
-      s += "set title 'Fig. 7: individual dU after one removal, " + name + " knowledge'\n";
+      s += "set title \"Fig. 7: individual dU after one removal, " + name + " knowledge\\n" +
+           experiment_dir::run_caption(spec) + "\"\n";
       char xlabel[96];  // the first bin's top edge, from the binning itself
       std::snprintf(xlabel, sizeof xlabel,
                     "set xlabel 'dU (J), log bins (first bin: dU < %.3g J)'\n", bin_edge(1));

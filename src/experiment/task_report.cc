@@ -9,6 +9,7 @@
 
 #include "adom/experiment.h"
 #include "adom/scene_io.h"
+#include "experiment/experiment_dir.h"
 
 namespace adom {
 namespace {
@@ -187,9 +188,8 @@ Result<bool> write_task_plots(const std::string& dir, const std::vector<TaskRow>
     gp += std::string("set terminal ") +
           (std::string(format) == "png" ? "pngcairo size 900,600" : "svg size 900,600") +
           "\nset output 'cumulative-dU." + format + "'\n";
-    gp += "set title '" + std::string(spec.task == Task::kRetrieve ? "Retrieval" : "Clearing") +
-          ": mean summed dU against the step (" + std::to_string(spec.piles) + " piles, seed " +
-          std::to_string(spec.seed) + ", " + spec.physics.engine + ")'\n";
+    gp += "set title \"" + std::string(spec.task == Task::kRetrieve ? "Retrieval" : "Clearing") +
+          ": mean summed dU against the step\\n" + experiment_dir::run_caption(spec) + "\"\n";
     gp += "set xlabel 'removals'\nset ylabel 'mean summed dU (J)'\nplot";
     for (size_t i = 0; i < series.size(); ++i)
       gp += std::string(i ? "," : "") + " 'cumulative-dU.dat' using 1:" + std::to_string(i + 2) +
