@@ -228,7 +228,8 @@ Status PileService::create_session(const CallEnd& end, const v1::CreateSessionRe
     PileSpec spec;
     CertifyPolicy certify;
     if (Status s = read_generator(req.generator(), spec, certify); !s.ok()) return s;
-    if (Status s = engine_builds(drop_boxes(spec), physics); !s.ok()) return s;
+    // generate_pile refuses engines (the drop engine's and the session's) that cannot model the
+    // pile before it simulates anything; the session reserved meanwhile is closed again.
     if (Status s = sessions_.reserve(backend, physics.engine, reserved); !s.ok()) return s;
     busy = std::unique_lock(reserved->busy, std::adopt_lock);
     reserved->idle_expiry = life;

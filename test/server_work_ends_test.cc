@@ -69,6 +69,14 @@ TEST(WorkEnds, PhysicsNoEngineCanRunIsRefusedWhenTheSessionIsMade) {
     EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT) << word;
     EXPECT_NE(s.error_message().find(word), std::string::npos) << s.error_message();
   }
+  // The same through a generator: refused before anything is simulated, and no session is left
+  // (one reserved for the pile is closed again).
+  v1::CreateSessionRequest generated = with_physics(pile, {{"fixed_step", 1e-300}});
+  generated.mutable_generator()->set_seed(3);
+  generated.mutable_generator()->set_objects(5);
+  const grpc::Status g = rpc(*server.stub, &Stub::CreateSession, generated, res);
+  EXPECT_EQ(g.error_code(), StatusCode::INVALID_ARGUMENT) << g.error_message();
+  EXPECT_NE(g.error_message().find("fixed_step"), std::string::npos) << g.error_message();
   v1::ListSessionsResponse list;
   ASSERT_TRUE(rpc(*server.stub, &Stub::ListSessions, v1::ListSessionsRequest{}, list).ok());
   EXPECT_EQ(list.sessions_size(), 0);
