@@ -210,10 +210,11 @@ Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& p
   // The drop engine runs with its own defaults: the pile's parameters are its engine's.
   const PhysicsParams dropper = handoff ? PhysicsParams{g.drop_engine, params.rest, {}} : params;
   {
+    // Without a hand-off the drop engine is the pile's: one start tells for both.
     const Scene dropped = drop_boxes(spec);
-    for (const auto& [p, role] :
-         {std::pair{&dropper, "the drop"}, std::pair{&params, "the pile's"}})
-      if (auto e = cannot_model(dropped, *p, role); !e.empty()) return Error{e};
+    if (auto e = cannot_model(dropped, dropper, "the drop"); !e.empty()) return Error{e};
+    if (handoff)
+      if (auto e = cannot_model(dropped, params, "the pile's"); !e.empty()) return Error{e};
   }
   bool stopped = false;
   const SettleMonitor watch = [&](const Simulation& sim) {
