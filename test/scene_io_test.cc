@@ -113,6 +113,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadCase{"malformed", R"({"objects": [ {"id": 1,)", "JSON"},
         BadCase{"not an object", "[1, 2]", "JSON"},
+        // Valid JSON whose number no double holds (the JSON reader's overflow once aborted).
+        BadCase{"overflowing number", one_box(R"({"x": 4e5327112, "y": 0.3, "z": 0.2})", kPose),
+                "JSON"},
         BadCase{"unknown field", one_box(kSize, kPose, R"(, "colour": "red")"), "colour"},
         BadCase{"missing size",
                 R"({"objects": [{"id": 1, "pose": )" + kPose + R"(, "density": 1}]})",

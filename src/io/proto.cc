@@ -306,6 +306,8 @@ Result<bool> parse_json(std::string_view json, google::protobuf::Message& msg) {
     const size_t cause = full.find(": ", full.find("parse error"));
     return Error{what + "line " + std::to_string(line) + ", column " + std::to_string(column) +
                  ": " + (cause == std::string::npos ? full : full.substr(cause + 2))};
+  } catch (const nlohmann::json::exception&) {
+    // Well-formed text nlohmann will not hold (a number beyond a double): protobuf's words stand.
   }
   const std::string message(status.message());
   return Error{what + message.substr(0, message.find('\n'))};
