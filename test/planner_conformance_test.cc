@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "adom/generator.h"
+#include "adom/observation.h"
 #include "adom/plugin_loader.h"
 #include "adom/task.h"
 #include "test_utilities/scenes.h"
@@ -128,6 +129,23 @@ TEST_P(PlannerConformance, AnswersAnEmptyObservationWithNothing) {
   const Scene empty;
   const Plan plan = planner->next({Observation{}, {}, &empty}, {});
   EXPECT_FALSE(plan.choice);
+}
+
+// A retrieval whose target no sensor sees yet (behind the boxes it does see): removing what is
+// seen is the way to it, however few boxes that is, and the planner must say which (lookahead
+// once searched past the last seen box, found no order that reached the target, and stopped).
+TEST_P(PlannerConformance, DigsTowardsATargetOutOfSight) {
+  Scene seen;
+  seen.boxes.push_back(aligned_box(2, {0.3, 0.3, 0.3}, 0, 0, 0));
+  seen.boxes.push_back(aligned_box(3, {0.3, 0.3, 0.3}, 1, 0, 0));
+  Scene truth = seen;
+  truth.boxes.push_back(aligned_box(9, {0.3, 0.3, 0.3}, -1, 0, 0));
+  const Observation obs = *observe(seen, {});
+  auto planner = make();
+  const Plan plan = planner->next({obs, {Task::kRetrieve, 9}, &truth}, {});
+  EXPECT_FALSE(plan.stopped) << plan.note;
+  ASSERT_TRUE(plan.choice) << plan.note;
+  EXPECT_TRUE(truth.find(*plan.choice)) << *plan.choice;
 }
 
 // The suite cannot pass by loading nothing: the example plug-in is in it.

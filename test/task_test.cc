@@ -255,6 +255,34 @@ TEST(Oracle, ShortcutsKeepItsVerdicts) {
   EXPECT_EQ(none, 2);
 }
 
+// A budget of rollouts ends the search as time does, but at the same place on every machine: an
+// order of 7 removals needs 7 rollouts at least, so 6 cannot find it; a budget it never reaches
+// finds what the unbounded search finds.
+TEST(Oracle, ABudgetOfRolloutsEndsTheSearchWhereverItRuns) {
+  PileSpec spec;
+  spec.seed = 30;  // an order without a collapse exists (above)
+  spec.objects = 7;
+  const Scene scene = generate_pile(spec, mujoco())->pile;
+  const Observation obs = *observe(scene, {});
+  const Plan unbounded = planner("oracle", {{"seconds", 600}})->next({obs, {}, &scene}, {});
+  ASSERT_EQ(unbounded.collapse_free, true);
+  const Plan ample =
+      planner("oracle", {{"seconds", 600}, {"rollouts", 100000}})->next({obs, {}, &scene}, {});
+  EXPECT_EQ(ample.collapse_free, true);
+  EXPECT_EQ(ample.choice, unbounded.choice);
+  EXPECT_EQ(ample.states, unbounded.states);
+  const Plan short_of_it =
+      planner("oracle", {{"seconds", 600}, {"rollouts", 6}})->next({obs, {}, &scene}, {});
+  EXPECT_FALSE(short_of_it.collapse_free.has_value());  // undecided
+  EXPECT_FALSE(short_of_it.stopped);
+  ASSERT_TRUE(short_of_it.choice);  // the gentlest removal, as when time runs out
+  EXPECT_NE(short_of_it.note.find("within its budget"), std::string::npos) << short_of_it.note;
+  const Plan again =
+      planner("oracle", {{"seconds", 600}, {"rollouts", 6}})->next({obs, {}, &scene}, {});
+  EXPECT_EQ(again.choice, short_of_it.choice);
+  EXPECT_EQ(again.states, short_of_it.states);
+}
+
 TEST(Planners, RefuseBadNamesParametersAndSelectors) {
   auto& r = default_planner_registry();
   const auto unknown = r.create({"greedyy", {}, {}});

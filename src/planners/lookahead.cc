@@ -7,8 +7,8 @@
 // `safe_rank`. An order is worse the more unsafe moves it predicts, then (retrieval) the more
 // removals it needs, then, move by move, the further down the selector's own preference its moves
 // are, then the more its unsafe moves' ranks sum to. The `width` best orders of each length are
-// extended, `depth` removals deep; an order ending in a state with no safe move counts one more
-// unsafe move (a dead end).
+// extended, `depth` removals deep, or until nothing observed is left to move; an order ending in a
+// state with no safe move counts one more unsafe move (a dead end).
 //
 // Statics cannot see a pile tip over, so with `verify` (on measured poses, not perceived ones) the
 // moves of the best order that the selector calls safe are simulated on the observed boxes (a
@@ -84,7 +84,11 @@ class Lookahead final : public Planner {
     // Each round verifies the best order, or marks one more move by its rollout: bounded.
     for (;;) {
       best = search(stop);
-      if (!best || stop.should_stop()) return stopped(plan);
+      if (stop.should_stop()) return stopped(plan);
+      if (!best) {  // no observed box the goal lets it move: say so, as a choice of nothing
+        plan.note = "no observed box to move towards the goal";
+        return plan;
+      }
       if (!simulate) break;
       if (!verify(*best, stop)) {
         if (stop.should_stop()) return stopped(plan);
@@ -132,14 +136,19 @@ class Lookahead final : public Planner {
         const State* s = state(o.removed, stop);
         if (!s) return std::nullopt;
         const Ids preference = preference_of(*s);
+        bool extended = false;
         for (const Rank& r : s->selection.ranks) {
           if (!relevant(*s, r.id)) continue;
+          extended = true;
           const int place = static_cast<int>(std::find(preference.begin(), preference.end(), r.id) -
                                              preference.begin());
           Order c = extend(o, *s, r, place);
           auto [it, fresh] = children.try_emplace(c.removed, c);
           if (!fresh && key(c) < key(it->second)) it->second = c;
         }
+        // Nothing seen is left to move (a retrieval whose target is out of sight behind what
+        // was seen): the order is as deep as observation lets a search go, a leaf, not lost.
+        if (!extended && !o.moves.empty()) ended.push_back(o);
       }
       std::vector<Order> sorted;
       for (auto& [removed, o] : children) sorted.push_back(std::move(o));

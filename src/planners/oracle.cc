@@ -9,8 +9,10 @@
 // from which no order exists are remembered; without, every state is the pile the rollouts
 // actually left (plain re-simulation, exponentially slower; the test compares their verdicts).
 // Retrieval searches only the boxes resting on the target, and the target once nothing does.
-// When no order is found (none exists, or not within `seconds`), the step takes the removal whose
-// rollout moves the other boxes least. docs/planners.md.
+// When no order is found (none exists, or not within `seconds` or `rollouts`), the step takes the
+// removal whose rollout moves the other boxes least. A wall-clock budget depends on the machine;
+// a budget of rollouts does not, so with it the oracle's answers repeat bit for bit.
+// docs/planners.md.
 
 #include <algorithm>
 #include <chrono>
@@ -29,6 +31,7 @@ namespace {
 
 struct OracleParams {
   double seconds = 20.0;
+  int rollouts = 0;  // the search's rollouts a step at most; 0: no bound but `seconds`
   bool subset_states = true;
   bool early_stop = true;
 };
@@ -56,6 +59,7 @@ class Oracle final : public Planner {
     const StopCondition search(deadline, [&] { return stop.should_stop(); });
     goal_ = in.goal;
     states_ = 0;
+    rollouts_run_ = 0;
     std::vector<int> path;
     const Found found = dfs(removed_from(truth), truth, path, search);
     plan.states = states_;
@@ -133,6 +137,13 @@ class Oracle final : public Planner {
     return ids;
   }
 
+  // A rollout of the search, counted against its budget: none left is a stop, as time out is.
+  Rollout searched_rollout(const Scene& state, int id, const StopCondition& stop) {
+    if (p_.rollouts > 0 && rollouts_run_ >= p_.rollouts) return {false, true, 0.0, {}};
+    ++rollouts_run_;
+    return rollout(state, id, p_.early_stop, stop);
+  }
+
   Rollout rollout(const Scene& state, int id, bool early_stop, const StopCondition& stop) const {
     planning::RemovalRollout r =
         planning::removal_rollout(state, id, physics_, early_stop ? kCollapseDU : INFINITY, stop);
@@ -154,14 +165,14 @@ class Oracle final : public Planner {
       if (p_.subset_states) {
         auto it = rollouts_.find({removed, id});
         if (it == rollouts_.end()) {
-          const Rollout r = rollout(state, id, p_.early_stop, stop);
+          const Rollout r = searched_rollout(state, id, stop);
           if (r.stopped) return Found::kUndecided;
           it = rollouts_.emplace(std::make_pair(removed, id), r.safe).first;
         }
         safe = it->second;
         if (safe) after = subset(next);
       } else {
-        Rollout r = rollout(state, id, p_.early_stop, stop);
+        Rollout r = searched_rollout(state, id, stop);
         if (r.stopped) return Found::kUndecided;
         safe = r.safe;
         after = std::move(r.after);
@@ -193,9 +204,10 @@ class Oracle final : public Planner {
         best = r.peak, plan.choice = id;
     }
     plan.safe = best <= kCollapseDU;
-    plan.note = std::string(found == Found::kNo ? "no order without a collapse exists"
-                                                : "no order without a collapse found in time") +
-                "; took the removal that moves the others least";
+    plan.note =
+        std::string(found == Found::kNo ? "no order without a collapse exists"
+                                        : "no order without a collapse found within its budget") +
+        "; took the removal that moves the others least";
     return plan;
   }
 
@@ -204,6 +216,7 @@ class Oracle final : public Planner {
   std::unique_ptr<Selector> statics_;
   Goal goal_;
   int states_ = 0;
+  int rollouts_run_ = 0;       // of this step's search
   std::optional<Scene> base_;  // the truth the states are subsets of
   std::map<std::pair<std::vector<int>, int>, bool> rollouts_;  // (state, removal) -> safe
   std::set<std::vector<int>> dead_;                            // states from which no order exists
@@ -223,6 +236,10 @@ void register_oracle(PlannerRegistry& registry) {
        "robot's planner)",
        traits,
        {{"seconds", "search time per step before it is called undecided", 20.0, 0.01, 3600.0},
+        {"rollouts",
+         "search rollouts per step before it is called undecided (0: no bound but seconds; a "
+         "bound here repeats on every machine, a time does not)",
+         0, 0, 1e7, ParamType::kInteger},
         {"subset_states",
          "1: a state is the set of boxes removed, posed as first seen, dead states remembered; 0: "
          "re-simulate every order from the pile its rollouts left",
@@ -235,7 +252,8 @@ void register_oracle(PlannerRegistry& registry) {
          auto statics = default_registry().create("sea", {}, {context.physics});
          if (!statics) return Error{statics.error()};
          return std::unique_ptr<Planner>(std::make_unique<Oracle>(
-             OracleParams{p.at("seconds"), p.at("subset_states") != 0.0, p.at("early_stop") != 0.0},
+             OracleParams{p.at("seconds"), static_cast<int>(p.at("rollouts")),
+                          p.at("subset_states") != 0.0, p.at("early_stop") != 0.0},
              context.physics, std::move(statics).value()));
        }});
 }
