@@ -19,6 +19,15 @@ const char* how(const LiftAttempt& a) {
 }
 
 int clear_session(Connection& c, const Options& o, const std::string& session, bool higher_wins) {
+  // A pile no removal can change (recorded frames and an arm that moves nothing) would re-pick
+  // what it "removed" until the frames ran out: refused before the first removal, as RunTask is.
+  v1::GetSceneRequest scene_req;
+  scene_req.set_session_id(session);
+  const auto scene = c.call<v1::GetSceneRequest, v1::GetSceneResponse>(
+      "GetScene", scene_req, &PileService::Stub::GetScene);
+  if (!scene.unchangeable().empty())
+    throw CallFailed{"clear",
+                     grpc::Status(grpc::StatusCode::FAILED_PRECONDITION, scene.unchangeable())};
   std::printf("session %s: clearing with %s (%s knowledge)\n", session.c_str(), o.selector.c_str(),
               o.knowledge.empty() ? "the session's default" : o.knowledge.c_str());
   double total = 0.0;

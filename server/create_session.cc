@@ -266,6 +266,7 @@ Status PileService::create_session(const CallEnd& end, const v1::CreateSessionRe
     {
       std::lock_guard lock(session->scene_mutex);
       session->scene = shown;
+      session->unchangeable = session->pile->unchangeable_reason();
     }
     session->generating = false;
     v1::WatchSessionResponse ready;

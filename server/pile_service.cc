@@ -371,6 +371,7 @@ Status PileService::GetScene(grpc::ServerContext* ctx, const v1::GetSceneRequest
     std::lock_guard lock(session->scene_mutex);
     *res->mutable_scene() = io::to_proto(session->scene);
     for (int id : session->removed) res->add_removed(id);
+    res->set_unchangeable(session->unchangeable);
     if (req->gltf()) {
       auto glb = io::scene_to_gltf(session->scene);
       if (!glb) return status_of(glb.failure());

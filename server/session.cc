@@ -67,6 +67,7 @@ grpc::Status SessionStore::add(std::unique_ptr<Pile> pile, Scene scene, v1::Back
   auto made = std::make_shared<Session>();
   made->backend = backend;
   made->engine = pile->physics().engine;
+  made->unchangeable = pile->unchangeable_reason();
   made->pile = std::move(pile);
   made->scene = std::move(scene);
   std::lock_guard lock(mutex_);

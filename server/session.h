@@ -42,6 +42,7 @@ struct Session {
   std::mutex scene_mutex;
   Scene scene;
   std::vector<int> removed;
+  std::string unchangeable;  // the pile's unchangeable_reason(), for GetScene's readers
   // Simulated s since the session began, its generation included: the one clock of its events.
   // It only moves on (advance_clock, publish), under the watchers' lock, so that every event of
   // every stream carries the clock as it stood when the event was sent, and none runs back.

@@ -41,6 +41,7 @@ class SessionPile final : public Pile {
   std::optional<Scene> truth() const override { return session_.pile->truth(); }
   const Frame* frame() const override { return session_.pile->frame(); }
   std::optional<CameraModel> camera() const override { return session_.pile->camera(); }
+  std::string unchangeable_reason() const override { return session_.pile->unchangeable_reason(); }
 
  private:
   Session& session_;

@@ -280,7 +280,8 @@ TEST(KinectCli, RecordAFakenectDumpThenPerceiveItThroughTheDriver) {
 }
 
 // A hardware session on the kinect driver, asked for by adom-client: the server sees the
-// replayed pile's three boxes and clears it with the replay arm.
+// replayed pile's three boxes; a clearing with the replay arm, which moves nothing, is refused
+// before its first removal (it once re-picked a "removed" box until the dump ran out).
 TEST(KinectServer, AClientsHardwareSessionSeesThePileThroughTheDriver) {
   const fs::path dir = replay("server");
   ASSERT_TRUE(write_text_file((dir / "markers.json").string(),
@@ -303,6 +304,10 @@ TEST(KinectServer, AClientsHardwareSessionSeesThePileThroughTheDriver) {
   for (size_t at = 0; (at = seen.out.find("\"visibleVertices\"", at)) != std::string::npos; ++at)
     ++boxes;
   EXPECT_EQ(boxes, 3) << seen.out;
+  const auto cleared = testing::run(client + "clear --session " + id);
+  EXPECT_EQ(cleared.code, 2) << cleared.out << cleared.err;
+  EXPECT_NE(cleared.err.find("arm moves nothing"), std::string::npos) << cleared.err;
+  EXPECT_EQ(cleared.out.find("step 1:"), std::string::npos) << cleared.out;
   const auto bad =
       testing::run(client +
                    "create --backend hardware --driver kinect --driver-param colour=red "

@@ -17,6 +17,7 @@
 #include "adom/render.h"
 #include "adom/rig.h"
 #include "adom/scene_io.h"
+#include "test_utilities/cli_run.h"
 #include "test_utilities/scenes.h"
 #include "test_utilities/server_process.h"
 #include "test_utilities/test_server.h"
@@ -147,32 +148,47 @@ TEST(Recordings, HeadersThatPromiseMoreThanTheIntrinsicsAreRefusedBeforeDecoding
   EXPECT_LT(testing::proc_status(server.child.pid, "VmHWM"), 300 * 1024) << "kB at the peak";
 }
 
-// A recording has no truth: a planner that reads it is refused (FAILED_PRECONDITION) before
-// anything is removed, and one that does not can still run there.
-TEST(Recordings, APlannerThatReadsTheTruthIsRefusedOnARecording) {
+// A recording has no truth, and its replay arm moves nothing: a planner that reads the truth is
+// refused, and so is any task, since the frame after a removal is the recording's next whatever
+// was chosen (a clearing once re-picked a box it had "removed" until the frames ran out). Both
+// are FAILED_PRECONDITION before anything is removed.
+TEST(Recordings, ATaskIsRefusedOnARecordingBeforeItsFirstRemoval) {
   Recordings r;
   Binary server({"--recordings-dir", r.root.string()});
   v1::CreateSessionResponse made;
   ASSERT_TRUE(rpc(*server.stub, &Stub::CreateSession, r.request("good"), made).ok());
-  v1::RunTaskRequest req;
-  req.set_session_id(made.session_id());
-  req.set_planner("oracle");
-  grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
-  auto reader = server.stub->RunTask(&ctx, req);
-  v1::RunTaskResponse m;
-  int steps = 0;
-  while (reader->Read(&m)) steps += m.has_step();
-  const grpc::Status s = reader->Finish();
-  EXPECT_EQ(s.error_code(), StatusCode::FAILED_PRECONDITION) << s.error_message();
-  EXPECT_NE(s.error_message().find("planner 'oracle' reads the truth"), std::string::npos)
-      << s.error_message();
-  EXPECT_EQ(steps, 0);
+  for (const auto& [planner, why] : {std::pair{"oracle", "planner 'oracle' reads the truth"},
+                                     std::pair{"greedy:okba", "arm moves nothing"}}) {
+    v1::RunTaskRequest req;
+    req.set_session_id(made.session_id());
+    req.set_planner(planner);
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+    auto reader = server.stub->RunTask(&ctx, req);
+    v1::RunTaskResponse m;
+    int steps = 0;
+    while (reader->Read(&m)) steps += m.has_step();
+    const grpc::Status s = reader->Finish();
+    EXPECT_EQ(s.error_code(), StatusCode::FAILED_PRECONDITION)
+        << planner << ": " << s.error_message();
+    EXPECT_NE(s.error_message().find(why), std::string::npos) << s.error_message();
+    EXPECT_EQ(steps, 0) << planner;
+  }
+  // adom-client clear (SelectObject and RemoveObject, no RunTask) gives the same answer, exit 2.
+  const auto cleared = testing::run(std::string(ADOM_CLIENT) +
+                                    " --server 127.0.0.1:" + std::to_string(server.child.port) +
+                                    " clear --session " + made.session_id());
+  EXPECT_EQ(cleared.code, 2) << cleared.out << cleared.err;
+  EXPECT_NE(cleared.err.find("FAILED_PRECONDITION"), std::string::npos) << cleared.err;
+  EXPECT_NE(cleared.err.find("arm moves nothing"), std::string::npos) << cleared.err;
+  EXPECT_EQ(cleared.out.find("step 1:"), std::string::npos) << cleared.out;
   v1::GetSceneRequest scene_req;
   scene_req.set_session_id(made.session_id());
   v1::GetSceneResponse scene;
   ASSERT_TRUE(rpc(*server.stub, &Stub::GetScene, scene_req, scene).ok());
   EXPECT_EQ(scene.scene().objects_size(), made.scene().objects_size());  // nothing removed
+  EXPECT_EQ(scene.removed_size(), 0);
+  EXPECT_NE(scene.unchangeable().find("arm moves nothing"), std::string::npos);
 }
 
 TEST(Recordings, AFrameOverTheSessionBudgetIsRefusedBeforeItIsRead) {

@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "adom/markers.h"
 #include "adom/metrics.h"
@@ -53,6 +54,9 @@ class Pile {
   virtual const Frame* frame() const { return nullptr; }
   /// The camera that took it (intrinsics and pose), for piles that have a camera.
   virtual std::optional<CameraModel> camera() const { return std::nullopt; }
+  /// Why no removal can change the pile as this backend sees it (empty: one can): a task, which
+  /// plans on what each removal did, is refused on such a pile before its first removal.
+  virtual std::string unchangeable_reason() const { return {}; }
 };
 
 std::unique_ptr<Pile> simulated_pile(Scene scene, PhysicsParams physics);

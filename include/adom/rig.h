@@ -26,6 +26,9 @@ class Arm {
   /// kUnavailable when the arm is gone, and changes nothing then.
   virtual Result<bool> remove(int id, const Eigen::Vector3d& approach,
                               const StopCondition& stop) = 0;
+  /// False for an arm that moves nothing (the replay arm of recorded frames): what the camera
+  /// shows after its removal is what was recorded, not what the removal did.
+  virtual bool moves_boxes() const { return true; }
 };
 
 /// The truth a simulated rig acts on: the pile and the physics its removals settle with.

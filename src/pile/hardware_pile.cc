@@ -7,6 +7,7 @@ namespace {
 class ReplayArm final : public Arm {
  public:
   Result<bool> remove(int, const Eigen::Vector3d&, const StopCondition&) override { return true; }
+  bool moves_boxes() const override { return false; }
 };
 
 class HardwarePile final : public Pile {
@@ -56,6 +57,12 @@ class HardwarePile final : public Pile {
   std::optional<Scene> truth() const override {
     if (!parts_.world) return std::nullopt;
     return parts_.world->scene;
+  }
+  std::string unchangeable_reason() const override {
+    if (parts_.arm->moves_boxes()) return {};
+    return "this session's arm moves nothing (it replays recorded frames): the frame after a "
+           "removal is the recording's next, whatever box was chosen, so a task cannot run on it "
+           "(observe, select and remove can; a rig with an arm that lifts boxes runs tasks)";
   }
 
   Result<Observation> observe(const ObserveOptions& options) override {

@@ -102,6 +102,8 @@ Result<TaskOutcome> run_task(Pile& pile, Planner& planner, const PlannerTraits& 
                              const TaskOptions& o, const StopCondition& stop,
                              const StepSink& sink) {
   if (auto e = invalid_task_reason(pile, o); !e.empty()) return Error{e};
+  if (auto e = pile.unchangeable_reason(); !e.empty())
+    return Error{e, ErrorCode::kFailedPrecondition};
   TaskOutcome out;
   int seen = 0;  // boxes the last observation saw
   auto end = [&](std::string reason, int left) {
