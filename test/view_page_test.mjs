@@ -29,6 +29,9 @@ run('remove', '--engine', 'mujoco', '--scene', join(work, 'pile.json'), '--objec
 run('view', '--scene', join(work, 'pile.json'), '--selector', 'kba', '--poses', join(work, 'poses.json'),
     '--out', join(work, 'pile.html'));
 const recording = JSON.parse(readFileSync(join(work, 'poses.json'), 'utf8'));
+// From behind box 1 and low, box 3 is hidden: partial knowledge does not rank it.
+run('view', '--scene', join(work, 'pile.json'), '--selector', 'kba', '--knowledge', 'partial',
+    '--viewpoint', '-3,0,1', '--out', join(work, 'unseen.html'));
 // A whole clearing, played back step by step.
 run('clear', '--engine', 'mujoco', '--scene', join(work, 'pile.json'), '--scenes', '--out',
     join(work, 'clear.json'));
@@ -74,6 +77,26 @@ try {
   const rgbOther = await page.evaluate((id) => { const p = window.adom.project(id); return window.adom.pixel(p.x, p.y); }, other);
   if (red(rgbOther)) fail(`box ${other} is red too: ${rgbOther}`);
 
+  // Boxes 2 and 3 are both free (2 pi sr): the one KBA did not pick is outlined as tied, and the
+  // legend names it.
+  const tiedSeen = await page.evaluate(() => ({ tied: window.adom.data && window.adom.tied,
+    legend: document.getElementById('legend').textContent }));
+  if (JSON.stringify(tiedSeen.tied) !== JSON.stringify([other])) fail(`tied with the pick: ${tiedSeen.tied}, not [${other}]`);
+  if (!tiedSeen.legend.includes(`tied with it, outlined: box ${other}`)) fail(`the legend does not name the tie: ${tiedSeen.legend}`);
+  // Every box's id is on the canvas without hovering: its tag, white with dark digits, above it.
+  for (const id of [1, 2, 3]) {
+    const around = await page.evaluate((id) => {
+      const p = window.adom.project(id, 'tag'), out = [];
+      for (let dx = -6; dx <= 6; dx += 2) for (let dy = -4; dy <= 4; dy += 2) out.push(window.adom.pixel(p.x + dx, p.y + dy));
+      return out;
+    }, id);
+    const white = around.some((c) => c.every((v) => v >= 250)), dark = around.some((c) => c.every((v) => v <= 160));
+    if (!white || !dark) fail(`box ${id}'s id tag is not drawn: ${JSON.stringify(around)}`);
+  }
+  // The playback names the box it removes.
+  await page.evaluate(() => window.adom.seek(0.5));
+  const clockText = await page.evaluate(() => document.getElementById('clock').textContent);
+  if (!clockText.startsWith('box 1 removed: ')) fail(`the playback's clock reads '${clockText}'`);
   await page.evaluate(() => window.adom.seek(1));
   const positions = await page.evaluate(() => window.adom.positions());
   const last = recording.frames[recording.frames.length - 1].scene.objects;
@@ -103,6 +126,18 @@ try {
   const atEnd = await played.evaluate(() => Object.keys(window.adom.positions()));
   if (atEnd.length) fail(`boxes ${atEnd} are still shown after the clearing`);
   console.log(`view page: a clearing of ${clearing.steps.length} steps plays back box by box`);
+
+  // A box the selector did not see is grey, neither a palette colour nor on the rank ramp.
+  const unseen = await browser.newPage();
+  unseen.on('pageerror', (e) => errors.push(String(e)));
+  await unseen.goto('file://' + join(work, 'unseen.html'));
+  await unseen.waitForFunction('window.adom && window.adom.ready', { timeout: 30000 });
+  if (errors.length) fail(errors.join('; '));
+  const grey = await unseen.evaluate(() => ({ ranked: Object.keys(window.adom.data.ranks),
+    rgb: (() => { const p = window.adom.project(3); return window.adom.pixel(p.x, p.y); })() }));
+  if (grey.ranked.includes('3')) fail(`box 3 was ranked from behind box 1: ${grey.ranked}`);
+  if (Math.max(...grey.rgb) - Math.min(...grey.rgb) > 24) fail(`the unseen box 3 is coloured ${grey.rgb}, not grey`);
+  console.log(`view page: the unseen box is grey (${grey.rgb}), the tie outlined, every id tagged`);
 
   const hostile = await browser.newPage();
   hostile.on('pageerror', (e) => errors.push(String(e)));
