@@ -96,6 +96,7 @@ add_library(adom
   statics/unheld_load.cc
   statics/input_check.cc
   metrics/disturbance.cc
+  metrics/pile_statistics.cc
   generator/random.cc
   generator/pile_generator.cc
   observe/observe.cc
@@ -174,7 +175,7 @@ target_include_directories(adom_physics_options PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(adom_physics_options PUBLIC adom CLI11::CLI11)
 
 add_executable(adom_cli cli/main.cc cli/experiment_command.cc cli/rig_commands.cc
-                        cli/view_command.cc
+                        cli/view_command.cc cli/pile_stats_command.cc
                         cli/camera_option.cc cli/task_commands.cc)
 set_target_properties(adom_cli PROPERTIES OUTPUT_NAME adom)
 target_link_libraries(adom_cli PRIVATE adom adom_physics_options CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(adom_tests
   scene_io_test.cc
   contacts_test.cc
+  pile_statistics_test.cc
   engine_conformance_test.cc
   generator_test.cc
   handoff_test.cc

@@ -25,6 +25,7 @@
 #include "cli/input_warning.h"
 #include "cli/parse_errors.h"
 #include "cli/physics_options.h"
+#include "cli/pile_stats_command.h"
 #include "cli/progress.h"
 #include "cli/rig_commands.h"
 #include "cli/task_commands.h"
@@ -201,6 +202,8 @@ int main(int argc, char** argv) {
   adom::cli::add_rig_commands(app, rig);
   adom::cli::ViewCommand view;
   adom::cli::add_view_command(app, view);
+  adom::cli::PileStatsCommand pile_stats;
+  adom::cli::add_pile_stats_command(app, pile_stats);
   adom::cli::TaskCommands tasks;
   adom::cli::add_task_commands(app, tasks, physics_options);
 
@@ -301,6 +304,8 @@ int main(int argc, char** argv) {
           adom::io::to_proto(selector_name, looked.observation, looked.selection, unknown_cells);
       result.set_input_at_rest(at_rest);
       write_or_print("", select_json(result));
+    } else if (pile_stats.run->parsed()) {
+      return adom::cli::run_pile_stats_command(pile_stats);
     } else if (view.run->parsed()) {
       view.strict = strict;
       return adom::cli::run_view_command(view, physics);
