@@ -34,6 +34,19 @@ fail() { echo "tasks-vs-oracle: FAILED: $1"; exit 1; }
 grep -q '^2 piles (1..2)\. .*exists in 1, none exists in 1, undecided in 0\.$' <<<"$out" || fail "the verdicts"
 grep -qF '| oracle (reads the truth) | - | 1 | 0 | 0 | 1.88 | 1 | 4 |' <<<"$out" || fail "the oracle's row"
 grep -qF '| greedy:kba | full | 2 | +1 | 1 | 3.62 | 1.93 | 0.667 |' <<<"$out" || fail "the planner's row"
+# A second run's planner, and the piles where the oracle beats greedy:kba by > 1 J summed (pile 1:
+# 0.75 against 2.75 J; pile 2: 3 against 4.5 J), where lookahead is gentler too only in pile 2.
+cat >"$work/lookahead.csv" <<CSV
+$header
+1,11,2,lookahead,full,,1,5,1,,0.5,0,1,2,2.5,0,1,1,0,0,
+1,11,2,lookahead,full,,2,6,1,,0.5,0,1,0,0,0,0,1,1,0,
+2,22,1,lookahead,full,,1,7,1,,1,0,1,0.5,0.5,0,0,1,0,0,
+CSV
+two=$("$script" "$work/oracle.csv" "$work/planner.csv" "$work/lookahead.csv" --against greedy:kba)
+echo "$two"
+grep -qF '| lookahead | full | 1 | +0 | 1 | 1.5 | 0.80 | 0.667 |' <<<"$two" || fail "the second run's row"
+grep -qF 'full: the oracle is gentler than greedy:kba (by > 1 J summed) in 2 piles: 1, 2.' <<<"$two" || fail "the piles the oracle is gentler in"
+grep -qF -- '- lookahead: gentler than greedy:kba there too in 1 of 2' <<<"$two" || fail "lookahead's count"
 # Piles that are not the same (another seed) are refused.
 sed -i 's/^2,22,/2,23,/' "$work/planner.csv"
 if "$script" "$work/oracle.csv" "$work/planner.csv" 2>"$work/err"; then fail "accepted other piles"; fi
