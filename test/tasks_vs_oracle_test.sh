@@ -19,10 +19,10 @@ $header
 CSV
 cat >"$work/planner.csv" <<CSV
 $header
-1,11,2,greedy:kba,full,,1,6,1,,0.5,0,1,2.5,2.75,0,1,1,0,0,
+1,11,2,greedy:kba,full,,1,6,1,,0.5,0,1,2.5,2.75,0.1,1,1,0,0,
 1,11,2,greedy:kba,full,,2,5,1,,0.5,0,1,0,0,0,0,1,0,0,
 1,11,2,greedy:kba,full,,3,,1,,0,0,1,0,0,0,0,1,1,0,
-2,22,1,greedy:kba,full,,1,7,1,,1,0,1,4,4.5,0,0,1,0,0,
+2,22,1,greedy:kba,full,,1,7,1,,1,0,1,4,4.5,0.2,0,1,0,0,
 2,22,1,greedy:kba,full,,2,,1,,0,0,1,0,0,0,0,1,1,0,
 3,33,1,greedy:kba,full,,1,9,1,,1,0,1,0,0,0,0,1,0,0,
 CSV
@@ -30,10 +30,11 @@ out=$("$script" "$work/oracle.csv" "$work/planner.csv")
 echo "$out"
 fail() { echo "tasks-vs-oracle: FAILED: $1"; exit 1; }
 # Pile 3 is the planner's only: 2 piles compared. Oracle: summed dU (0.75 + 3) / 2 = 1.875 J,
-# 1 pile with a collapse, 4 s a step; the planner: (2.75 + 4.5) / 2 = 3.625 J, ratio 1.93.
+# 1 pile with a collapse, 1.5 removals, 4 s a step; the planner: (2.75 + 4.5) / 2 = 3.625 J,
+# ratio 1.93, summed dS (0.1 + 0.2) / 2 = 0.15 m.
 grep -q '^2 piles (1..2)\. .*exists in 1, none exists in 1, undecided in 0\.$' <<<"$out" || fail "the verdicts"
-grep -qF '| oracle (reads the truth) | - | 1 | 0 | 0 | 1.88 | 1 | 4 |' <<<"$out" || fail "the oracle's row"
-grep -qF '| greedy:kba | full | 2 | +1 | 1 | 3.62 | 1.93 | 0.667 |' <<<"$out" || fail "the planner's row"
+grep -qF '| oracle (reads the truth) | - | 1 | 0 | 0 | 1.88 | 1 | 0 | 1.5 | 4 |' <<<"$out" || fail "the oracle's row"
+grep -qF '| greedy:kba | full | 2 | +1 | 1 | 3.62 | 1.93 | 0.15 | 1.5 | 0.667 |' <<<"$out" || fail "the planner's row"
 # A second run's planner, and the piles where the oracle beats greedy:kba by > 1 J summed (pile 1:
 # 0.75 against 2.75 J; pile 2: 3 against 4.5 J), where lookahead is gentler too only in pile 2.
 cat >"$work/lookahead.csv" <<CSV
@@ -44,7 +45,7 @@ $header
 CSV
 two=$("$script" "$work/oracle.csv" "$work/planner.csv" "$work/lookahead.csv" --against greedy:kba)
 echo "$two"
-grep -qF '| lookahead | full | 1 | +0 | 1 | 1.5 | 0.80 | 0.667 |' <<<"$two" || fail "the second run's row"
+grep -qF '| lookahead | full | 1 | +0 | 1 | 1.5 | 0.80 | 0 | 1.5 | 0.667 |' <<<"$two" || fail "the second run's row"
 grep -qF 'full: the oracle is gentler than greedy:kba (by > 1 J summed) in 2 piles: 1, 2.' <<<"$two" || fail "the piles the oracle is gentler in"
 grep -qF -- '- lookahead: gentler than greedy:kba there too in 1 of 2' <<<"$two" || fail "lookahead's count"
 # Piles that are not the same (another seed) are refused.
