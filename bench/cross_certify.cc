@@ -37,7 +37,10 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  const adom::CertifyPolicy policy;
+  // The generators' own piles, as they would be without another engine's certificate: the
+  // disagreement that certificate is there to catch.
+  adom::CertifyPolicy policy;
+  policy.other_engines = std::vector<std::string>{};
 
   for (const std::string& generator : generators) {
     std::vector<Checked> checked(static_cast<size_t>(piles));
@@ -48,7 +51,7 @@ int main(int argc, char** argv) {
         spec.seed = static_cast<uint64_t>(first_seed + i);
         adom::PhysicsParams physics;
         physics.engine = generator;
-        const auto g = adom::generate_pile(spec, physics);
+        const auto g = adom::generate_pile(spec, physics, policy);
         if (!g) continue;
         Checked& c = checked[static_cast<size_t>(i)];
         c.generated = true;

@@ -33,7 +33,8 @@ Status PileService::read_physics(const v1::CreateSessionRequest& req,
 
 Status PileService::read_generator(const v1::GeneratorSpec& g, PileSpec& spec,
                                    CertifyPolicy& certify) const {
-  certify.other_engines.assign(g.certify_engines().begin(), g.certify_engines().end());
+  certify.other_engines =
+      certify_engines_named({g.certify_engines().begin(), g.certify_engines().end()});
   certify.drop_engine = g.drop_engine();
   if (auto e = certify.invalid_reason(); !e.empty()) return invalid("generator: " + e);
   spec.seed = g.seed();

@@ -241,13 +241,20 @@ TEST(Cli, GenerateAndRemoveReportWhereTheTimeWent) {
   for (const v1::PhysicsPhase& p : generated.phases()) {
     EXPECT_GT(p.work(), 0) << p.name();
     EXPECT_GT(p.seconds(), 0.0) << p.name();
-    if (p.name() != "certify") settling += p.simulated_time();
+    if (p.name().rfind("certify", 0) != 0) settling += p.simulated_time();
   }
   EXPECT_NEAR(settling, generated.settle_time(), 1e-9);
-  const v1::PhysicsPhase& last = generated.phases(generated.phases_size() - 1);
-  EXPECT_EQ(last.name(), "certify");
-  EXPECT_NEAR(last.simulated_time(), 1.0, 0.011);
-  for (const v1::PhysicsPhase& p : generated.phases()) EXPECT_EQ(p.engine(), "mujoco") << p.name();
+  // mujoco's certificate, then ode's (one other engine certifies by default), each 1 s.
+  ASSERT_GE(generated.phases_size(), 4);
+  const v1::PhysicsPhase& own = generated.phases(generated.phases_size() - 2);
+  const v1::PhysicsPhase& other = generated.phases(generated.phases_size() - 1);
+  EXPECT_EQ(own.name(), "certify");
+  EXPECT_NEAR(own.simulated_time(), 1.0, 0.011);
+  EXPECT_EQ(other.name(), "certify:ode");
+  EXPECT_EQ(other.engine(), "ode");
+  EXPECT_NEAR(other.simulated_time(), 1.0, 0.011);
+  for (const v1::PhysicsPhase& p : generated.phases())
+    if (p.name() != "certify:ode") EXPECT_EQ(p.engine(), "mujoco") << p.name();
   EXPECT_EQ(generated.drop_engine(), "mujoco");
   EXPECT_EQ(generated.handoff_drift(), 0.0);
 
@@ -314,6 +321,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "unknown physics engine 'bullet'"},
         BadArgs{"unknown_certify_engine", "generate --objects 5 --certify-engines mujoco,bullet", 2,
                 "--certify-engines: unknown engine 'bullet' to certify with"},
+        BadArgs{"none_among_certify_engines", "generate --objects 5 --certify-engines none,ode", 2,
+                "--certify-engines: 'none' (no other engine certifies) cannot be named with"},
         BadArgs{"misspelt_flag", "generate --seeed 7", 2,
                 "adom generate: no option '--seeed' (did you mean '--seed'?)"},
         BadArgs{"misspelt_required_flag", "select --secne x.json --selector kba", 2,

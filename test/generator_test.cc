@@ -162,7 +162,9 @@ TEST(Generator, ADrawAnotherEngineRejectsIsRedrawn) {
   PhysicsParams loose;
   loose.engine = "ode";
   loose.config["iterations"] = 50;
-  const auto alone = generate_pile(spec, loose);
+  CertifyPolicy none;
+  none.other_engines = std::vector<std::string>{};
+  const auto alone = generate_pile(spec, loose, none);
   ASSERT_TRUE(alone) << alone.error();
   ASSERT_FALSE(static_equilibrium(alone->pile).balanced()) << "the case needs a bad pile";
 
@@ -184,6 +186,49 @@ TEST(Generator, ADrawAnotherEngineRejectsIsRedrawn) {
   auto sim = std::move(start_simulation(g->pile, mujoco)).value();
   sim->advance(2.0);
   EXPECT_LT(max_drift(g->pile, sim->scene()).distance, policy.other_drift);
+
+  // By default mujoco certifies an ode pile: the same redraws, the same pile.
+  const auto by_default = generate_pile(spec, loose);
+  ASSERT_TRUE(by_default) << by_default.error();
+  EXPECT_EQ(by_default->engine_rejections, g->engine_rejections);
+  EXPECT_EQ(scene_to_json(by_default->pile), scene_to_json(g->pile));
+}
+
+// One engine besides the pile's own certifies it unless the user says otherwise: a pile then
+// stands in two contact models. Where the other engine accepts the draw the pile is the one a
+// single engine makes (a certificate only filters), with the other's certificate in its phases.
+TEST(Generator, OneOtherEngineCertifiesByDefault) {
+  using Engines = std::vector<std::string>;
+  EXPECT_EQ(default_certify_engines("mujoco", "mujoco"), Engines{"ode"});
+  EXPECT_EQ(default_certify_engines("ode", "ode"), Engines{"mujoco"});
+  EXPECT_EQ(default_certify_engines("simbody", "simbody"), Engines{"mujoco"});
+  EXPECT_EQ(default_certify_engines("simbody", "mujoco"), Engines{});  // the hand-off's own
+  EXPECT_FALSE(certify_engines_named({}));
+  EXPECT_EQ(certify_engines_named({"none"}), Engines{});
+  EXPECT_EQ(certify_engines_named({"ode", "simbody"}), (Engines{"ode", "simbody"}));
+  CertifyPolicy mixed;
+  mixed.other_engines = certify_engines_named({"none", "ode"});
+  EXPECT_NE(mixed.invalid_reason().find("'none'"), std::string::npos) << mixed.invalid_reason();
+
+  PileSpec spec;
+  spec.seed = 3;
+  spec.objects = 6;
+  PhysicsParams mujoco;
+  mujoco.engine = "mujoco";
+  const auto g = generate_pile(spec, mujoco);
+  ASSERT_TRUE(g) << g.error();
+  const auto ode_checks = std::count_if(g->phases.begin(), g->phases.end(), [](auto& p) {
+    return p.name == "certify:ode" && p.engine == "ode";
+  });
+  EXPECT_EQ(ode_checks, g->redraws + 1);
+  CertifyPolicy none;
+  none.other_engines = certify_engines_named({"none"});
+  const auto alone = generate_pile(spec, mujoco, none);
+  ASSERT_TRUE(alone) << alone.error();
+  EXPECT_FALSE(std::any_of(alone->phases.begin(), alone->phases.end(),
+                           [](auto& p) { return p.name.rfind("certify:", 0) == 0; }));
+  ASSERT_EQ(g->engine_rejections, 0) << "the case needs a draw ode accepts";
+  EXPECT_EQ(scene_to_json(g->pile), scene_to_json(alone->pile));
 }
 
 TEST(Generator, BadSpecsAreRefused) {

@@ -158,6 +158,16 @@ TEST(Server, ASessionRunsOnTheEngineItAsksForAndBadPhysicsIsRefused) {
   EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(s.error_message().find("unknown engine 'bullet' to certify with"), std::string::npos)
       << s.error_message();
+  // The same mistake as `adom generate --certify-engines none,ode`, the same sentence.
+  bad.mutable_generator()->clear_certify_engines();
+  bad.mutable_generator()->add_certify_engines("none");
+  bad.mutable_generator()->add_certify_engines("ode");
+  const grpc::Status none = rpc(*t.stub, &Stub::CreateSession, bad, res);
+  EXPECT_EQ(none.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(none.error_message().find(
+                "generator: 'none' (no other engine certifies) cannot be named with"),
+            std::string::npos)
+      << none.error_message();
   bad.mutable_generator()->clear_certify_engines();
   bad.mutable_generator()->set_drop_engine("bullet");
   const grpc::Status drop = rpc(*t.stub, &Stub::CreateSession, bad, res);

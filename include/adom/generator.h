@@ -4,6 +4,9 @@
 // bounded region, settled, then left standing on their own. docs/generator.md has the details.
 
 #include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "adom/physics.h"
 #include "adom/result.h"
@@ -57,7 +60,8 @@ struct CertifyPolicy {
   /// Engines that must certify the pile too, each started fresh from it with its own default
   /// parameters and the same rest criteria but other_drift (docs/physics.md, "Certified by every
   /// engine"). A draw one of them rejects is redrawn: it stands in one engine, falls in another.
-  std::vector<std::string> other_engines;
+  /// Unset: default_certify_engines; empty: none.
+  std::optional<std::vector<std::string>> other_engines;
   /// m: the certify_drift of the other engines. Another contact model sinks a pile by fractions
   /// of a millimetre and tilts a tall stack by 1-2 mm; a fall is centimetres.
   double other_drift = 0.01;
@@ -71,7 +75,21 @@ struct CertifyPolicy {
   std::string invalid_reason() const;
   /// drop_engine, or the default for a pile of `engine`.
   std::string drop_engine_for(const std::string& engine) const;
+  /// other_engines, or the default for a pile of `engine`.
+  std::vector<std::string> other_engines_for(const std::string& engine) const;
 };
+
+/// The engines that certify a pile of `engine` dropped in `drop_engine` unless told otherwise:
+/// one engine besides its own, so that every pile stands in two contact models. A hand-off's
+/// drop engine certifies it already (none more); otherwise ode for a mujoco pile, mujoco for the
+/// others. docs/physics.md, "Certified by every engine".
+std::vector<std::string> default_certify_engines(const std::string& engine,
+                                                 const std::string& drop_engine);
+
+/// The engines to certify with as a user names them (`--certify-engines`, GeneratorSpec):
+/// nothing named is the default (unset), the one word "none" is none.
+std::optional<std::vector<std::string>> certify_engines_named(
+    const std::vector<std::string>& named);
 
 /// `engine`'s certificate (its default parameters, `rest` with certify_drift = policy.other_drift)
 /// of a pile another engine made.

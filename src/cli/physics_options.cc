@@ -33,14 +33,16 @@ void add_generation_options(CLI::App* cmd, GenerationOptions& options) {
                   "own engine otherwise; docs/generator.md)");
   cmd->add_option("--certify-engines", options.certify_engines,
                   "engines that must also certify each generated pile at rest, each started "
-                  "fresh from it (e.g. simbody,mujoco,ode); a pile one rejects is redrawn")
+                  "fresh from it (e.g. simbody,mujoco,ode), or none; a pile one rejects is "
+                  "redrawn (default: one other engine, ode for a mujoco pile, mujoco for the "
+                  "others, the drop engine of a hand-off; docs/physics.md)")
       ->delimiter(',');
 }
 
 CertifyPolicy certify_policy_from(const GenerationOptions& options) {
   CertifyPolicy policy;
   policy.drop_engine = options.drop_engine;
-  policy.other_engines = options.certify_engines;
+  policy.other_engines = certify_engines_named(options.certify_engines);
   if (auto e = policy.invalid_reason(); !e.empty())
     throw BadInput{(policy.drop_engine.empty() || engine_registry().find(policy.drop_engine)
                         ? "--certify-engines: "

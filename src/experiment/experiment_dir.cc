@@ -66,7 +66,11 @@ v1::ExperimentManifest manifest_of(const ExperimentSpec& spec) {
   m.set_shards(spec.shards);
   m.set_engine(spec.physics.engine);
   m.set_piles_from(spec.piles_from);
-  for (const std::string& e : spec.certify.other_engines) m.add_certify_engines(e);
+  // The engines resolved, for piles this run generates: an empty list in a manifest is none (as
+  // in those written before one other engine certified by default).
+  if (spec.piles_from.empty())
+    for (const std::string& e : spec.certify.other_engines_for(spec.physics.engine))
+      m.add_certify_engines(e);
   if (const std::string drop = spec.certify.drop_engine_for(spec.physics.engine);
       spec.piles_from.empty() && drop != spec.physics.engine)
     m.set_drop_engine(drop);
@@ -125,7 +129,8 @@ ExperimentSpec spec_of(const v1::ExperimentManifest& m) {
   spec.views = std::max(1, m.views());
   spec.refine_poses = m.refine_poses();
   spec.physics.engine = m.engine();
-  spec.certify.other_engines.assign(m.certify_engines().begin(), m.certify_engines().end());
+  spec.certify.other_engines =
+      std::vector<std::string>(m.certify_engines().begin(), m.certify_engines().end());
   spec.certify.drop_engine = m.drop_engine().empty() ? m.engine() : m.drop_engine();
   spec.depth_noise = m.depth_noise();
   if (!m.task().empty()) {

@@ -112,14 +112,34 @@ std::string CertifyPolicy::invalid_reason() const {
   if (!(other_drift > 0.0 && other_drift <= 1.0)) return "other_drift must be in (0, 1] m";
   if (!drop_engine.empty() && !engine_registry().find(drop_engine))
     return "unknown drop engine '" + drop_engine + "' (adom engines lists them)";
-  for (const std::string& e : other_engines)
+  for (const std::string& e : other_engines.value_or(std::vector<std::string>{})) {
+    if (e == "none") return "'none' (no other engine certifies) cannot be named with other engines";
     if (!engine_registry().find(e))
       return "unknown engine '" + e + "' to certify with (adom engines lists them)";
+  }
   return "";
 }
 
 std::string CertifyPolicy::drop_engine_for(const std::string& engine) const {
   return drop_engine.empty() ? default_drop_engine(engine) : drop_engine;
+}
+
+std::vector<std::string> CertifyPolicy::other_engines_for(const std::string& engine) const {
+  if (other_engines) return *other_engines;
+  return default_certify_engines(engine, drop_engine_for(engine));
+}
+
+std::vector<std::string> default_certify_engines(const std::string& engine,
+                                                 const std::string& drop_engine) {
+  if (drop_engine != engine) return {};
+  return {engine == "mujoco" ? "ode" : "mujoco"};
+}
+
+std::optional<std::vector<std::string>> certify_engines_named(
+    const std::vector<std::string>& named) {
+  if (named.empty()) return std::nullopt;
+  if (named.size() == 1 && named.front() == "none") return std::vector<std::string>{};
+  return named;
 }
 
 RestCertificate certify_in_other_engine(const Scene& pile, const std::string& engine,
@@ -137,7 +157,7 @@ namespace {
 std::vector<std::string> other_certifiers(const CertifyPolicy& policy, const std::string& own,
                                           const std::string& drop) {
   std::vector<std::string> engines;
-  for (const std::string& e : policy.other_engines)
+  for (const std::string& e : policy.other_engines_for(own))
     if (e != own && std::find(engines.begin(), engines.end(), e) == engines.end())
       engines.push_back(e);
   if (drop != own && std::find(engines.begin(), engines.end(), drop) == engines.end())
