@@ -41,6 +41,7 @@ TEST(PileStatistics, OfAHandBuiltPile) {
   EXPECT_DOUBLE_EQ(s.contacts_per_box, 6.0 / 4.0);  // 1, 2: ground and 3; 3: 1 and 2; 4: none
   EXPECT_DOUBLE_EQ(s.on_several_boxes, 1.0 / 4.0);  // the slab
   EXPECT_DOUBLE_EQ(s.leaning, 1.0 / 4.0);           // box 4 only
+  EXPECT_EQ(s.unbalanced, 1.0);                     // box 4 floats: nothing holds it
 }
 
 TEST(PileStatistics, OfASetAreMeansWithTheirStandardErrors) {
@@ -52,6 +53,7 @@ TEST(PileStatistics, OfASetAreMeansWithTheirStandardErrors) {
   EXPECT_DOUBLE_EQ(s.standard_error.boxes, 1.5);  // sqrt(((4 - 2.5)^2 + (1 - 2.5)^2) / 1 / 2)
   EXPECT_DOUBLE_EQ(s.mean.contacts_per_box, (1.5 + 1.0) / 2);
   EXPECT_DOUBLE_EQ(s.mean.leaning, 0.125);
+  EXPECT_DOUBLE_EQ(s.mean.unbalanced, 0.5);  // the floating box's pile, not the box on the ground
 }
 
 TEST(PileStatistics, AFolderIsReadWholeOrRefusedByName) {
@@ -62,7 +64,7 @@ TEST(PileStatistics, AFolderIsReadWholeOrRefusedByName) {
   EXPECT_EQ(ok.code, 0) << ok.err;
   EXPECT_NE(ok.out.find("| " + dir.string() +
                         " | 1 | 4.00 ± 0.00 | 1.128 ± 0.000 | 1.50 ± 0.00 | "
-                        "0.250 ± 0.000 | 0.250 ± 0.000 |"),
+                        "0.250 ± 0.000 | 0.250 ± 0.000 | 1.000 ± 0.000 |"),
             std::string::npos)
       << ok.out;
   ASSERT_TRUE(write_text_file((dir / "pile-2.json").string(), "{\"objects\": ["));

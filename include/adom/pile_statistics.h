@@ -2,7 +2,8 @@
 #pragma once
 // What a pile looks like, in the figures that say whether two ways of making piles draw the same
 // distribution (issue 33: hand-off piles against piles dropped in Simbody): its size, its height,
-// how many bodies each box touches, how many boxes rest on more than one box, how many lean.
+// how many bodies each box touches, how many boxes rest on more than one box, how many lean, and
+// whether the statics check finds a box nothing can hold.
 // docs/generator.md, "Comparing pile sets".
 
 #include <string>
@@ -25,6 +26,9 @@ struct PileStatistics {
   double contacts_per_box = 0.0;  // distinct bodies (boxes, ground, walls) each box touches
   double on_several_boxes = 0.0;  // share of boxes supported by two boxes or more
   double leaning = 0.0;           // share of boxes tilted more than kLeanDegrees
+  /// 1 when the static input check (check_input) finds a box that what it touches cannot hold,
+  /// else 0: over a set, the share of piles it flags, though each was certified at rest.
+  double unbalanced = 0.0;
 };
 
 PileStatistics pile_statistics(const Scene& scene);

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "adom/contacts.h"
+#include "adom/input_check.h"
 #include "adom/scene_io.h"
 
 namespace adom {
@@ -37,6 +38,7 @@ PileStatistics pile_statistics(const Scene& scene) {
   s.contacts_per_box = touched / n;
   s.on_several_boxes = on_several / n;
   s.leaning = leaning / n;
+  s.unbalanced = check_input(scene).balanced ? 0.0 : 1.0;
   return s;
 }
 
@@ -51,7 +53,7 @@ PileSetStatistics pile_set_statistics(std::string name, const std::vector<Scene>
   const double n = static_cast<double>(each.size());
   for (auto field :
        {&PileStatistics::boxes, &PileStatistics::height, &PileStatistics::contacts_per_box,
-        &PileStatistics::on_several_boxes, &PileStatistics::leaning}) {
+        &PileStatistics::on_several_boxes, &PileStatistics::leaning, &PileStatistics::unbalanced}) {
     double sum = 0.0, ss = 0.0;
     for (const PileStatistics& e : each) sum += e.*field;
     const double mean = sum / n;
