@@ -57,6 +57,7 @@ TEST(HandOff, DroppingInThePilesOwnEngineGivesThePileOfBefore) {
   spec.objects = 6;
   CertifyPolicy own;
   own.drop_engine = "simbody";
+  own.other_engines = std::vector<std::string>{};  // as before: no other engine certifies
   const auto g = generate_pile(spec, PhysicsParams{}, own);
   ASSERT_TRUE(g) << g.error();
   EXPECT_EQ(g->drop_engine, "simbody");
