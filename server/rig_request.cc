@@ -61,6 +61,7 @@ Result<std::unique_ptr<Pile>> rig_pile(const v1::Rig& rig, std::optional<Scene> 
   if (rig.has_inflate()) parts.perception.inflate = rig.inflate();
   if (rig.has_contact_tolerance()) parts.perception.contact_tolerance = rig.contact_tolerance();
   parts.perception.refine_poses = rig.refine_poses();
+  if (rig.has_uncertainty_pixels()) parts.perception.uncertainty_pixels = rig.uncertainty_pixels();
   if (auto e = parts.perception.invalid_reason(); !e.empty()) return Error{"rig: " + e};
   if (rig.has_simulated()) {
     if (!truth) return Error{"a simulated rig needs a pile: give a generator spec or a scene"};

@@ -490,5 +490,27 @@ TEST(TaskExperiment, TwoShardsMergedEqualOneRun) {
   EXPECT_EQ(adom("experiment --task clear --planners nope --out " + fresh_dir("x")).code, 2);
 }
 
+// `--uncertainty-pixels`: the default is not written (manifests before it read as the default),
+// an explicit 0 survives the JSON, and a run with another reading is another experiment.
+TEST(ExperimentManifestFields, UncertaintyPixelsRoundTrips) {
+  using experiment_dir::experiment_difference;
+  using experiment_dir::manifest_of;
+  using experiment_dir::spec_of;
+  ExperimentSpec spec = fixture_spec();
+  const v1::ExperimentManifest plain = manifest_of(spec);
+  EXPECT_FALSE(plain.has_uncertainty_pixels());
+  EXPECT_EQ(spec_of(plain).uncertainty_pixels, kDefaultUncertaintyPixels);
+  spec.uncertainty_pixels = 0.0;
+  v1::ExperimentManifest exact;
+  ASSERT_TRUE(io::parse_json(io::to_json(manifest_of(spec)), exact));
+  ASSERT_TRUE(exact.has_uncertainty_pixels());
+  EXPECT_EQ(spec_of(exact).uncertainty_pixels, 0.0);
+  EXPECT_NE(experiment_difference(plain, exact).find("uncertainty_pixels"), std::string::npos)
+      << experiment_difference(plain, exact);
+  spec.uncertainty_pixels = -1.0;
+  EXPECT_NE(spec.invalid_reason().find("uncertainty_pixels must be in [0, 1e6]"), std::string::npos)
+      << spec.invalid_reason();
+}
+
 }  // namespace
 }  // namespace adom

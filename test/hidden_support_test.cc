@@ -317,6 +317,25 @@ TEST(PoseUncertainty, KeepsAContactPossibleWithinItAsUncertain) {
   }
 }
 
+// With uncertainty_pixels 0 (`--uncertainty-pixels 0`, the reading before 2026-12-16) the same
+// poorly seen box is taken as exact: no uncertainty, and the contact 3 cm away is not kept.
+TEST(PoseUncertainty, ZeroPixelsTakesPosesAsExact) {
+  Perception p;
+  p.boxes.push_back({aligned_box(1, Eigen::Vector3d::Constant(0.4), 0, 0, 0), 40, 0.0});
+  p.boxes.push_back({aligned_box(2, Eigen::Vector3d::Constant(0.3), 0, 0, 0.43), 40000, 0.0});
+  PerceptionOptions exact;
+  exact.uncertainty_pixels = 0.0;
+  const Frame none;
+  const Observation obs =
+      perceived_observation(p, {{&none, CameraModel{}}}, {}, kDefaultFriction, exact).value();
+  EXPECT_EQ(obs.boxes[0].pose_uncertainty, 0.0);
+  for (const ObservedBox& b : obs.boxes)
+    for (const Contact& c : b.contacts) {
+      EXPECT_FALSE(c.uncertain);
+      EXPECT_NE(c.other, b.box.id == 1 ? 2 : 1);
+    }
+}
+
 // A contact's patch does not grow with the uncertainty of some other box of the pile (pile 230 of
 // the 500: a box seen by 87 pixels widened every patch by 5 cm a side, and a box overhanging its
 // support looked balanced). Boxes 1 and 2 are seen well, box 2 on box 1; box 3, far off, is seen

@@ -245,6 +245,10 @@ TEST(RigCli, BadFlagsExit2WithASentence) {
       {"select --scene " + scene + " --selector kba --knowledge seen", "perceived"},
       {"select --scene " + scene + " --selector kba --knowledge perceived --depth-noise -1",
        "depth noise"},
+      {"select --scene " + scene + " --selector kba --knowledge perceived --uncertainty-pixels -1",
+       "uncertainty_pixels must be in [0, 1e6]"},
+      {"experiment --piles 1 --knowledge perceived --uncertainty-pixels -1 --out " + out + ".d",
+       "uncertainty_pixels must be in [0, 1e6]"},
   };
   for (const auto& [args, words] : cases) {
     const auto run = adom(args);

@@ -158,6 +158,14 @@ TEST(ServerHardware, ASecondCameraOnTheSimulatedRigSeesWhatTheFirstCannot) {
   EXPECT_EQ(bad.error_code(), StatusCode::INVALID_ARGUMENT) << bad.error_message();
   EXPECT_NE(bad.error_message().find("more_viewpoints[0]"), std::string::npos)
       << bad.error_message();
+  // A negative pose uncertainty: the sentence `adom select --uncertainty-pixels -1` gives.
+  v1::CreateSessionRequest negative = request(1);
+  negative.mutable_rig()->set_uncertainty_pixels(-1);
+  bad = rpc(*t.stub, &Stub::CreateSession, negative, refused);
+  EXPECT_EQ(bad.error_code(), StatusCode::INVALID_ARGUMENT) << bad.error_message();
+  EXPECT_NE(bad.error_message().find("rig: uncertainty_pixels must be in [0, 1e6]"),
+            std::string::npos)
+      << bad.error_message();
 }
 
 TEST(ServerHardware, TheArmRefusesABlockedApproachAndNothingChanges) {

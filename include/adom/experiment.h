@@ -41,6 +41,9 @@ struct ExperimentSpec {
   std::vector<PlannerChoice> planners;
   int max_steps = 200;       // a task's removals at most
   double depth_noise = 0.0;  // perceived knowledge: the rendered depth's noise (render.h)
+  // perceived knowledge: PerceptionOptions::uncertainty_pixels (0: poses taken as exact, the
+  // reading before 2026-12-16)
+  double uncertainty_pixels = kDefaultUncertaintyPixels;
 
   /// Why this spec cannot run (unknown selector, bad parameter, bad shard...), or "".
   std::string invalid_reason() const;

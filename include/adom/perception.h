@@ -16,6 +16,9 @@
 
 namespace adom {
 
+/// PerceptionOptions::uncertainty_pixels unless told otherwise (docs/unknown-space.md).
+inline constexpr double kDefaultUncertaintyPixels = 30.0;
+
 struct PerceptionOptions {
   int hue_tolerance = 2;  // OpenCV hue units (2 deg each); palette hues are 6 apart
   int min_saturation = 128;
@@ -26,7 +29,7 @@ struct PerceptionOptions {
   // A box seen by n marker pixels may lie up to (3 plane rms + half diagonal * min(1,
   // uncertainty_pixels / n)) from where it is perceived; contacts within that are kept as
   // uncertain (docs/unknown-space.md). 0: poses are taken as exact.
-  double uncertainty_pixels = 30.0;
+  double uncertainty_pixels = kDefaultUncertaintyPixels;
   // Perceived poses pushed out of each other and lowered onto what lies just below them before
   // contacts are inferred (pose_refinement.h).
   bool refine_poses = false;

@@ -81,6 +81,7 @@ ExperimentSpec spec_from(const ExperimentCommand& c) {
   spec.piles_from = c.piles_from;
   spec.max_steps = c.max_steps;
   spec.depth_noise = c.depth_noise;
+  spec.uncertainty_pixels = c.uncertainty_pixels;
   spec.physics = physics_from(c.physics);
   spec.certify = certify_policy_from(c.generation);
   if (auto e = spec.invalid_reason(); !e.empty()) throw BadInput{e};
@@ -172,6 +173,13 @@ void add_experiment_command(CLI::App& app, ExperimentCommand& c) {
   c.run->add_flag("--refine-poses", c.refine_poses,
                   "perceived knowledge: push perceived boxes out of each other and lower them onto "
                   "what lies just below before reasoning (docs/unknown-space.md)");
+  c.run
+      ->add_option(
+          "--uncertainty-pixels", c.uncertainty_pixels,
+          "perceived knowledge: a box seen by n marker pixels may lie up to 3 plane rms + half "
+          "its diagonal times min(1, N/n) from its perceived pose, and contacts within "
+          "that are kept as uncertain; 0 takes poses as exact (docs/unknown-space.md)")
+      ->capture_default_str();
   c.run->add_flag("--no-timing", c.no_timing,
                   "record runtimes as 0 so that outputs compare byte for byte");
   c.run->add_option("--out", c.out, "output directory (rerun with the same flags to resume)");

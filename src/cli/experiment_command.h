@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "adom/perception.h"
 #include "cli/physics_options.h"
 
 namespace adom::cli {
@@ -27,6 +28,7 @@ struct ExperimentCommand {
   std::vector<std::string> planners{"greedy:kba", "lookahead", "oracle"};
   int max_steps = 200;
   double depth_noise = 0.0;
+  double uncertainty_pixels = kDefaultUncertaintyPixels;
   std::vector<std::string> merge_dirs;
   GenerationOptions generation;
   PhysicsOptions physics;

@@ -185,6 +185,12 @@ int main(int argc, char** argv) {
   sel->add_flag("--refine-poses", observe_options.perception.refine_poses,
                 "perceived knowledge: push perceived boxes out of each other and lower them onto "
                 "what lies just below before reasoning (docs/unknown-space.md)");
+  sel->add_option(
+         "--uncertainty-pixels", observe_options.perception.uncertainty_pixels,
+         "perceived knowledge: a box seen by n marker pixels may lie up to 3 plane rms + half "
+         "its diagonal times min(1, N/n) from its perceived pose, and contacts within "
+         "that are kept as uncertain; 0 takes poses as exact (docs/unknown-space.md)")
+      ->capture_default_str();
   sel->add_option("--unknown-resolution", observe_options.unknown.resolution,
                   "partial and perceived knowledge: the unknown space's cell edge, m, in "
                   "[0.005, 0.1] (default 0.02 partial, 0.03 perceived; docs/unknown-space.md)");

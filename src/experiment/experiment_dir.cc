@@ -67,7 +67,7 @@ v1::ExperimentManifest manifest_of(const ExperimentSpec& spec) {
   m.set_engine(spec.physics.engine);
   m.set_piles_from(spec.piles_from);
   // The engines resolved, for piles this run generates: an empty list in a manifest is none (as
-  // in those written before one other engine certified by default).
+  // in those written before other engines certified by default).
   if (spec.piles_from.empty())
     for (const std::string& e : spec.certify.other_engines_for(spec.physics.engine))
       m.add_certify_engines(e);
@@ -77,6 +77,8 @@ v1::ExperimentManifest manifest_of(const ExperimentSpec& spec) {
   for (const auto& [key, value] : physics_param_list(spec.physics))
     m.add_physics(key_value(key, value));
   if (spec.depth_noise != 0.0) m.set_depth_noise(spec.depth_noise);
+  if (spec.uncertainty_pixels != kDefaultUncertaintyPixels)
+    m.set_uncertainty_pixels(spec.uncertainty_pixels);
   if (spec.task) {
     m.set_task(to_string(*spec.task));
     m.clear_selectors();
@@ -133,6 +135,8 @@ ExperimentSpec spec_of(const v1::ExperimentManifest& m) {
       std::vector<std::string>(m.certify_engines().begin(), m.certify_engines().end());
   spec.certify.drop_engine = m.drop_engine().empty() ? m.engine() : m.drop_engine();
   spec.depth_noise = m.depth_noise();
+  spec.uncertainty_pixels =
+      m.has_uncertainty_pixels() ? m.uncertainty_pixels() : kDefaultUncertaintyPixels;
   if (!m.task().empty()) {
     spec.task = task_from_string(m.task()).value();
     for (const std::string& label : m.planners())

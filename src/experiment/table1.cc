@@ -31,6 +31,13 @@ struct Column {
   std::set<int> disturbed;  // piles with a box moved by more than kDisturbed
 };
 
+std::string uncertainty_text(double pixels) {
+  if (pixels == 0.0) return std::string("off (poses taken as exact)");
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%g pixels", pixels);
+  return buf;
+}
+
 std::string num(double x) {
   if (std::isnan(x)) return "-";
   char buf[32];
@@ -130,6 +137,9 @@ std::string table1_markdown(const std::vector<ResultRow>& rows, const Experiment
                          : std::string()) +
          (spec.refine_poses ? "; perceived poses refined (pushed apart, lowered onto supports)"
                             : std::string()) +
+         (spec.uncertainty_pixels != kDefaultUncertaintyPixels
+              ? "; perceived pose uncertainty " + uncertainty_text(spec.uncertainty_pixels)
+              : std::string()) +
          ". Physics: the " + spec.physics.engine +
          " engine (experiment.json lists every parameter). % increase is N/A where the "
          "full-knowledge mean is below 1e-6 (J or m: integration noise).\n\n";

@@ -45,6 +45,7 @@ Result<std::vector<TaskRow>> run_task_trials(const Scene& pile, int pile_index,
   options.max_steps = spec.max_steps;
   options.observe.hidden_contacts_known = spec.hidden_contacts_known;
   options.observe.perception.refine_poses = spec.refine_poses;
+  options.observe.perception.uncertainty_pixels = spec.uncertainty_pixels;
   options.observe.depth_noise = spec.depth_noise;
   options.observe.noise_seed = pile.seed.value_or(1);
   for (const PlannerChoice& choice : spec.planners) {

@@ -47,6 +47,9 @@ std::string ExperimentSpec::invalid_reason() const {
         return made.error();
   }
   if (!(depth_noise >= 0.0 && depth_noise <= 0.01)) return "depth noise must be in [0, 0.01] 1/m";
+  PerceptionOptions perception;
+  perception.uncertainty_pixels = uncertainty_pixels;
+  if (auto e = perception.invalid_reason(); !e.empty()) return e;
   if (min_objects < 2 || max_objects > kMaxBoxes || min_objects > max_objects)
     return "object counts must satisfy 2 <= min <= max <= " + std::to_string(kMaxBoxes) +
            " (at most " + std::to_string(kMaxBoxes) + " boxes a pile, docs/limits.md)";
@@ -68,6 +71,7 @@ Result<std::vector<ResultRow>> run_trials(const Scene& pile, int pile_index,
       options.knowledge = mode;
       options.hidden_contacts_known = spec.hidden_contacts_known;
       options.perception.refine_poses = spec.refine_poses;
+      options.perception.uncertainty_pixels = spec.uncertainty_pixels;
       options.depth_noise = spec.depth_noise;
       const auto looked =
           select_with_views(pile, options, **selector, spec.views, {}, StopCondition{});

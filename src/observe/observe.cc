@@ -114,6 +114,7 @@ std::string invalid_options_reason(const ObserveOptions& options) {
     return "the depth noise must be in [0, 0.1] 1/m";
   if (auto e = options.unknown.invalid_reason(); !e.empty()) return e;
   if (auto e = options.hidden.invalid_reason(); !e.empty()) return e;
+  if (auto e = options.perception.invalid_reason(); !e.empty()) return e;
   if (options.more_viewpoints.size() > 63) return "at most 64 views";
   return "";
 }
