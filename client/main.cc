@@ -80,8 +80,7 @@ int main(int argc, char** argv) {
                   "refuse a --scene that is not at rest (exit 2) instead of warning");
     cmd->add_option("--certify-engines", o.certify_engines,
                     "engines that must also certify the generated pile at rest (e.g. mujoco,ode), "
-                    "or none (default: one other engine, ode for a mujoco session, mujoco for the "
-                    "others, the drop engine of a hand-off)")
+                    "all, or none (default: every other engine, cheapest first)")
         ->delimiter(',');
     cmd->add_option("--drop-engine", o.drop_engine,
                     "the engine that drops the boxes before the session's engine settles them on "

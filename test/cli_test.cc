@@ -244,17 +244,21 @@ TEST(Cli, GenerateAndRemoveReportWhereTheTimeWent) {
     if (p.name().rfind("certify", 0) != 0) settling += p.simulated_time();
   }
   EXPECT_NEAR(settling, generated.settle_time(), 1e-9);
-  // mujoco's certificate, then ode's (one other engine certifies by default), each 1 s.
-  ASSERT_GE(generated.phases_size(), 4);
-  const v1::PhysicsPhase& own = generated.phases(generated.phases_size() - 2);
-  const v1::PhysicsPhase& other = generated.phases(generated.phases_size() - 1);
+  // mujoco's certificate, then ode's and simbody's (every other engine certifies by default),
+  // each 1 s.
+  ASSERT_GE(generated.phases_size(), 5);
+  const int n = generated.phases_size();
+  const v1::PhysicsPhase& own = generated.phases(n - 3);
   EXPECT_EQ(own.name(), "certify");
   EXPECT_NEAR(own.simulated_time(), 1.0, 0.011);
-  EXPECT_EQ(other.name(), "certify:ode");
-  EXPECT_EQ(other.engine(), "ode");
-  EXPECT_NEAR(other.simulated_time(), 1.0, 0.011);
+  for (const auto& [i, engine] : {std::pair{n - 2, "ode"}, std::pair{n - 1, "simbody"}}) {
+    const v1::PhysicsPhase& other = generated.phases(i);
+    EXPECT_EQ(other.name(), std::string("certify:") + engine);
+    EXPECT_EQ(other.engine(), engine);
+    EXPECT_NEAR(other.simulated_time(), 1.0, 0.011);
+  }
   for (const v1::PhysicsPhase& p : generated.phases())
-    if (p.name() != "certify:ode") EXPECT_EQ(p.engine(), "mujoco") << p.name();
+    if (p.name().rfind("certify:", 0) != 0) EXPECT_EQ(p.engine(), "mujoco") << p.name();
   EXPECT_EQ(generated.drop_engine(), "mujoco");
   EXPECT_EQ(generated.handoff_drift(), 0.0);
 
@@ -323,6 +327,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "--certify-engines: unknown engine 'bullet' to certify with"},
         BadArgs{"none_among_certify_engines", "generate --objects 5 --certify-engines none,ode", 2,
                 "--certify-engines: 'none' (no other engine certifies) cannot be named with"},
+        BadArgs{"all_among_certify_engines", "generate --objects 5 --certify-engines ode,all", 2,
+                "--certify-engines: 'all' (every engine certifies) cannot be named with"},
         BadArgs{"misspelt_flag", "generate --seeed 7", 2,
                 "adom generate: no option '--seeed' (did you mean '--seed'?)"},
         BadArgs{"misspelt_required_flag", "select --secne x.json --selector kba", 2,

@@ -194,21 +194,24 @@ TEST(Generator, ADrawAnotherEngineRejectsIsRedrawn) {
   EXPECT_EQ(scene_to_json(by_default->pile), scene_to_json(g->pile));
 }
 
-// One engine besides the pile's own certifies it unless the user says otherwise: a pile then
-// stands in two contact models. Where the other engine accepts the draw the pile is the one a
-// single engine makes (a certificate only filters), with the other's certificate in its phases.
-TEST(Generator, OneOtherEngineCertifiesByDefault) {
+// Every other engine certifies a pile unless the user says otherwise, cheapest first: a pile
+// then stands in every contact model. Where they accept the draw the pile is the one a single
+// engine makes (a certificate only filters), with the others' certificates in its phases.
+TEST(Generator, EveryOtherEngineCertifiesByDefault) {
   using Engines = std::vector<std::string>;
-  EXPECT_EQ(default_certify_engines("mujoco", "mujoco"), Engines{"ode"});
-  EXPECT_EQ(default_certify_engines("ode", "ode"), Engines{"mujoco"});
-  EXPECT_EQ(default_certify_engines("simbody", "simbody"), Engines{"mujoco"});
-  EXPECT_EQ(default_certify_engines("simbody", "mujoco"), Engines{});  // the hand-off's own
+  EXPECT_EQ(default_certify_engines("mujoco", "mujoco"), (Engines{"ode", "simbody"}));
+  EXPECT_EQ(default_certify_engines("ode", "ode"), (Engines{"mujoco", "simbody"}));
+  EXPECT_EQ(default_certify_engines("simbody", "simbody"), (Engines{"ode", "mujoco"}));
+  EXPECT_EQ(default_certify_engines("simbody", "mujoco"), Engines{"ode"});  // + the drop engine
   EXPECT_FALSE(certify_engines_named({}));
   EXPECT_EQ(certify_engines_named({"none"}), Engines{});
   EXPECT_EQ(certify_engines_named({"ode", "simbody"}), (Engines{"ode", "simbody"}));
+  EXPECT_EQ(certify_engines_named({"all"}), (Engines{"simbody", "mujoco", "ode"}));
   CertifyPolicy mixed;
   mixed.other_engines = certify_engines_named({"none", "ode"});
   EXPECT_NE(mixed.invalid_reason().find("'none'"), std::string::npos) << mixed.invalid_reason();
+  mixed.other_engines = certify_engines_named({"ode", "all"});
+  EXPECT_NE(mixed.invalid_reason().find("'all'"), std::string::npos) << mixed.invalid_reason();
 
   PileSpec spec;
   spec.seed = 3;
@@ -217,18 +220,28 @@ TEST(Generator, OneOtherEngineCertifiesByDefault) {
   mujoco.engine = "mujoco";
   const auto g = generate_pile(spec, mujoco);
   ASSERT_TRUE(g) << g.error();
-  const auto ode_checks = std::count_if(g->phases.begin(), g->phases.end(), [](auto& p) {
-    return p.name == "certify:ode" && p.engine == "ode";
-  });
-  EXPECT_EQ(ode_checks, g->redraws + 1);
+  ASSERT_EQ(g->engine_rejections, 0) << "the case needs a draw every engine accepts";
+  std::vector<std::string> order;
+  for (const auto& p : g->phases)
+    if (p.name.rfind("certify:", 0) == 0) order.push_back(p.name + "/" + p.engine);
+  EXPECT_EQ(order, (Engines{"certify:ode/ode", "certify:simbody/simbody"}));
   CertifyPolicy none;
   none.other_engines = certify_engines_named({"none"});
   const auto alone = generate_pile(spec, mujoco, none);
   ASSERT_TRUE(alone) << alone.error();
   EXPECT_FALSE(std::any_of(alone->phases.begin(), alone->phases.end(),
                            [](auto& p) { return p.name.rfind("certify:", 0) == 0; }));
-  ASSERT_EQ(g->engine_rejections, 0) << "the case needs a draw ode accepts";
   EXPECT_EQ(scene_to_json(g->pile), scene_to_json(alone->pile));
+  // "all" names every engine; the pile's own certifies it anyway: the same two, in the named order.
+  CertifyPolicy all;
+  all.other_engines = certify_engines_named({"all"});
+  const auto every = generate_pile(spec, mujoco, all);
+  ASSERT_TRUE(every) << every.error();
+  order.clear();
+  for (const auto& p : every->phases)
+    if (p.name.rfind("certify:", 0) == 0) order.push_back(p.name + "/" + p.engine);
+  EXPECT_EQ(order, (Engines{"certify:simbody/simbody", "certify:ode/ode"}));
+  EXPECT_EQ(scene_to_json(every->pile), scene_to_json(g->pile));
 }
 
 TEST(Generator, BadSpecsAreRefused) {

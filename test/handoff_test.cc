@@ -19,7 +19,7 @@ std::vector<std::pair<std::string, std::string>> phases_of(const GeneratedPile& 
   return out;
 }
 
-TEST(HandOff, ASimbodyPileIsDroppedInMujocoAndCertifiedByBoth) {
+TEST(HandOff, ASimbodyPileIsDroppedInMujocoAndCertifiedByEveryEngine) {
   PileSpec spec;
   spec.seed = 11;
   spec.objects = 6;
@@ -29,11 +29,9 @@ TEST(HandOff, ASimbodyPileIsDroppedInMujocoAndCertifiedByBoth) {
   EXPECT_EQ(g->drop_engine, "mujoco");
   ASSERT_EQ(g->redraws, 0);
   ASSERT_EQ(g->resettles, 0);
-  const std::vector<std::pair<std::string, std::string>> expected{{"drop", "mujoco"},
-                                                                  {"settle", "mujoco"},
-                                                                  {"handoff", "simbody"},
-                                                                  {"certify", "simbody"},
-                                                                  {"certify:mujoco", "mujoco"}};
+  const std::vector<std::pair<std::string, std::string>> expected{
+      {"drop", "mujoco"},     {"settle", "mujoco"},   {"handoff", "simbody"},
+      {"certify", "simbody"}, {"certify:ode", "ode"}, {"certify:mujoco", "mujoco"}};
   EXPECT_EQ(phases_of(*g), expected);
   EXPECT_TRUE(g->rest);
 
@@ -108,10 +106,11 @@ TEST(HandOff, ProgressSaysWhatIsLeft) {
   CertifyPolicy policy;
   EXPECT_EQ(generation_left("drop", simbody, policy),
             "then mujoco settle (<= 20 s simulated), simbody handoff (<= 20 s simulated), "
-            "simbody certify (1 s), mujoco certify (1 s)");
-  EXPECT_EQ(generation_left("certify", simbody, policy), "then mujoco certify (1 s)");
+            "simbody certify (1 s), ode certify (1 s), mujoco certify (1 s)");
+  EXPECT_EQ(generation_left("certify", simbody, policy),
+            "then ode certify (1 s), mujoco certify (1 s)");
   EXPECT_EQ(generation_left("resettle", simbody, policy),
-            "then simbody certify (1 s), mujoco certify (1 s)");
+            "then simbody certify (1 s), ode certify (1 s), mujoco certify (1 s)");
   EXPECT_EQ(generation_left("certify:mujoco", simbody, policy), "");
   PhysicsParams mujoco = simbody;
   mujoco.engine = "mujoco";

@@ -117,8 +117,9 @@ TEST(CreateSessionWatched, SaysWhichEngineRunsEachPhase) {
       told_left = told_left || p.generating().left().find("simbody handoff") != std::string::npos;
   }
   ASSERT_TRUE(reader->Finish().ok());
-  const std::vector<std::string> order{"mujoco drop", "mujoco settle", "simbody handoff",
-                                       "simbody certify", "mujoco certify:mujoco"};
+  const std::vector<std::string> order{"mujoco drop",     "mujoco settle",
+                                       "simbody handoff", "simbody certify",
+                                       "ode certify:ode", "mujoco certify:mujoco"};
   // Reports come every 50 ms simulated: a phase shorter than that may go unreported.
   auto at = order.begin();
   for (const std::string& s : seen) {

@@ -169,6 +169,15 @@ TEST(Server, ASessionRunsOnTheEngineItAsksForAndBadPhysicsIsRefused) {
             std::string::npos)
       << none.error_message();
   bad.mutable_generator()->clear_certify_engines();
+  bad.mutable_generator()->add_certify_engines("ode");
+  bad.mutable_generator()->add_certify_engines("all");
+  const grpc::Status all = rpc(*t.stub, &Stub::CreateSession, bad, res);
+  EXPECT_EQ(all.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(
+      all.error_message().find("generator: 'all' (every engine certifies) cannot be named with"),
+      std::string::npos)
+      << all.error_message();
+  bad.mutable_generator()->clear_certify_engines();
   bad.mutable_generator()->set_drop_engine("bullet");
   const grpc::Status drop = rpc(*t.stub, &Stub::CreateSession, bad, res);
   EXPECT_EQ(drop.error_code(), StatusCode::INVALID_ARGUMENT);

@@ -60,7 +60,7 @@ struct CertifyPolicy {
   /// Engines that must certify the pile too, each started fresh from it with its own default
   /// parameters and the same rest criteria but other_drift (docs/physics.md, "Certified by every
   /// engine"). A draw one of them rejects is redrawn: it stands in one engine, falls in another.
-  /// Unset: default_certify_engines; empty: none.
+  /// Unset: default_certify_engines (every other engine); empty: none.
   std::optional<std::vector<std::string>> other_engines;
   /// m: the certify_drift of the other engines. Another contact model sinks a pile by fractions
   /// of a millimetre and tilts a tall stack by 1-2 mm; a fall is centimetres.
@@ -80,14 +80,15 @@ struct CertifyPolicy {
 };
 
 /// The engines that certify a pile of `engine` dropped in `drop_engine` unless told otherwise:
-/// one engine besides its own, so that every pile stands in two contact models. A hand-off's
-/// drop engine certifies it already (none more); otherwise ode for a mujoco pile, mujoco for the
-/// others. docs/physics.md, "Certified by every engine".
+/// every other registered engine (a hand-off's drop engine certifies it already), cheapest
+/// first, so that every pile stands in every contact model. docs/physics.md, "Certified by every
+/// engine".
 std::vector<std::string> default_certify_engines(const std::string& engine,
                                                  const std::string& drop_engine);
 
 /// The engines to certify with as a user names them (`--certify-engines`, GeneratorSpec):
-/// nothing named is the default (unset), the one word "none" is none.
+/// nothing named is the default (unset), the one word "none" is none, the one word "all" every
+/// registered engine (the pile's own certifies anyway).
 std::optional<std::vector<std::string>> certify_engines_named(
     const std::vector<std::string>& named);
 

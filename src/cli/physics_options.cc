@@ -33,9 +33,8 @@ void add_generation_options(CLI::App* cmd, GenerationOptions& options) {
                   "own engine otherwise; docs/generator.md)");
   cmd->add_option("--certify-engines", options.certify_engines,
                   "engines that must also certify each generated pile at rest, each started "
-                  "fresh from it (e.g. simbody,mujoco,ode), or none; a pile one rejects is "
-                  "redrawn (default: one other engine, ode for a mujoco pile, mujoco for the "
-                  "others, the drop engine of a hand-off; docs/physics.md)")
+                  "fresh from it (e.g. simbody,mujoco,ode), all, or none; a pile one rejects is "
+                  "redrawn (default: every other engine, cheapest first; docs/physics.md)")
       ->delimiter(',');
 }
 

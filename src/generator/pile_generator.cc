@@ -114,6 +114,7 @@ std::string CertifyPolicy::invalid_reason() const {
     return "unknown drop engine '" + drop_engine + "' (adom engines lists them)";
   for (const std::string& e : other_engines.value_or(std::vector<std::string>{})) {
     if (e == "none") return "'none' (no other engine certifies) cannot be named with other engines";
+    if (e == "all") return "'all' (every engine certifies) cannot be named with other engines";
     if (!engine_registry().find(e))
       return "unknown engine '" + e + "' to certify with (adom engines lists them)";
   }
@@ -131,14 +132,24 @@ std::vector<std::string> CertifyPolicy::other_engines_for(const std::string& eng
 
 std::vector<std::string> default_certify_engines(const std::string& engine,
                                                  const std::string& drop_engine) {
-  if (drop_engine != engine) return {};
-  return {engine == "mujoco" ? "ode" : "mujoco"};
+  // Backwards through the registry (simbody, the default, is first): the engines added for speed
+  // certify first, so a draw one of them rejects costs no simbody certificate.
+  std::vector<std::string> others;
+  const auto& engines = engine_registry().list();
+  for (auto it = engines.rbegin(); it != engines.rend(); ++it)
+    if (it->name != engine && it->name != drop_engine) others.push_back(it->name);
+  return others;
 }
 
 std::optional<std::vector<std::string>> certify_engines_named(
     const std::vector<std::string>& named) {
   if (named.empty()) return std::nullopt;
   if (named.size() == 1 && named.front() == "none") return std::vector<std::string>{};
+  if (named.size() == 1 && named.front() == "all") {
+    std::vector<std::string> every;
+    for (const PhysicsEngine& e : engine_registry().list()) every.push_back(e.name);
+    return every;
+  }
   return named;
 }
 
