@@ -68,7 +68,7 @@ add_test(NAME experiment_fixture_run
                  --out ${ADOM_EXPERIMENT_RUN})
 set_tests_properties(experiment_fixture_clean PROPERTIES FIXTURES_SETUP experiment_clean)
 set_tests_properties(experiment_fixture_run PROPERTIES FIXTURES_SETUP experiment FIXTURES_REQUIRED experiment_clean)
-add_executable(adom_experiment_tests experiment_test.cc)
+add_executable(adom_experiment_tests experiment_test.cc experiment_files_test.cc)
 target_link_libraries(adom_experiment_tests PRIVATE adom GTest::gtest_main)
 target_include_directories(adom_experiment_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(adom_experiment_tests PRIVATE ADOM_CLI="$<TARGET_FILE:adom_cli>")
@@ -77,7 +77,7 @@ gtest_discover_tests(adom_experiment_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES FIXTURES_REQUIRED experiment ENVIRONMENT ADOM_EXPERIMENT_RUN=${ADOM_EXPERIMENT_RUN})
 
 # The server end to end over loopback (in-process servers, and the adom-server binary).
-add_executable(adom_server_tests server_test.cc server_hardening_test.cc server_load_test.cc
+add_executable(adom_server_tests server_test.cc server_engines_test.cc server_hardening_test.cc server_load_test.cc
                server_hardware_test.cc server_lifecycle_test.cc server_work_ends_test.cc
                server_recordings_test.cc server_untrusted_test.cc server_events_test.cc
                server_streams_test.cc server_perception_test.cc server_tasks_test.cc
