@@ -10,6 +10,7 @@
 #include "adom/experiment.h"
 #include "adom/selector_registry.h"
 #include "cli/bad_input.h"
+#include "cli/perception_flags.h"
 
 namespace adom::cli {
 namespace {
@@ -170,15 +171,8 @@ void add_experiment_command(CLI::App& app, ExperimentCommand& c) {
   c.run->add_flag("--hidden-contacts-known", c.hidden_contacts_known,
                   "partial knowledge: observed boxes' contacts with hidden boxes are known "
                   "(docs/selectors.md)");
-  c.run->add_flag("--refine-poses", c.refine_poses,
-                  "perceived knowledge: push perceived boxes out of each other and lower them onto "
-                  "what lies just below before reasoning (docs/unknown-space.md)");
-  c.run
-      ->add_option(
-          "--uncertainty-pixels", c.uncertainty_pixels,
-          "perceived knowledge: a box seen by n marker pixels may lie up to 3 plane rms + half "
-          "its diagonal times min(1, N/n) from its perceived pose, and contacts within "
-          "that are kept as uncertain; 0 takes poses as exact (docs/unknown-space.md)")
+  c.run->add_flag("--refine-poses", c.refine_poses, kRefinePosesHelp);
+  c.run->add_option("--uncertainty-pixels", c.uncertainty_pixels, kUncertaintyPixelsHelp)
       ->capture_default_str();
   c.run->add_flag("--no-timing", c.no_timing,
                   "record runtimes as 0 so that outputs compare byte for byte");

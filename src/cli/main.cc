@@ -24,6 +24,7 @@
 #include "cli/experiment_command.h"
 #include "cli/input_warning.h"
 #include "cli/parse_errors.h"
+#include "cli/perception_flags.h"
 #include "cli/physics_options.h"
 #include "cli/pile_stats_command.h"
 #include "cli/progress.h"
@@ -183,13 +184,9 @@ int main(int argc, char** argv) {
                   "perceived knowledge: depth noise k in sigma = k z^2, 1/m (1.425e-3: Kinect)")
       ->capture_default_str();
   sel->add_flag("--refine-poses", observe_options.perception.refine_poses,
-                "perceived knowledge: push perceived boxes out of each other and lower them onto "
-                "what lies just below before reasoning (docs/unknown-space.md)");
-  sel->add_option(
-         "--uncertainty-pixels", observe_options.perception.uncertainty_pixels,
-         "perceived knowledge: a box seen by n marker pixels may lie up to 3 plane rms + half "
-         "its diagonal times min(1, N/n) from its perceived pose, and contacts within "
-         "that are kept as uncertain; 0 takes poses as exact (docs/unknown-space.md)")
+                adom::cli::kRefinePosesHelp);
+  sel->add_option("--uncertainty-pixels", observe_options.perception.uncertainty_pixels,
+                  adom::cli::kUncertaintyPixelsHelp)
       ->capture_default_str();
   sel->add_option("--unknown-resolution", observe_options.unknown.resolution,
                   "partial and perceived knowledge: the unknown space's cell edge, m, in "
