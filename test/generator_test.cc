@@ -206,7 +206,7 @@ TEST(Generator, EveryOtherEngineCertifiesByDefault) {
   EXPECT_FALSE(certify_engines_named({}));
   EXPECT_EQ(certify_engines_named({"none"}), Engines{});
   EXPECT_EQ(certify_engines_named({"ode", "simbody"}), (Engines{"ode", "simbody"}));
-  EXPECT_EQ(certify_engines_named({"all"}), (Engines{"simbody", "mujoco", "ode"}));
+  EXPECT_EQ(certify_engines_named({"all"}), (Engines{"ode", "mujoco", "simbody"}));
   CertifyPolicy mixed;
   mixed.other_engines = certify_engines_named({"none", "ode"});
   EXPECT_NE(mixed.invalid_reason().find("'none'"), std::string::npos) << mixed.invalid_reason();
@@ -232,7 +232,7 @@ TEST(Generator, EveryOtherEngineCertifiesByDefault) {
   EXPECT_FALSE(std::any_of(alone->phases.begin(), alone->phases.end(),
                            [](auto& p) { return p.name.rfind("certify:", 0) == 0; }));
   EXPECT_EQ(scene_to_json(g->pile), scene_to_json(alone->pile));
-  // "all" names every engine; the pile's own certifies it anyway: the same two, in the named order.
+  // "all" names every engine, cheapest first; the pile's own certifies it anyway: the default.
   CertifyPolicy all;
   all.other_engines = certify_engines_named({"all"});
   const auto every = generate_pile(spec, mujoco, all);
@@ -240,7 +240,7 @@ TEST(Generator, EveryOtherEngineCertifiesByDefault) {
   order.clear();
   for (const auto& p : every->phases)
     if (p.name.rfind("certify:", 0) == 0) order.push_back(p.name + "/" + p.engine);
-  EXPECT_EQ(order, (Engines{"certify:simbody/simbody", "certify:ode/ode"}));
+  EXPECT_EQ(order, (Engines{"certify:ode/ode", "certify:simbody/simbody"}));
   EXPECT_EQ(scene_to_json(every->pile), scene_to_json(g->pile));
 }
 

@@ -145,11 +145,9 @@ std::optional<std::vector<std::string>> certify_engines_named(
     const std::vector<std::string>& named) {
   if (named.empty()) return std::nullopt;
   if (named.size() == 1 && named.front() == "none") return std::vector<std::string>{};
-  if (named.size() == 1 && named.front() == "all") {
-    std::vector<std::string> every;
-    for (const PhysicsEngine& e : engine_registry().list()) every.push_back(e.name);
-    return every;
-  }
+  // "all" in the default's order, cheapest first; a pile's own engine is skipped where it
+  // certifies.
+  if (named.size() == 1 && named.front() == "all") return default_certify_engines("", "");
   return named;
 }
 
