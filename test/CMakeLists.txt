@@ -147,6 +147,9 @@ set_tests_properties(slurm_experiment PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77
 # Task results beside the oracle's from another run (scripts/tasks-vs-oracle), on hand-made rows.
 add_test(NAME tasks_vs_oracle COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tasks_vs_oracle_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(tasks_vs_oracle PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION "the hand-worked figures")
+# A greedy planner's retrievals read off its clearings (scripts/retrieval-from-clearing), on hand-made rows.
+add_test(NAME retrieval_from_clearing COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/retrieval_from_clearing_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(retrieval_from_clearing PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION "the hand-made retrievals")
 # Two Table I runs side by side on their common piles (scripts/table1-compare), on hand-made rows.
 add_test(NAME table1_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/table1_compare_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(table1_compare PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION "the hand-worked figures hold")

@@ -223,6 +223,30 @@ TEST(Retrieval, RemovesOnlyWhatRestsOnTheTarget) {
   }
 }
 
+// A greedy planner ignores the goal, so its retrieval is its clearing cut at the target's removal:
+// docs/results/tasks reads greedy DBA's retrievals off its clearings on that ground.
+TEST(Retrieval, InGreedyOrderIsTheClearingCutAtTheTarget) {
+  PileSpec spec;
+  spec.seed = 22;
+  spec.objects = 8;
+  const Scene scene = generate_pile(spec, mujoco())->pile;
+  const std::optional<int> target = draw_target(scene);
+  ASSERT_TRUE(target);
+  const TaskOutcome clear = *run(scene, "greedy:kba");
+  TaskOptions options;
+  options.goal = {Task::kRetrieve, target};
+  const TaskOutcome retrieval = *run(scene, "greedy:kba", options);
+  ASSERT_TRUE(retrieval.target_removed);
+  ASSERT_GT(retrieval.steps.size(), 1u) << "the case needs a target that is not taken first";
+  ASSERT_LT(retrieval.steps.size(), clear.steps.size());
+  EXPECT_EQ(retrieval.steps.back().removed, *target);
+  for (size_t i = 0; i < retrieval.steps.size(); ++i) {
+    EXPECT_EQ(retrieval.steps[i].removed, clear.steps[i].removed) << i;
+    EXPECT_EQ(retrieval.steps[i].sum_dU, clear.steps[i].sum_dU) << i;
+    EXPECT_EQ(retrieval.steps[i].sum_dS, clear.steps[i].sum_dS) << i;
+  }
+}
+
 TEST(Retrieval, DrawsTheBoxCarryingTheMostMass) {
   EXPECT_EQ(draw_target(testing::support_and_lone_box()), 1);
   Scene apart;
