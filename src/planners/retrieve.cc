@@ -81,7 +81,9 @@ void register_retrieve(PlannerRegistry& registry) {
        "first), then the target; the target unseen: the selector's choice",
        traits,
        {},
-       "osea",
+       // okba, not osea: on the 200 task piles it frees the target as often and disturbs the
+       // others less in partial and perceived knowledge (docs/results/tasks).
+       "okba",
        [](const ParamValues&, const SelectorChoice& selector,
           const PlannerContext& context) -> Result<std::unique_ptr<Planner>> {
          auto made = planning::make_selector(selector, context);
