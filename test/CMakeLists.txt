@@ -31,6 +31,7 @@ add_executable(adom_tests
   cross_engine_pile_test.cc
   planner_conformance_test.cc
   task_test.cc
+  lookahead_test.cc
 )
 target_link_libraries(adom_tests PRIVATE adom GTest::gtest_main nlohmann_json::nlohmann_json
                       TinyGLTF::TinyGLTF)

@@ -14,8 +14,9 @@
 // moves of the best order that the selector calls safe are simulated on the observed boxes (a
 // rollout in the pile's engine, as DBA does, ended once a box has moved kCollapseDU); a move the
 // rollout finds unsafe is marked so and the search runs again on the same scores, until the best
-// order's moves all verify. The first move of the best order is the choice; the task asks again
-// after it, on the new observation. docs/planners.md.
+// order's moves all verify. The first move of the best order is the choice, unless (`now=1`, with
+// rollouts) the order puts off an unsafe removal that moves the others less if made at once; the
+// task asks again after it, on the new observation. docs/planners.md.
 
 #include <algorithm>
 #include <map>
@@ -35,6 +36,7 @@ struct LookaheadParams {
   int width = 4;
   double safe_rank = 1.0;
   int verify = 1;  // 0: never, 1: where the observed poses are measured exactly, 2: always
+  int now = 0;     // with rollouts: take now an unsafe removal the best order only defers
 };
 
 using Ids = std::vector<int>;
@@ -116,6 +118,16 @@ class Lookahead final : public Planner {
                     })->first;
       plan.note = "no safe removal, simulated: took the one that moves the others least";
     }
+    if (simulate && p_.now && plan.safe) {
+      if (const auto deferred = gentler_now(*best, stop)) {
+        plan.choice = deferred->first;
+        plan.safe = deferred->second <= kCollapseDU;
+        plan.note =
+            "the best order defers an unsafe removal: taken now, where it moves the "
+            "others less";
+      }
+      if (stop.should_stop()) return stopped(plan);
+    }
     if (best->done && best->unsafe == 0) plan.collapse_free = true;
     return plan;
   }
@@ -191,6 +203,28 @@ class Lookahead final : public Planner {
       removed = with(removed, id);
     }
     return true;
+  }
+
+  // The best order's first unsafe move, if it is not its first: the box and its peak were it
+  // removed now, when that is below its peak where the order puts it. Safe moves before it leave
+  // that box in the pile, so it comes off later at the latter price (pile 142 of the task
+  // results: 2.4 J now, 530 J after two safe removals).
+  std::optional<std::pair<int, double>> gentler_now(const Order& best, const StopCondition& stop) {
+    Ids removed;
+    for (int id : best.moves) {
+      const State* s = state(removed, stop);
+      if (!s) return std::nullopt;
+      if (!safe(*s, *find_rank(*s, id))) {
+        if (removed.empty()) return std::nullopt;
+        const double later = rollout_peak(*s, id, INFINITY, stop);
+        if (stop.should_stop() || later <= kCollapseDU) return std::nullopt;
+        const double now = rollout_peak(*state({}, stop), id, later, stop);
+        if (stop.should_stop() || now >= later) return std::nullopt;
+        return std::pair{id, now};
+      }
+      removed = with(removed, id);
+    }
+    return std::nullopt;
   }
 
   bool rollout_safe(const State& s, int id, const StopCondition& stop) const {
@@ -329,7 +363,12 @@ void register_lookahead(PlannerRegistry& registry) {
          "simulate the best order's moves on the observed boxes and search again when one moves "
          "a box more than 1 J: 0 never (the selector's scores only), 1 unless the poses are "
          "perceived, 2 always",
-         1, 0, 2, ParamType::kInteger}},
+         1, 0, 2, ParamType::kInteger},
+        {"now",
+         "with rollouts, when the best order defers an unsafe removal behind safe ones, simulate "
+         "that removal now and where the order puts it, and take it now if it moves the others "
+         "less: 1 yes, 0 no (fewer collapses, more dU on the task piles: docs/planners.md)",
+         0, 0, 1, ParamType::kInteger}},
        "osea",
        [](const ParamValues& p, const SelectorChoice& choice,
           const PlannerContext& context) -> Result<std::unique_ptr<Planner>> {
@@ -351,7 +390,8 @@ void register_lookahead(PlannerRegistry& registry) {
          return std::unique_ptr<Planner>(std::make_unique<Lookahead>(
              std::move(made).value(),
              LookaheadParams{static_cast<int>(p.at("depth")), static_cast<int>(p.at("width")),
-                             p.at("safe_rank"), static_cast<int>(p.at("verify"))},
+                             p.at("safe_rank"), static_cast<int>(p.at("verify")),
+                             static_cast<int>(p.at("now"))},
              context.physics));
        }});
 }
