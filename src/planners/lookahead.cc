@@ -14,8 +14,9 @@
 // moves of the best order that the selector calls safe are simulated on the observed boxes (a
 // rollout in the pile's engine, as DBA does, ended once a box has moved kCollapseDU); a move the
 // rollout finds unsafe is marked so and the search runs again on the same scores, until the best
-// order's moves all verify. The first move of the best order is the choice, unless (`now=1`, with
-// rollouts) the order puts off an unsafe removal that moves the others less if made at once; the
+// order's moves all verify. The first move of the best order is the choice, unless (`now`, with
+// rollouts) the order puts off an unsafe removal that moves the others `now` times less if made
+// at once; the
 // task asks again after it, on the new observation. docs/planners.md.
 
 #include <algorithm>
@@ -35,8 +36,8 @@ struct LookaheadParams {
   int depth = 3;
   int width = 4;
   double safe_rank = 1.0;
-  int verify = 1;  // 0: never, 1: where the observed poses are measured exactly, 2: always
-  int now = 0;     // with rollouts: take now an unsafe removal the best order only defers
+  int verify = 1;   // 0: never, 1: where the observed poses are measured exactly, 2: always
+  double now = 10;  // with rollouts: take now a deferred unsafe removal this many times gentler
 };
 
 using Ids = std::vector<int>;
@@ -118,13 +119,13 @@ class Lookahead final : public Planner {
                     })->first;
       plan.note = "no safe removal, simulated: took the one that moves the others least";
     }
-    if (simulate && p_.now && plan.safe) {
+    if (simulate && p_.now > 0.0 && plan.safe) {
       if (const auto deferred = gentler_now(*best, stop)) {
         plan.choice = deferred->first;
         plan.safe = deferred->second <= kCollapseDU;
         plan.note =
             "the best order defers an unsafe removal: taken now, where it moves the "
-            "others less";
+            "others far less";
       }
       if (stop.should_stop()) return stopped(plan);
     }
@@ -206,9 +207,10 @@ class Lookahead final : public Planner {
   }
 
   // The best order's first unsafe move, if it is not its first: the box and its peak were it
-  // removed now, when that is below its peak where the order puts it. Safe moves before it leave
-  // that box in the pile, so it comes off later at the latter price (pile 142 of the task
-  // results: 2.4 J now, 530 J after two safe removals).
+  // removed now, when that is `now` times below its peak where the order puts it. Safe moves
+  // before it leave that box in the pile, so it comes off later at the latter price (pile 142 of
+  // the task results: 2.4 J now, 530 J after two safe removals). The margin is there because a
+  // box taken early changes what comes after, which neither peak sees (docs/planners.md).
   std::optional<std::pair<int, double>> gentler_now(const Order& best, const StopCondition& stop) {
     Ids removed;
     for (int id : best.moves) {
@@ -219,7 +221,7 @@ class Lookahead final : public Planner {
         const double later = rollout_peak(*s, id, INFINITY, stop);
         if (stop.should_stop() || later <= kCollapseDU) return std::nullopt;
         const double now = rollout_peak(*state({}, stop), id, later, stop);
-        if (stop.should_stop() || now >= later) return std::nullopt;
+        if (stop.should_stop() || now * p_.now >= later) return std::nullopt;
         return std::pair{id, now};
       }
       removed = with(removed, id);
@@ -367,8 +369,8 @@ void register_lookahead(PlannerRegistry& registry) {
         {"now",
          "with rollouts, when the best order defers an unsafe removal behind safe ones, simulate "
          "that removal now and where the order puts it, and take it now if it moves the others "
-         "less: 1 yes, 0 no (fewer collapses, more dU on the task piles: docs/planners.md)",
-         0, 0, 1, ParamType::kInteger}},
+         "this many times less (0: never)",
+         10, 0, 1e6}},
        "osea",
        [](const ParamValues& p, const SelectorChoice& choice,
           const PlannerContext& context) -> Result<std::unique_ptr<Planner>> {
@@ -390,8 +392,7 @@ void register_lookahead(PlannerRegistry& registry) {
          return std::unique_ptr<Planner>(std::make_unique<Lookahead>(
              std::move(made).value(),
              LookaheadParams{static_cast<int>(p.at("depth")), static_cast<int>(p.at("width")),
-                             p.at("safe_rank"), static_cast<int>(p.at("verify")),
-                             static_cast<int>(p.at("now"))},
+                             p.at("safe_rank"), static_cast<int>(p.at("verify")), p.at("now")},
              context.physics));
        }});
 }
