@@ -16,8 +16,7 @@
 // rollout finds unsafe is marked so and the search runs again on the same scores, until the best
 // order's moves all verify. The first move of the best order is the choice, unless (`now`, with
 // rollouts) the order puts off an unsafe removal that moves the others `now` times less if made
-// at once; the
-// task asks again after it, on the new observation. docs/planners.md.
+// at once; the task asks again after it, on the new observation. docs/planners.md.
 
 #include <algorithm>
 #include <map>
