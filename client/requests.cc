@@ -94,6 +94,7 @@ v1::CreateSessionRequest create_request(const Options& o) {
     req.mutable_generator()->set_objects(o.objects);
     for (const std::string& e : o.certify_engines) req.mutable_generator()->add_certify_engines(e);
     req.mutable_generator()->set_drop_engine(o.drop_engine);
+    if (o.certify_creep) req.mutable_generator()->set_certify_creep(*o.certify_creep);
   }
   if (!o.engine.empty()) req.mutable_physics()->set_engine(o.engine);
   for (const auto& [k, v] : key_values(o.physics, "--physics"))

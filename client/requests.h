@@ -4,6 +4,7 @@
 // a request throw CLI::ValidationError (exit 2).
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,7 @@ struct Options {
   std::vector<std::string> physics;          // "key=value"
   std::vector<std::string> certify_engines;  // engines that must also certify a generated pile
   std::string drop_engine;                   // empty: the server's default for the engine
+  std::optional<double> certify_creep;       // m/s; empty: the server's default
   bool strict = false;     // refuse a --scene that is not at rest instead of warning
   double idle_expiry = 0;  // s the session may stay unused; 0: the server's
   // clear --planner / retrieve: a task on the server (RunTask)

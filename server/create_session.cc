@@ -36,6 +36,7 @@ Status PileService::read_generator(const v1::GeneratorSpec& g, PileSpec& spec,
   certify.other_engines =
       certify_engines_named({g.certify_engines().begin(), g.certify_engines().end()});
   certify.drop_engine = g.drop_engine();
+  certify.other_creep = g.has_certify_creep() ? g.certify_creep() : kDefaultCertifyCreep;
   if (auto e = certify.invalid_reason(); !e.empty()) return invalid("generator: " + e);
   spec.seed = g.seed();
   spec.objects = g.objects();

@@ -329,6 +329,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "--certify-engines: 'none' (no other engine certifies) cannot be named with"},
         BadArgs{"all_among_certify_engines", "generate --objects 5 --certify-engines ode,all", 2,
                 "--certify-engines: 'all' (every engine certifies) cannot be named with"},
+        BadArgs{"negative_certify_creep", "generate --objects 5 --certify-creep -0.001", 2,
+                "--certify-creep: the creep bound must be in [0, 1] m/s (0: none)"},
         BadArgs{"misspelt_flag", "generate --seeed 7", 2,
                 "adom generate: no option '--seeed' (did you mean '--seed'?)"},
         BadArgs{"misspelt_required_flag", "select --secne x.json --selector kba", 2,

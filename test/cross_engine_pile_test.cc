@@ -50,5 +50,42 @@ TEST(CrossEnginePile, Seed8302CertifiedByEveryEngineStandsInEvery) {
   }
 }
 
+// Pile 19 of `adom experiment --piles 200 --seed 2013 --engine ode` (every other engine
+// certifying, 2026-12-25, before the creep bound): ode's certificate holds it, and mujoco's passed
+// it too, its box 6 having moved 0.85 mm in a second, well within the 1 cm bound. But box 6
+// creeps at about 0.9 mm/s there and comes to rest only after more than 1 cm.
+TEST(CrossEnginePile, APileThatCreepsInAnotherEngineFailsItsCertificate) {
+  const Scene creeping = pile("seed-2013-ode-pile-19.json");
+  const CertifyPolicy policy;
+  const RestCertificate cert = certify_in_other_engine(creeping, "mujoco", RestCriteria{}, policy);
+  EXPECT_FALSE(cert.at_rest);
+  EXPECT_LT(cert.drift.distance, policy.other_drift);  // the fall bound alone would pass it
+  EXPECT_GT(cert.second_half.distance, policy.other_creep * cert.time / 2);
+  EXPECT_EQ(cert.second_half.id, 6);
+  CertifyPolicy without_creep_bound = policy;
+  without_creep_bound.other_creep = 0.0;
+  EXPECT_TRUE(
+      certify_in_other_engine(creeping, "mujoco", RestCriteria{}, without_creep_bound).at_rest);
+
+  // What the bound foresees, simulated: ten seconds on, box 6 has moved more than 1 cm.
+  PhysicsParams mujoco;
+  mujoco.engine = "mujoco";
+  auto sim = std::move(start_simulation(creeping, mujoco)).value();
+  sim->advance(10.0);
+  const Drift later = max_drift(creeping, sim->scene());
+  EXPECT_GT(later.distance, kFall);
+  EXPECT_EQ(later.id, 6);
+
+  // A pile that stands in every engine passes every other engine's certificate, creep and all.
+  const Scene standing = pile("seed-8302-certified-by-every-engine.json");
+  for (const std::string engine : {"mujoco", "ode"})
+    EXPECT_TRUE(certify_in_other_engine(standing, engine, RestCriteria{}, policy).at_rest)
+        << engine;
+
+  CertifyPolicy negative = policy;
+  negative.other_creep = -1e-3;
+  EXPECT_NE(negative.invalid_reason().find("creep bound"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace adom

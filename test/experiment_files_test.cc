@@ -94,5 +94,29 @@ TEST(ExperimentManifestFields, UncertaintyPixelsRoundTrips) {
       << spec.invalid_reason();
 }
 
+// The creep bound of the generated piles' certificates: written when there is one, and a
+// manifest written before it (no field) reads as no bound, so such a run resumes as it was made.
+TEST(ExperimentManifestFields, CertifyCreepRoundTrips) {
+  using experiment_dir::experiment_difference;
+  using experiment_dir::manifest_of;
+  using experiment_dir::spec_of;
+  ExperimentSpec spec;
+  v1::ExperimentManifest bounded;
+  ASSERT_TRUE(io::parse_json(io::to_json(manifest_of(spec)), bounded));
+  ASSERT_TRUE(bounded.has_certify_creep());
+  EXPECT_EQ(bounded.certify_creep(), kDefaultCertifyCreep);
+  EXPECT_EQ(spec_of(bounded).certify.other_creep, kDefaultCertifyCreep);
+
+  v1::ExperimentManifest before = bounded;
+  before.clear_certify_creep();
+  EXPECT_EQ(spec_of(before).certify.other_creep, 0.0);
+  EXPECT_EQ(experiment_difference(before, manifest_of(spec_of(before))), "");
+  EXPECT_NE(experiment_difference(before, bounded).find("certify_creep"), std::string::npos)
+      << experiment_difference(before, bounded);
+
+  spec.piles_from = "elsewhere";  // read, not generated: how they were certified is their origin's
+  EXPECT_FALSE(manifest_of(spec).has_certify_creep());
+}
+
 }  // namespace
 }  // namespace adom

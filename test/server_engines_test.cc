@@ -68,6 +68,14 @@ TEST(Server, ASessionRunsOnTheEngineItAsksForAndBadPhysicsIsRefused) {
   EXPECT_EQ(drop.error_code(), StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(drop.error_message().find("generator: unknown drop engine 'bullet'"), std::string::npos)
       << drop.error_message();
+  v1::CreateSessionRequest creep;  // the CLI's sentence for the same mistake
+  creep.mutable_generator()->set_objects(5);
+  creep.mutable_generator()->set_certify_creep(-1e-3);
+  const grpc::Status negative = rpc(*t.stub, &Stub::CreateSession, creep, res);
+  EXPECT_EQ(negative.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(negative.error_message().find("the creep bound must be in [0, 1] m/s (0: none)"),
+            std::string::npos)
+      << negative.error_message();
 }
 
 }  // namespace

@@ -53,6 +53,9 @@ struct GeneratedPile {
 /// engine itself for the others. docs/generator.md, "Hand-off".
 std::string default_drop_engine(const std::string& engine);
 
+/// m/s: CertifyPolicy::other_creep unless told otherwise.
+inline constexpr double kDefaultCertifyCreep = 5e-4;
+
 /// How a pile is made and how hard generate_pile tries before it gives up.
 struct CertifyPolicy {
   int max_resettles = 3;  // settles after a failed certificate, per draw
@@ -65,6 +68,11 @@ struct CertifyPolicy {
   /// m: the certify_drift of the other engines. Another contact model sinks a pile by fractions
   /// of a millimetre and tilts a tall stack by 1-2 mm; a fall is centimetres.
   double other_drift = 0.01;
+  /// m/s: the other engines' certificates also fail a pile with a box moving faster than this
+  /// over their last half. A pile near another contact model's friction limit can creep there
+  /// at about 1 mm/s, within other_drift after 1 s but more than 1 cm over the next seconds.
+  /// 0: no such bound (the piles generated before 2026-12-25).
+  double other_creep = kDefaultCertifyCreep;
   /// The engine that drops the boxes and settles them inside and without the walls, with its
   /// own default parameters and the pile's rest criteria; "" is default_drop_engine. When it is
   /// not the pile's engine, that engine settles the pile on from the dropped poses (the hand-off),
@@ -92,8 +100,9 @@ std::vector<std::string> default_certify_engines(const std::string& engine,
 std::optional<std::vector<std::string>> certify_engines_named(
     const std::vector<std::string>& named);
 
-/// `engine`'s certificate (its default parameters, `rest` with certify_drift = policy.other_drift)
-/// of a pile another engine made.
+/// `engine`'s certificate (its default parameters, `rest` with certify_drift = policy.other_drift
+/// and, over the certificate's last half, a drift bound of policy.other_creep) of a pile another
+/// engine made.
 RestCertificate certify_in_other_engine(const Scene& pile, const std::string& engine,
                                         const RestCriteria& rest, const CertifyPolicy& policy,
                                         const SettleMonitor& monitor = {},

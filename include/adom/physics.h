@@ -159,6 +159,7 @@ Drift max_drift(const Scene& before, const Scene& after);
 struct RestCertificate {
   bool at_rest = false;  // no box moved more than certify_drift, nor rest_drift at the end
   Drift drift;           // the largest displacement seen
+  Drift second_half;     // the largest displacement over the second half of `time`
   double time = 0.0;     // simulated s checked
   bool stopped = false;  // the monitor or the stop condition ended it early (not at rest then)
   long work = 0;         // the engine's work units

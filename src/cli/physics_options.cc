@@ -36,16 +36,23 @@ void add_generation_options(CLI::App* cmd, GenerationOptions& options) {
                   "fresh from it (e.g. simbody,mujoco,ode), all, or none; a pile one rejects is "
                   "redrawn (default: every other engine, cheapest first; docs/physics.md)")
       ->delimiter(',');
+  cmd->add_option("--certify-creep", options.certify_creep,
+                  "m/s: another engine's certificate also fails a pile with a box moving faster "
+                  "than this over its last half (0: no bound, the piles made before 2026-12-25; "
+                  "docs/physics.md)")
+      ->capture_default_str();
 }
 
 CertifyPolicy certify_policy_from(const GenerationOptions& options) {
   CertifyPolicy policy;
   policy.drop_engine = options.drop_engine;
   policy.other_engines = certify_engines_named(options.certify_engines);
+  policy.other_creep = options.certify_creep;
   if (auto e = policy.invalid_reason(); !e.empty())
-    throw BadInput{(policy.drop_engine.empty() || engine_registry().find(policy.drop_engine)
-                        ? "--certify-engines: "
-                        : "--drop-engine: ") +
+    throw BadInput{(!policy.drop_engine.empty() && !engine_registry().find(policy.drop_engine)
+                        ? "--drop-engine: "
+                    : e.find("creep") != std::string::npos ? "--certify-creep: "
+                                                           : "--certify-engines: ") +
                    e};
   return policy;
 }

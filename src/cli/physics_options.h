@@ -34,6 +34,7 @@ PhysicsParams physics_from(const PhysicsOptions& options);
 struct GenerationOptions {
   std::string drop_engine;  // "": the default for the pile's engine
   std::vector<std::string> certify_engines;
+  double certify_creep = kDefaultCertifyCreep;  // m/s; 0: none
 };
 void add_generation_options(CLI::App* cmd, GenerationOptions& options);
 

@@ -71,6 +71,9 @@ v1::ExperimentManifest manifest_of(const ExperimentSpec& spec) {
   if (spec.piles_from.empty())
     for (const std::string& e : spec.certify.other_engines_for(spec.physics.engine))
       m.add_certify_engines(e);
+  // Absent is no bound, as in the manifests written before there was one.
+  if (spec.piles_from.empty() && spec.certify.other_creep > 0.0)
+    m.set_certify_creep(spec.certify.other_creep);
   if (const std::string drop = spec.certify.drop_engine_for(spec.physics.engine);
       spec.piles_from.empty() && drop != spec.physics.engine)
     m.set_drop_engine(drop);
@@ -104,6 +107,7 @@ v1::PileOrigin pile_origin_of(const v1::ExperimentManifest& source) {
   o.mutable_physics()->CopyFrom(source.physics());
   o.mutable_certify_engines()->CopyFrom(source.certify_engines());
   o.set_drop_engine(source.drop_engine());
+  if (source.has_certify_creep()) o.set_certify_creep(source.certify_creep());
   return o;
 }
 
@@ -134,6 +138,7 @@ ExperimentSpec spec_of(const v1::ExperimentManifest& m) {
   spec.certify.other_engines =
       std::vector<std::string>(m.certify_engines().begin(), m.certify_engines().end());
   spec.certify.drop_engine = m.drop_engine().empty() ? m.engine() : m.drop_engine();
+  spec.certify.other_creep = m.has_certify_creep() ? m.certify_creep() : 0.0;
   spec.depth_noise = m.depth_noise();
   spec.uncertainty_pixels =
       m.has_uncertainty_pixels() ? m.uncertainty_pixels() : kDefaultUncertaintyPixels;

@@ -110,6 +110,8 @@ std::string default_drop_engine(const std::string& engine) {
 std::string CertifyPolicy::invalid_reason() const {
   if (max_resettles < 0 || max_redraws < 0) return "resettles and redraws must be >= 0";
   if (!(other_drift > 0.0 && other_drift <= 1.0)) return "other_drift must be in (0, 1] m";
+  if (!(other_creep >= 0.0 && other_creep <= 1.0))
+    return "the creep bound must be in [0, 1] m/s (0: none)";
   if (!drop_engine.empty() && !engine_registry().find(drop_engine))
     return "unknown drop engine '" + drop_engine + "' (adom engines lists them)";
   for (const std::string& e : other_engines.value_or(std::vector<std::string>{})) {
@@ -156,7 +158,13 @@ RestCertificate certify_in_other_engine(const Scene& pile, const std::string& en
                                         const SettleMonitor& monitor, const StopCondition& stop) {
   PhysicsParams checker{engine, rest, {}};
   checker.rest.certify_drift = policy.other_drift;
-  return certify_rest(pile, checker, monitor, stop);
+  RestCertificate cert = certify_rest(pile, checker, monitor, stop);
+  // Sinking into another contact model is over in a fraction of a second; what still moves in the
+  // second half creeps on (ode pile 19 of seed 2013: 0.9 mm/s in mujoco, 12 mm once at rest).
+  if (cert.at_rest && policy.other_creep > 0.0 &&
+      cert.second_half.distance > policy.other_creep * cert.time / 2)
+    cert.at_rest = false;
+  return cert;
 }
 
 namespace {
@@ -312,9 +320,12 @@ Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& p
         g.rest = false;
         ++g.engine_rejections;
         last_failure = {engine, other};
-        spdlog::info("seed {}: draw {} is at rest in {} but not in {} (box {} moved {:.2f} mm)",
-                     spec.seed, g.redraws, params.engine, engine, other.drift.id,
-                     other.drift.distance * 1e3);
+        // Within the fall bound, it was still moving at the end: say how much, since that is why.
+        const bool fell = other.drift.distance > policy.other_drift;
+        const Drift& why = fell ? other.drift : other.second_half;
+        spdlog::info("seed {}: draw {} is at rest in {} but not in {} (box {} moved {:.2f} mm{})",
+                     spec.seed, g.redraws, params.engine, engine, why.id, why.distance * 1e3,
+                     fell ? "" : fmt::format(" in the last {:.2f} s", other.time / 2));
       }
     }
     if (g.rest) return g;

@@ -210,8 +210,10 @@ RestCertificate certify_rest(const Scene& scene, const PhysicsParams& params,
   RestCertificate cert;
   bool stopped = false;
   std::optional<Scene> late;  // where the boxes were rest_hold before the end
+  std::optional<Scene> half;  // where they were half way
   while (sim->time() < c.certify_time - 1e-12 && cert.drift.distance <= c.certify_drift) {
     if (!late && sim->time() >= c.certify_time - c.rest_hold - 1e-12) late = sim->scene();
+    if (!half && sim->time() >= c.certify_time / 2 - 1e-12) half = sim->scene();
     sim->advance(c.check_interval);
     const Drift d = max_drift(scene, sim->scene());
     if (d.distance > cert.drift.distance || cert.drift.id == 0) cert.drift = d;
@@ -221,6 +223,7 @@ RestCertificate certify_rest(const Scene& scene, const PhysicsParams& params,
     }
   }
   cert.time = sim->time();
+  if (half) cert.second_half = max_drift(*half, sim->scene());
   cert.stopped = stopped;
   cert.work = sim->work();
   // Still moving at the end is not rest either (a slow topple has only begun): the last rest_hold
