@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
         ->delimiter(',');
     cmd->add_option("--certify-creep", o.certify_creep,
                     "m/s: another engine's certificate also fails a pile with a box moving faster "
-                    "than this over its last half (default 5e-4; 0: no bound)");
+                    "than this over its last half (default 3e-4; 0: no bound)");
     cmd->add_option("--drop-engine", o.drop_engine,
                     "the engine that drops the boxes before the session's engine settles them on "
                     "(default: mujoco for a simbody session, the session's own otherwise)");

@@ -54,7 +54,7 @@ struct GeneratedPile {
 std::string default_drop_engine(const std::string& engine);
 
 /// m/s: CertifyPolicy::other_creep unless told otherwise.
-inline constexpr double kDefaultCertifyCreep = 5e-4;
+inline constexpr double kDefaultCertifyCreep = 3e-4;
 
 /// How a pile is made and how hard generate_pile tries before it gives up.
 struct CertifyPolicy {
