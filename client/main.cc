@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "adom/generator.h"
 #include "adom/io/proto.h"
 #include "adom/version.h"
 #include "cli/grpc_log.h"
@@ -83,8 +84,10 @@ int main(int argc, char** argv) {
                     "all, or none (default: every other engine, cheapest first)")
         ->delimiter(',');
     cmd->add_option("--certify-creep", o.certify_creep,
-                    "m/s: another engine's certificate also fails a pile with a box moving faster "
-                    "than this over its last half (default 3e-4; 0: no bound)");
+                    "m/s: another engine's certificate, and the pile's own after a hand-off, "
+                    "also fails a pile with a box moving faster than this over its last half "
+                    "(default " +
+                        std::to_string(adom::kDefaultCertifyCreep) + "; 0: no bound)");
     cmd->add_option("--drop-engine", o.drop_engine,
                     "the engine that drops the boxes before the session's engine settles them on "
                     "(default: mujoco for a simbody session, the session's own otherwise)");

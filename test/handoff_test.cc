@@ -97,6 +97,49 @@ TEST(HandOff, AHandOffThatNeverComesToRestIsRedrawnThenRefused) {
   EXPECT_NE(g.error().find("2 draws"), std::string::npos) << g.error();
 }
 
+// The farthest any box gets from where `pile` has it, sampled every 0.05 s over `seconds` of a
+// fresh simulation of the pile in `engine`, and whose.
+Drift largest_excursion(const Scene& pile, const std::string& engine, double seconds) {
+  auto sim = std::move(start_simulation(pile, PhysicsParams{engine, {}, {}})).value();
+  Drift largest;
+  while (sim->time() < seconds - 1e-9) {
+    sim->advance(0.05);
+    const Drift d = max_drift(pile, sim->scene());
+    if (d.distance > largest.distance) largest = d;
+  }
+  return largest;
+}
+
+// Pile 264 of Table I's hand-off piles (seed 2013): mujoco's rest puts its box 18 where simbody
+// swings it about 0.9 mm back and forth, once a second, below the rest criterion's 1 mm/s. The
+// 1 s certificate passed it at a turning point; the creep bound over its last half does not.
+TEST(HandOff, APileThatStillMovesAfterTheHandOffIsSettledOnNotRedrawn) {
+  const auto before =
+      load_scene(std::string(ADOM_TEST_DATA) + "/seed-2013-simbody-handoff-pile-264.json");
+  ASSERT_TRUE(before) << before.error();
+  PileSpec spec;
+  spec.seed = 1321742423899697146ULL;  // the experiment's pile 264
+  CertifyPolicy table1;                // the options Table I's hand-off piles were made with
+  table1.other_engines = std::vector<std::string>{};
+  CertifyPolicy unbounded = table1;
+  unbounded.other_creep = 0.0;
+  const auto old = generate_pile(spec, PhysicsParams{}, unbounded);
+  ASSERT_TRUE(old) << old.error();
+  EXPECT_EQ(scene_to_json(old->pile), scene_to_json(*before));  // no bound: the pile of before
+  const Drift swing = largest_excursion(old->pile, "simbody", 2.0);
+  EXPECT_EQ(swing.id, 18);
+  EXPECT_GT(swing.distance, 5e-4);
+
+  const auto g = generate_pile(spec, PhysicsParams{}, table1);
+  ASSERT_TRUE(g) << g.error();
+  EXPECT_TRUE(g->rest);
+  EXPECT_EQ(g->redraws, 0);
+  EXPECT_GT(g->resettles, old->resettles);
+  // Independently of the certificate: simbody, started afresh, holds every box of the new pile
+  // to a tenth of a millimetre over two seconds sampled twenty times a second.
+  EXPECT_LT(largest_excursion(g->pile, "simbody", 2.0).distance, 1e-4);
+}
+
 // What a progress line says is left, by hand from the plan: drop and settle in the drop engine,
 // the hand-off and the certificate in the pile's, then every other certificate.
 TEST(HandOff, ProgressSaysWhatIsLeft) {

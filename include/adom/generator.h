@@ -71,6 +71,8 @@ struct CertifyPolicy {
   /// m/s: the other engines' certificates also fail a pile with a box moving faster than this
   /// over their last half. A pile near another contact model's friction limit can creep there
   /// at about 1 mm/s, within other_drift after 1 s but more than 1 cm over the next seconds.
+  /// The pile's own certificate of a hand-off is held to it too (the poses are the drop
+  /// engine's), and a pile that creeps there is settled on until it does not.
   /// 0: no such bound (the piles generated before 2026-12-25).
   double other_creep = kDefaultCertifyCreep;
   /// The engine that drops the boxes and settles them inside and without the walls, with its

@@ -37,9 +37,9 @@ void add_generation_options(CLI::App* cmd, GenerationOptions& options) {
                   "redrawn (default: every other engine, cheapest first; docs/physics.md)")
       ->delimiter(',');
   cmd->add_option("--certify-creep", options.certify_creep,
-                  "m/s: another engine's certificate also fails a pile with a box moving faster "
-                  "than this over its last half (0: no bound, the piles made before 2026-12-25; "
-                  "docs/physics.md)")
+                  "m/s: another engine's certificate, and the pile's own after a hand-off, also "
+                  "fails a pile with a box moving faster than this over its last half (0: no "
+                  "bound, the piles made before 2026-12-25; docs/physics.md)")
       ->capture_default_str();
 }
 

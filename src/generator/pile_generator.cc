@@ -153,17 +153,34 @@ std::optional<std::vector<std::string>> certify_engines_named(
   return named;
 }
 
+namespace {
+
+// Sinking into another contact model is over in a fraction of a second; what still moves in a
+// certificate's second half creeps on (ode pile 19 of seed 2013: 0.9 mm/s in mujoco, 12 mm once
+// at rest).
+bool creeps(const RestCertificate& cert, const CertifyPolicy& policy) {
+  return policy.other_creep > 0.0 && cert.second_half.distance > policy.other_creep * cert.time / 2;
+}
+
+// A settle that holds the test a creeping certificate failed: no box moving faster than the
+// creep bound over half a certificate. The default criterion's 0.2 mm in 0.2 s passes a creep of
+// up to 1 mm/s at once, so a resettle with it would end where the last one did.
+PhysicsParams creep_settle(PhysicsParams params, const CertifyPolicy& policy) {
+  RestCriteria& r = params.rest;
+  r.rest_hold = std::max(r.rest_hold, r.certify_time / 2);
+  r.rest_drift = std::min(r.rest_drift, policy.other_creep * r.rest_hold);
+  return params;
+}
+
+}  // namespace
+
 RestCertificate certify_in_other_engine(const Scene& pile, const std::string& engine,
                                         const RestCriteria& rest, const CertifyPolicy& policy,
                                         const SettleMonitor& monitor, const StopCondition& stop) {
   PhysicsParams checker{engine, rest, {}};
   checker.rest.certify_drift = policy.other_drift;
   RestCertificate cert = certify_rest(pile, checker, monitor, stop);
-  // Sinking into another contact model is over in a fraction of a second; what still moves in the
-  // second half creeps on (ode pile 19 of seed 2013: 0.9 mm/s in mujoco, 12 mm once at rest).
-  if (cert.at_rest && policy.other_creep > 0.0 &&
-      cert.second_half.distance > policy.other_creep * cert.time / 2)
-    cert.at_rest = false;
+  if (cert.at_rest && creeps(cert, policy)) cert.at_rest = false;
   return cert;
 }
 
@@ -300,9 +317,21 @@ Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& p
       g.certificate = certified("certify", params.engine,
                                 [&] { return certify_rest(standing.scene, params, watch, stop); });
       if (stopped || g.certificate.stopped) return stopped_error;
+      // A hand-off's poses are another contact model's rest, held to the creep bound as the other
+      // engines' certificates are (hand-off pile 264 of seed 2013: mujoco's box 18 creeps 1.8
+      // mm/s in simbody). The pile's engine settles on rather than the pile being redrawn.
+      const bool crept = handoff && g.certificate.at_rest && creeps(g.certificate, policy);
+      if (crept) {
+        g.certificate.at_rest = false;
+        spdlog::info(
+            "seed {}: draw {} still creeps in {} after the hand-off (box {} moved "
+            "{:.2f} mm in the last {:.2f} s): settling on",
+            spec.seed, g.redraws, params.engine, g.certificate.second_half.id,
+            g.certificate.second_half.distance * 1e3, g.certificate.time / 2);
+      }
       g.rest = standing.rest && g.certificate.at_rest;
       if (g.rest || g.resettles == policy.max_resettles) break;
-      standing = settled("resettle", standing.scene, params);
+      standing = settled("resettle", standing.scene, crept ? creep_settle(params, policy) : params);
       g.settle_time += standing.time;
     }
     g.pile = standing.scene;
