@@ -44,16 +44,18 @@ void add_generation_options(CLI::App* cmd, GenerationOptions& options) {
 }
 
 CertifyPolicy certify_policy_from(const GenerationOptions& options) {
+  // One option at a time, so that a refusal names the flag that caused it: those set before it
+  // were already valid.
   CertifyPolicy policy;
+  const auto check = [&](const char* flag) {
+    if (auto e = policy.invalid_reason(); !e.empty()) throw BadInput{std::string(flag) + ": " + e};
+  };
   policy.drop_engine = options.drop_engine;
+  check("--drop-engine");
   policy.other_engines = certify_engines_named(options.certify_engines);
+  check("--certify-engines");
   policy.other_creep = options.certify_creep;
-  if (auto e = policy.invalid_reason(); !e.empty())
-    throw BadInput{(!policy.drop_engine.empty() && !engine_registry().find(policy.drop_engine)
-                        ? "--drop-engine: "
-                    : e.find("creep") != std::string::npos ? "--certify-creep: "
-                                                           : "--certify-engines: ") +
-                   e};
+  check("--certify-creep");
   return policy;
 }
 
