@@ -158,8 +158,14 @@ namespace {
 // Sinking into another contact model is over in a fraction of a second; what still moves in a
 // certificate's second half creeps on (ode pile 19 of seed 2013: 0.9 mm/s in mujoco, 12 mm once
 // at rest).
-bool creeps(const RestCertificate& cert, const CertifyPolicy& policy) {
-  return policy.other_creep > 0.0 && cert.second_half.distance > policy.other_creep * cert.time / 2;
+// Fails a certificate that passed but whose last half moved a box faster than the creep bound;
+// true when it did.
+bool fail_if_creeping(RestCertificate& cert, const CertifyPolicy& policy) {
+  if (!cert.at_rest || policy.other_creep <= 0.0 ||
+      cert.second_half.distance <= policy.other_creep * cert.time / 2)
+    return false;
+  cert.at_rest = false;
+  return true;
 }
 
 // A settle that holds the test a creeping certificate failed: no box moving faster than the
@@ -180,7 +186,7 @@ RestCertificate certify_in_other_engine(const Scene& pile, const std::string& en
   PhysicsParams checker{engine, rest, {}};
   checker.rest.certify_drift = policy.other_drift;
   RestCertificate cert = certify_rest(pile, checker, monitor, stop);
-  if (cert.at_rest && creeps(cert, policy)) cert.at_rest = false;
+  fail_if_creeping(cert, policy);
   return cert;
 }
 
@@ -318,17 +324,15 @@ Result<GeneratedPile> generate_pile(const PileSpec& spec, const PhysicsParams& p
                                 [&] { return certify_rest(standing.scene, params, watch, stop); });
       if (stopped || g.certificate.stopped) return stopped_error;
       // A hand-off's poses are another contact model's rest, held to the creep bound as the other
-      // engines' certificates are (hand-off pile 264 of seed 2013: mujoco's box 18 creeps 1.8
-      // mm/s in simbody). The pile's engine settles on rather than the pile being redrawn.
-      const bool crept = handoff && g.certificate.at_rest && creeps(g.certificate, policy);
-      if (crept) {
-        g.certificate.at_rest = false;
+      // engines' certificates are (hand-off pile 264 of seed 2013: simbody swings mujoco's box 18
+      // by 0.9 mm about once a second). The pile's engine settles on rather than it being redrawn.
+      const bool crept = handoff && fail_if_creeping(g.certificate, policy);
+      if (crept)
         spdlog::info(
-            "seed {}: draw {} still creeps in {} after the hand-off (box {} moved "
+            "seed {}: draw {} still moves in {} after the hand-off (box {} moved "
             "{:.2f} mm in the last {:.2f} s): settling on",
             spec.seed, g.redraws, params.engine, g.certificate.second_half.id,
             g.certificate.second_half.distance * 1e3, g.certificate.time / 2);
-      }
       g.rest = standing.rest && g.certificate.at_rest;
       if (g.rest || g.resettles == policy.max_resettles) break;
       standing = settled("resettle", standing.scene, crept ? creep_settle(params, policy) : params);
