@@ -32,6 +32,7 @@ add_executable(adom_tests
   planner_conformance_test.cc
   task_test.cc
   lookahead_test.cc
+  two_hands_test.cc
 )
 target_link_libraries(adom_tests PRIVATE adom GTest::gtest_main nlohmann_json::nlohmann_json
                       TinyGLTF::TinyGLTF)

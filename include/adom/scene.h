@@ -43,6 +43,12 @@ struct Scene {
   std::vector<Plane> walls;  // fixed supports besides the ground
   double friction = kDefaultFriction;
   std::optional<uint64_t> seed;  // generator seed, when the pile was generated
+  /// Boxes a second hand holds where they are: every engine fixes them in the world (they touch
+  /// the others, but nothing moves them). Set only for a held removal's simulations
+  /// (removal.h); never read from or written to a scene file.
+  std::vector<int> held;
+
+  bool is_held(int id) const;
 
   const Box* find(int id) const;
   /// Potential energy sum m g z over all boxes, J.
@@ -53,7 +59,7 @@ struct Scene {
   Eigen::AlignedBox3d bounds() const;
 };
 
-/// `scene` without the box `id` (unchanged when there is no such box).
+/// `scene` without the box `id` (unchanged when there is no such box); no longer held either.
 Scene without_box(const Scene& scene, int id);
 
 }  // namespace adom

@@ -38,6 +38,7 @@ struct RigidBodyInit {
   double mass;        // kg
   double inertia[3];  // principal moments about the centroid, box frame, kg m^2
   BodyState state;
+  bool welded = false;  // held where `state` puts it: welded to the ground, velocities ignored
 };
 
 }  // namespace adom::physics

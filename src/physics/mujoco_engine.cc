@@ -14,6 +14,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "adom/physics.h"
 #include "physics/mujoco_box_box_guard.h"
@@ -75,10 +76,12 @@ std::string mjcf(const Scene& scene, const ParamValues& c, Capacity cap) {
     x += "<geom type=\"plane\" size=\"0 0 1\" priority=\"1\" pos=\"" + vec(p.offset * p.normal) +
          "\" zaxis=\"" + vec(p.normal) + "\" friction=\"" +
          num(p.friction.value_or(scene.friction)) + " 0 0\"/>";
+  // A held box is a body without a joint, which MuJoCo welds to the world.
   for (const Box& b : scene.boxes) {
     const Eigen::Quaterniond q = b.orientation;
     x += "<body pos=\"" + vec(b.position) + "\" quat=\"" + num(q.w()) + " " + num(q.x()) + " " +
-         num(q.y()) + " " + num(q.z()) + "\"><freejoint/><geom type=\"box\" size=\"" +
+         num(q.y()) + " " + num(q.z()) + "\">" + (scene.is_held(b.id) ? "" : "<freejoint/>") +
+         "<geom type=\"box\" size=\"" +
          vec(b.half_size()) + "\" density=\"" + num(b.density) + "\" friction=\"" +
          num(scene.friction) + " 0 0\"/></body>";
   }
@@ -105,7 +108,10 @@ Result<mjModel*> load(const std::string& xml) {
 class MujocoSimulation final : public Simulation {
  public:
   MujocoSimulation(Scene scene, ParamValues config)
-      : scene_(std::move(scene)), config_(std::move(config)) {}
+      : scene_(std::move(scene)), config_(std::move(config)) {
+    int joint = 0;
+    for (const Box& b : scene_.boxes) joint_.push_back(scene_.is_held(b.id) ? -1 : joint++);
+  }
   ~MujocoSimulation() override { release(); }
 
   // Builds the model for `wanted` contacts or, where that passes the memory bound, for the most
@@ -207,7 +213,8 @@ class MujocoSimulation final : public Simulation {
   Scene scene() const override {
     Scene out = scene_;
     for (size_t i = 0; i < out.boxes.size(); ++i) {
-      const double* q = data_->qpos + 7 * i;
+      if (joint_[i] < 0) continue;  // held: where the scene has it
+      const double* q = data_->qpos + 7 * joint_[i];
       out.boxes[i].position = Eigen::Vector3d(q[0], q[1], q[2]);
       out.boxes[i].orientation = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).normalized();
     }
@@ -231,8 +238,9 @@ class MujocoSimulation final : public Simulation {
  private:
   double fastest(int offset) const {
     double m = 0.0;
-    for (size_t i = 0; i < scene_.boxes.size(); ++i)
-      m = std::max(m, Eigen::Map<const Eigen::Vector3d>(data_->qvel + 6 * i + offset).norm());
+    for (int j : joint_)
+      if (j >= 0)
+        m = std::max(m, Eigen::Map<const Eigen::Vector3d>(data_->qvel + 6 * j + offset).norm());
     return m;
   }
   void release() {
@@ -244,6 +252,7 @@ class MujocoSimulation final : public Simulation {
 
   Scene scene_;
   ParamValues config_;
+  std::vector<int> joint_;  // each box's free joint (its 7 qpos, 6 qvel), -1 when held
   Capacity cap_{0};
   bool too_large_ = false;  // the last build was refused for its memory
   mjModel* model_ = nullptr;

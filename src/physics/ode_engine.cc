@@ -96,6 +96,15 @@ class OdeSimulation final : public Simulation {
       dGeomSetData(g, const_cast<Plane*>(&planes_[i]));
     }
     for (const Box& b : scene.boxes) {
+      if (scene.is_held(b.id)) {  // a geom without a body: fixed in the world, like the ground
+        dGeomID g = dCreateBox(space_, b.size.x(), b.size.y(), b.size.z());
+        dGeomSetPosition(g, b.position.x(), b.position.y(), b.position.z());
+        const Eigen::Quaterniond q = b.orientation.normalized();
+        const dQuaternion dq = {q.w(), q.x(), q.y(), q.z()};
+        dGeomSetQuaternion(g, dq);
+        bodies_.push_back(nullptr);
+        continue;
+      }
       dBodyID body = dBodyCreate(world_);
       dMass m;
       dMassSetBoxTotal(&m, b.mass(), b.size.x(), b.size.y(), b.size.z());
@@ -135,6 +144,7 @@ class OdeSimulation final : public Simulation {
   Scene scene() const override {
     Scene out = scene_;
     for (size_t i = 0; i < bodies_.size(); ++i) {
+      if (!bodies_[i]) continue;  // held: where the scene has it
       const dReal* p = dBodyGetPosition(bodies_[i]);
       const dReal* q = dBodyGetQuaternion(bodies_[i]);
       out.boxes[i].position = Eigen::Vector3d(p[0], p[1], p[2]);
@@ -151,6 +161,10 @@ class OdeSimulation final : public Simulation {
     double e = 0.0;
     for (size_t i = 0; i < bodies_.size(); ++i) {
       const Box& b = scene_.boxes[i];
+      if (!bodies_[i]) {
+        e += b.mass() * kGravity * b.position.z();
+        continue;
+      }
       const Eigen::Vector3d v = vec(dBodyGetLinearVel(bodies_[i]));
       const Eigen::Vector3d w = vec(dBodyGetAngularVel(bodies_[i]));
       const dReal* r = dBodyGetRotation(bodies_[i]);  // 3x4, row-major
@@ -174,7 +188,8 @@ class OdeSimulation final : public Simulation {
 
   double fastest(const dReal* (*get)(dBodyID)) const {
     double m = 0.0;
-    for (dBodyID b : bodies_) m = std::max(m, vec(get(b)).norm());
+    for (dBodyID b : bodies_)
+      if (b) m = std::max(m, vec(get(b)).norm());
     return m;
   }
 
@@ -206,7 +221,7 @@ class OdeSimulation final : public Simulation {
     time_ += h_;
     ++steps_;
     for (dBodyID b : bodies_)
-      if (!std::isfinite(dBodyGetPosition(b)[2]) || !std::isfinite(dBodyGetLinearVel(b)[2]))
+      if (b && (!std::isfinite(dBodyGetPosition(b)[2]) || !std::isfinite(dBodyGetLinearVel(b)[2])))
         throw SimulationDiverged(
             "ode: the simulation diverged (non-finite state); try a smaller timestep");
   }
@@ -217,11 +232,13 @@ class OdeSimulation final : public Simulation {
 
   void collide(dGeomID a, dGeomID b) {
     dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
-    if (!ba && !bb) return;  // two fixed supports
-    // A fixed support's own friction, when it has one, is the pair's (as in the other engines).
+    if (!ba && !bb) return;  // two fixed supports (planes, held boxes)
+    // A fixed support's own friction, when it has one, is the pair's (as in the other engines);
+    // a held box's geom has no plane and the scene's friction.
     double mu = scene_.friction;
     for (dGeomID g : {a, b})
-      if (!dGeomGetBody(g)) mu = static_cast<const Plane*>(dGeomGetData(g))->friction.value_or(mu);
+      if (const auto* plane = static_cast<const Plane*>(dGeomGetData(g)); !dGeomGetBody(g) && plane)
+        mu = plane->friction.value_or(mu);
     dContact found[kMaxContactsPerPair];
     const int n = dCollide(a, b, contacts_per_pair_, &found[0].geom, sizeof(dContact));
     for (int i = 0; i < n; ++i) {
@@ -245,7 +262,7 @@ class OdeSimulation final : public Simulation {
   dThreadingImplementationID threading_ = nullptr;
   dSpaceID space_ = nullptr;
   dJointGroupID contacts_ = nullptr;
-  std::vector<dBodyID> bodies_;
+  std::vector<dBodyID> bodies_;  // null for a held box
   std::uint32_t rand_state_ = 0;  // ODE's generator as this simulation left it
   int contact_points_ = 0;
   double time_ = 0.0;  // summed steps, not ODE's: the world keeps no clock

@@ -22,6 +22,12 @@ BodyState read_state(const SimTK::MobilizedBody& mob, const SimTK::State& s) {
   return out;
 }
 
+SimTK::Transform transform_of(const BodyState& s) {
+  const SimTK::Mat33 r(s.R[0], s.R[1], s.R[2], s.R[3], s.R[4], s.R[5], s.R[6], s.R[7], s.R[8]);
+  const SimTK::Rotation rot(r);  // re-orthonormalises what floating point left
+  return SimTK::Transform(rot, SimTK::Vec3(s.p[0], s.p[1], s.p[2]));
+}
+
 // Hands Simbody the wrenches of the ForceField. Bodies' origins are their centroids, so the
 // torques apply about the body origin as Simbody expects.
 class FieldForce : public SimTK::Force::Custom::Implementation {
@@ -86,18 +92,22 @@ RigidSystem::RigidSystem(const std::vector<RigidBodyInit>& bodies,
   for (const RigidBodyInit& b : bodies) {
     const SimTK::Body::Rigid body(SimTK::MassProperties(
         b.mass, SimTK::Vec3(0), SimTK::Inertia(b.inertia[0], b.inertia[1], b.inertia[2])));
-    m.mobs.push_back(SimTK::MobilizedBody::Free(m.matter.Ground(), SimTK::Transform(), body,
-                                                SimTK::Transform()));
+    if (b.welded)  // the weld's inboard frame is the pose: it has no coordinates to set
+      m.mobs.push_back(
+          SimTK::MobilizedBody::Weld(m.matter.Ground(), transform_of(b.state), body,
+                                     SimTK::Transform()));
+    else
+      m.mobs.push_back(SimTK::MobilizedBody::Free(m.matter.Ground(), SimTK::Transform(), body,
+                                                  SimTK::Transform()));
   }
   SimTK::Force::Custom(m.forces, new FieldForce(m.mobs, std::move(field), m.evaluations));
   m.system.realizeTopology();
 
   SimTK::State state = m.system.getDefaultState();
   for (size_t i = 0; i < bodies.size(); ++i) {
+    if (bodies[i].welded) continue;
     const BodyState& s = bodies[i].state;
-    const SimTK::Mat33 r(s.R[0], s.R[1], s.R[2], s.R[3], s.R[4], s.R[5], s.R[6], s.R[7], s.R[8]);
-    const SimTK::Rotation rot(r);  // re-orthonormalises what floating point left
-    m.mobs[i].setQToFitTransform(state, SimTK::Transform(rot, SimTK::Vec3(s.p[0], s.p[1], s.p[2])));
+    m.mobs[i].setQToFitTransform(state, transform_of(s));
     m.mobs[i].setUToFitVelocity(state, SimTK::SpatialVec(SimTK::Vec3(s.w[0], s.w[1], s.w[2]),
                                                          SimTK::Vec3(s.v[0], s.v[1], s.v[2])));
   }

@@ -40,6 +40,7 @@ class SimbodySimulation final : public Simulation {
     for (const Box& b : scene.boxes) {
       halves.push_back(b.half_size());
       bodies_.push_back(body_of(b));
+      bodies_.back().welded = scene.is_held(b.id);
     }
     const physics::ContactLaw law{c.at("stiffness"), c.at("dissipation"), scene.friction,
                                   c.at("slip_speed"), c.at("tangential_stiffness")};

@@ -21,6 +21,8 @@ const Box* Scene::find(int id) const {
   return it == boxes.end() ? nullptr : &*it;
 }
 
+bool Scene::is_held(int id) const { return std::find(held.begin(), held.end(), id) != held.end(); }
+
 double Scene::potential_energy() const {
   double u = 0.0;
   for (const Box& b : boxes) u += b.mass() * kGravity * b.position.z();
@@ -43,6 +45,7 @@ Eigen::AlignedBox3d Scene::bounds() const {
 Scene without_box(const Scene& scene, int id) {
   Scene out = scene;
   std::erase_if(out.boxes, [id](const Box& b) { return b.id == id; });
+  std::erase(out.held, id);
   return out;
 }
 

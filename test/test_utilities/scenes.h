@@ -128,6 +128,22 @@ inline Scene fig2_scene() {
   return s;
 }
 
+/// A plank held out by a counterweight, which a one-handed robot cannot take apart gently: a
+/// support (1, 0.4 m cube on the ground, top at z 0.4 over x in [-0.2, 0.2]); a plank (2, 1.0 x
+/// 0.3 x 0.1 m, 69 kg) on it over x in [-0.2, 0.8], its centroid at x 0.3 beyond the support's
+/// edge; a counterweight (3, 0.2 x 0.3 x 0.4 m, 55.2 kg) on the plank's end over x in [-0.2, 0].
+/// Plank and counterweight together have their centroid at x (69 * 0.3 - 55.2 * 0.1) / 124.2 =
+/// 0.122, 7.8 cm inside the edge. Lifting the counterweight tips the plank off; lifting the plank
+/// drops the counterweight 0.1 m onto the support (m g h = 54.2 J); lifting the support drops
+/// both. Holding the plank while the counterweight is lifted, then lifting it, moves nothing.
+inline Scene counterweighted_plank() {
+  Scene s;
+  s.boxes.push_back(aligned_box(1, Eigen::Vector3d::Constant(0.4), 0, 0, 0));
+  s.boxes.push_back(aligned_box(2, {1.0, 0.3, 0.1}, 0.3, 0, 0.4));
+  s.boxes.push_back(aligned_box(3, {0.2, 0.3, 0.4}, -0.1, 0, 0.5));
+  return s;
+}
+
 /// A 0.4 m cube (1) in front of the camera at (5, 0, 1) and a 0.2 m cube (2) behind it,
 /// touching its back face, hidden from that camera.
 inline Scene hidden_behind() {
