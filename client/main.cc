@@ -140,6 +140,11 @@ int main(int argc, char** argv) {
   add_session(remove_cmd);
   remove_cmd->add_option("--object", o.object, "box id")->required();
   remove_cmd->add_option("--max-du", o.max_du, "perturbation threshold, J")->capture_default_str();
+  remove_cmd->add_option("--hold", o.hold,
+                         "a second hand holds this box where it is while --object is lifted, "
+                         "then lifts it too (docs/two-hands.md)");
+  remove_cmd->add_flag("--release", o.release,
+                       "with --hold: let the held box go afterwards instead of lifting it");
   auto* clear_cmd = app.add_subcommand(
       "clear", "select and remove until the pile is cleared or the selector refuses");
   clear_cmd->add_option("--session", o.session, "an existing session (default: create one)");

@@ -32,6 +32,8 @@ struct Options {
   int objects = 0, object = 0, max_steps = 1000;
   int attempts = 4;  // clear: lifts tried per step (1: stop at the first refusal)
   double max_du = 1.0;
+  std::optional<int> hold;           // remove: the box a second hand holds meanwhile
+  bool release = false;              // remove --hold: let it go afterwards
   bool stop_over_threshold = false;  // clear: stop after a step over max_du
   std::vector<std::string> params;
   std::string engine;                        // empty: the server's

@@ -19,6 +19,8 @@ v1::RemoveObjectResponse remove(Connection& c, const Options& o, const std::stri
   req.set_object_id(id);
   if (approach) *req.mutable_approach() = *approach;
   req.set_max_du(o.max_du);
+  if (o.hold) req.set_hold_object_id(*o.hold);
+  req.set_release_held(o.release);
   return c.call<v1::RemoveObjectRequest, v1::RemoveObjectResponse>(
       "RemoveObject", req, &v1::PileService::Stub::RemoveObject);
 }

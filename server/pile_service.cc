@@ -287,6 +287,11 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
       return s;
     const int id = req->object_id();
     if (id == 0) return invalid("object_id is required (a box id > 0)");
+    if (req->has_hold_object_id() && req->hold_object_id() <= 0)
+      return invalid(bad_held_id(req->hold_object_id()));
+    if (req->release_held() && !req->has_hold_object_id())
+      return invalid("release_held needs hold_object_id: there is no held box to let go");
+    const Hold hold{req->has_hold_object_id() ? req->hold_object_id() : 0, req->release_held()};
     Eigen::Vector3d approach = Eigen::Vector3d::UnitZ();
     if (req->has_approach()) {
       const v1::Vec3& a = req->approach();
@@ -301,7 +306,7 @@ Status PileService::RemoveObject(grpc::ServerContext* ctx, const v1::RemoveObjec
                                  : status_of(e))
           .error_message();
     };
-    auto done = remove_from_session(*session, id, approach.normalized(), stop, failure);
+    auto done = remove_from_session(*session, id, hold, approach.normalized(), stop, failure);
     if (!done)
       return stop.should_stop() ? stopped_status(stop, "the removal", stopping_, session.get())
                                 : status_of(done.failure());

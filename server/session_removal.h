@@ -21,7 +21,7 @@ struct SessionRemoval {
 /// What a failed removal's FAILED event says (the status its call would answer).
 using FailureText = std::function<std::string(const Error&)>;
 
-Result<SessionRemoval> remove_from_session(Session& session, int id,
+Result<SessionRemoval> remove_from_session(Session& session, int id, const Hold& hold,
                                            const Eigen::Vector3d& approach,
                                            const StopCondition& stop, const FailureText& failure);
 
@@ -36,8 +36,8 @@ class SessionPile final : public Pile {
   Result<Observation> observe(const ObserveOptions& options) override {
     return session_.pile->observe(options);
   }
-  Result<PileRemoval> remove(int id, const Eigen::Vector3d& approach, const StopCondition& stop,
-                             const PoseSink&) override;
+  Result<PileRemoval> remove(int id, const Hold& hold, const Eigen::Vector3d& approach,
+                             const StopCondition& stop, const PoseSink&) override;
   std::optional<Scene> truth() const override { return session_.pile->truth(); }
   const Frame* frame() const override { return session_.pile->frame(); }
   std::optional<CameraModel> camera() const override { return session_.pile->camera(); }

@@ -101,7 +101,7 @@ class PileConformance : public ::testing::TestWithParam<PileCase> {
 TEST_P(PileConformance, RemovingAFreeBoxLeavesTheOthers) {
   const auto p = GetParam().make();
   EXPECT_EQ(observed_ids(*p), (std::vector<int>{1, 2, 3}));
-  auto removed = p->remove(3, Eigen::Vector3d::UnitZ(), StopCondition{}, {});
+  auto removed = p->remove(3, Hold{}, Eigen::Vector3d::UnitZ(), StopCondition{}, {});
   ASSERT_TRUE(removed) << removed.error();
   EXPECT_EQ(removed->removed, 3);
   EXPECT_TRUE(removed->truth || removed->observed);
@@ -113,7 +113,7 @@ TEST_P(PileConformance, RemovingAFreeBoxLeavesTheOthers) {
 
 TEST_P(PileConformance, AnUnknownBoxIsNotFoundAndChangesNothing) {
   const auto p = GetParam().make();
-  auto removed = p->remove(99, Eigen::Vector3d::UnitZ(), StopCondition{}, {});
+  auto removed = p->remove(99, Hold{}, Eigen::Vector3d::UnitZ(), StopCondition{}, {});
   ASSERT_FALSE(removed);
   EXPECT_EQ(removed.code(), ErrorCode::kNotFound);
   EXPECT_EQ(observed_ids(*p), (std::vector<int>{1, 2, 3}));

@@ -192,7 +192,7 @@ TEST(Task, RefusesABadTargetAndChangesNothing) {
   }
   // A box removed earlier is no longer a target.
   auto pile = simulated_pile(scene, mujoco());
-  ASSERT_TRUE(pile->remove(3, Eigen::Vector3d::UnitZ(), {}, {}));
+  ASSERT_TRUE(pile->remove(3, Hold{}, Eigen::Vector3d::UnitZ(), {}, {}));
   TaskOptions options;
   options.goal = {Task::kRetrieve, 3};
   EXPECT_NE(invalid_task_reason(*pile, options).find("not a box of the pile"), std::string::npos);

@@ -91,9 +91,8 @@ TEST_P(TwoHands, HoldingThePlankWhileTheCounterweightIsLiftedMovesNothing) {
   for (const PhysicsPhase& p : r->phases) names.push_back(p.name);
   EXPECT_EQ(names, (std::vector<std::string>{"held collapse", "held settle", "held certify",
                                              "collapse", "settle", "certify"}));
-  EXPECT_NEAR(r->settle_time, r->phases[0].time + r->phases[1].time + r->phases[3].time +
-                                  r->phases[4].time,
-              1e-9);
+  EXPECT_NEAR(r->settle_time,
+              r->phases[0].time + r->phases[1].time + r->phases[3].time + r->phases[4].time, 1e-9);
 }
 
 // A release is checked, not assumed: the plank let go without its counterweight tips off.

@@ -31,6 +31,8 @@ using PoseSink = std::function<void(const PilePoses&)>;
 
 struct PileRemoval {
   int removed = 0;
+  int held = 0;  // the box the second hand held (0: none); removed too unless released
+  bool released = false;
   std::optional<Removal> truth;         // the physics' account, where there is a physics model
   std::optional<Disturbance> observed;  // between the perceived observations before and after
 };
@@ -44,9 +46,11 @@ class Pile {
   /// A hardware pile knows only what its camera perceives: other knowledge modes are refused
   /// (kFailedPrecondition).
   virtual Result<Observation> observe(const ObserveOptions& options) = 0;
-  /// Fails with kNotFound for a box that is not (or no longer) there, kFailedPrecondition when
-  /// the arm cannot lift it that way; the pile is unchanged then.
-  virtual Result<PileRemoval> remove(int id, const Eigen::Vector3d& approach,
+  /// Lifts box `id` along `approach`; with `hold`, a second hand holds that box meanwhile
+  /// (removal.h). Fails with kNotFound for a box that is not (or no longer) there,
+  /// kInvalidArgument for a hold that cannot be (invalid_hold_reason, an arm with one hand),
+  /// kFailedPrecondition when the arm cannot lift it that way; the pile is unchanged then.
+  virtual Result<PileRemoval> remove(int id, const Hold& hold, const Eigen::Vector3d& approach,
                                      const StopCondition& stop, const PoseSink& poses) = 0;
   /// The true pile, where the backend has one.
   virtual std::optional<Scene> truth() const = 0;

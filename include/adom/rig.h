@@ -26,6 +26,16 @@ class Arm {
   /// kUnavailable when the arm is gone, and changes nothing then.
   virtual Result<bool> remove(int id, const Eigen::Vector3d& approach,
                               const StopCondition& stop) = 0;
+  /// 2 for an arm with a second hand, which can hold one box where it is while lifting another.
+  virtual int hands() const { return 1; }
+  /// With the second hand: holds `hold.id` where it is while lifting `id` along `approach`, then
+  /// lifts the held box straight up or, with hold.release, lets it go. Called only when hands()
+  /// is 2; fails and changes nothing as remove() does.
+  virtual Result<bool> remove_holding(int id, const Hold& hold, const Eigen::Vector3d& approach,
+                                      const StopCondition& stop) {
+    (void)id, (void)hold, (void)approach, (void)stop;
+    return Error{"this arm has one hand", ErrorCode::kInvalidArgument};
+  }
   /// False for an arm that moves nothing (the replay arm of recorded frames): what the camera
   /// shows after its removal is what was recorded, not what the removal did.
   virtual bool moves_boxes() const { return true; }
@@ -51,9 +61,10 @@ Result<std::unique_ptr<Camera>> simulated_camera(std::shared_ptr<SimulatedWorld>
                                                  const DimensionTable& markers,
                                                  const SimulatedCameraOptions& options);
 
-/// The arm of a simulated rig: checks the sweep along the approach (steps of 5 mm until the box
-/// is clear of every other body; blocked when it would sink more than 1 mm deeper into one),
-/// then removes the box in the physics model and lets the pile settle.
+/// The arm of a simulated rig, two hands: checks the sweep along the approach (steps of 5 mm
+/// until the box is clear of every other body; blocked when it would sink more than 1 mm deeper
+/// into one), then removes the box in the physics model and lets the pile settle. A held box's
+/// own lift, straight up, is checked the same way in the pile without the lifted box.
 std::unique_ptr<Arm> simulated_arm(std::shared_ptr<SimulatedWorld> world);
 
 /// The id of the first body a box would sweep through moving along `approach` (0 for the ground,

@@ -147,6 +147,14 @@ int main(int argc, char** argv) {
   rem->add_option("--scene", scene_path, "scene file")->required();
   rem->add_option("--object", object, "id of the box to remove")->required();
   rem->add_option("--out", out_path, "scene file to write the pile after removal to");
+  int hold = 0;
+  bool release = false;
+  auto* hold_option = rem->add_option(
+      "--hold", hold,
+      "a second hand holds this box where it is while --object is lifted, then lifts it too "
+      "(docs/two-hands.md)");
+  rem->add_flag("--release", release,
+                "with --hold: let the held box go afterwards instead of lifting it");
   std::string record_poses;
   rem->add_option("--record-poses", record_poses,
                   "write the boxes' poses while the pile settles (every 50 ms simulated) to this "
@@ -259,9 +267,15 @@ int main(int argc, char** argv) {
       if (!out_path.empty()) write_or_print(out_path, adom::scene_to_json(settled.scene));
       write_or_print("", adom::io::to_json(adom::io::to_proto(settled, certificate)));
     } else if (rem->parsed()) {
+      if (hold_option->count() && hold <= 0) throw BadInput{adom::bad_held_id(hold)};
+      if (release && !hold_option->count())
+        throw BadInput{"--release needs --hold: there is no held box to let go"};
+      const adom::Hold held{hold, release};
       const auto scene = need(adom::load_scene(scene_path));
       if (!scene.find(object))
         throw BadInput{"no box with id " + std::to_string(object) + " in the scene"};
+      if (auto why = adom::invalid_hold_reason(scene, object, held); !why.empty())
+        throw BadInput{why};
       const bool at_rest = adom::cli::accept_input(adom::check_input(scene, physics), strict);
       adom::v1::PoseRecording recording;
       adom::GenerationClock clock;  // the settle and its certificate, one after the other
@@ -278,7 +292,7 @@ int main(int argc, char** argv) {
         }
         return true;
       };
-      const auto removal = need(adom::remove_box(scene, object, physics, record));
+      const auto removal = need(adom::remove_box(scene, object, held, physics, record));
       adom::cli::end_progress_line();
       if (!out_path.empty()) write_or_print(out_path, adom::scene_to_json(removal.after));
       if (!record_poses.empty()) {

@@ -165,6 +165,10 @@ v1::RemoveResult to_proto(const Removal& r) {
   m.set_settle_time(r.settle_time);
   m.set_certified_drift(r.certificate.drift.distance);
   for (const PhysicsPhase& p : r.phases) *m.add_phases() = to_proto(p);
+  if (r.held != 0) {
+    m.set_held(r.held);
+    m.set_released(r.released);
+  }
   return m;
 }
 

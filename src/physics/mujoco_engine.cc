@@ -81,9 +81,8 @@ std::string mjcf(const Scene& scene, const ParamValues& c, Capacity cap) {
     const Eigen::Quaterniond q = b.orientation;
     x += "<body pos=\"" + vec(b.position) + "\" quat=\"" + num(q.w()) + " " + num(q.x()) + " " +
          num(q.y()) + " " + num(q.z()) + "\">" + (scene.is_held(b.id) ? "" : "<freejoint/>") +
-         "<geom type=\"box\" size=\"" +
-         vec(b.half_size()) + "\" density=\"" + num(b.density) + "\" friction=\"" +
-         num(scene.friction) + " 0 0\"/></body>";
+         "<geom type=\"box\" size=\"" + vec(b.half_size()) + "\" density=\"" + num(b.density) +
+         "\" friction=\"" + num(scene.friction) + " 0 0\"/></body>";
   }
   return x + "</worldbody></mujoco>";
 }

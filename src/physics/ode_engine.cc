@@ -262,7 +262,7 @@ class OdeSimulation final : public Simulation {
   dThreadingImplementationID threading_ = nullptr;
   dSpaceID space_ = nullptr;
   dJointGroupID contacts_ = nullptr;
-  std::vector<dBodyID> bodies_;  // null for a held box
+  std::vector<dBodyID> bodies_;   // null for a held box
   std::uint32_t rand_state_ = 0;  // ODE's generator as this simulation left it
   int contact_points_ = 0;
   double time_ = 0.0;  // summed steps, not ODE's: the world keeps no clock

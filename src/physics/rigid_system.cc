@@ -93,9 +93,8 @@ RigidSystem::RigidSystem(const std::vector<RigidBodyInit>& bodies,
     const SimTK::Body::Rigid body(SimTK::MassProperties(
         b.mass, SimTK::Vec3(0), SimTK::Inertia(b.inertia[0], b.inertia[1], b.inertia[2])));
     if (b.welded)  // the weld's inboard frame is the pose: it has no coordinates to set
-      m.mobs.push_back(
-          SimTK::MobilizedBody::Weld(m.matter.Ground(), transform_of(b.state), body,
-                                     SimTK::Transform()));
+      m.mobs.push_back(SimTK::MobilizedBody::Weld(m.matter.Ground(), transform_of(b.state), body,
+                                                  SimTK::Transform()));
     else
       m.mobs.push_back(SimTK::MobilizedBody::Free(m.matter.Ground(), SimTK::Transform(), body,
                                                   SimTK::Transform()));

@@ -73,19 +73,30 @@ class HardwarePile final : public Pile {
     return seen_;
   }
 
-  Result<PileRemoval> remove(int id, const Eigen::Vector3d& approach, const StopCondition& stop,
-                             const PoseSink&) override {
+  Result<PileRemoval> remove(int id, const Hold& hold, const Eigen::Vector3d& approach,
+                             const StopCondition& stop, const PoseSink&) override {
     if (!seen_.find(id))
       return Error{"box " + std::to_string(id) + " is not perceived in the current frame",
                    ErrorCode::kNotFound};
+    if (hold.id != 0 && parts_.arm->hands() < 2)
+      return Error{"this rig's arm has one hand: it cannot hold box " + std::to_string(hold.id) +
+                       " while it lifts box " + std::to_string(id),
+                   ErrorCode::kInvalidArgument};
+    if (auto why = invalid_hold_reason(seen_.as_scene(), id, hold); !why.empty())
+      return Error{why, ErrorCode::kInvalidArgument};
     const Observation before = seen_;
-    if (auto done = parts_.arm->remove(id, approach, stop); !done) return done.failure();
+    if (auto done = hold.id ? parts_.arm->remove_holding(id, hold, approach, stop)
+                            : parts_.arm->remove(id, approach, stop);
+        !done)
+      return done.failure();
     if (auto looked = look(stop); !looked)
       return Error{"the arm removed box " + std::to_string(id) +
                        " but the camera could not see the pile after: " + looked.error(),
                    ErrorCode::kUnavailable};
     PileRemoval out;
     out.removed = id;
+    out.held = hold.id;
+    out.released = hold.release;
     out.observed = measure_disturbance(before.as_scene(), seen_.as_scene());
     if (parts_.world && parts_.world->last_removal) out.truth = parts_.world->last_removal;
     return out;

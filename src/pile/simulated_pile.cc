@@ -17,14 +17,16 @@ class SimulatedPile final : public Pile {
   }
   std::optional<Scene> truth() const override { return scene_; }
 
-  Result<PileRemoval> remove(int id, const Eigen::Vector3d&, const StopCondition& stop,
-                             const PoseSink& poses) override {
+  Result<PileRemoval> remove(int id, const Hold& hold, const Eigen::Vector3d&,
+                             const StopCondition& stop, const PoseSink& poses) override {
     if (!scene_.find(id))
       return Error{"the pile has no box " + std::to_string(id), ErrorCode::kNotFound};
+    if (auto why = invalid_hold_reason(scene_, id, hold); !why.empty())
+      return Error{why, ErrorCode::kInvalidArgument};
     int checks = 0;
     GenerationClock clock;  // the settle and its certificate, one after the other
     auto removal = remove_box(
-        scene_, id, physics_,
+        scene_, id, hold, physics_,
         [&](const Simulation& sim) {
           const double t = clock(sim);
           if (poses && ++checks % 5 == 0) poses({id, t, sim.scene()});  // every 50 ms
@@ -34,7 +36,7 @@ class SimulatedPile final : public Pile {
     if (!removal) return Error{removal.error(), ErrorCode::kInternal};
     if (removal->stopped) return Error{"stopped", ErrorCode::kUnavailable};
     scene_ = removal->after;
-    return PileRemoval{id, std::move(removal).value(), std::nullopt};
+    return PileRemoval{id, hold.id, removal->released, std::move(removal).value(), std::nullopt};
   }
 
  private:

@@ -12,6 +12,17 @@ namespace {
 constexpr double kSweepStep = 5e-3;       // m
 constexpr double kSweepTolerance = 1e-3;  // m deeper than where it started
 
+// Why the gripper cannot lift box `id` of `scene` along `approach` (unit), or "" when it can.
+std::string swept_through(const Scene& scene, int id, const Eigen::Vector3d& approach) {
+  const auto blocker = sweep_blocker(scene, id, approach);
+  if (!blocker) return {};
+  return "the gripper cannot lift box " + std::to_string(id) +
+         " along that approach: it would sweep through " +
+         (*blocker > 0    ? "box " + std::to_string(*blocker)
+          : *blocker == 0 ? std::string("the ground")
+                          : "wall " + std::to_string(-1 - *blocker));
+}
+
 class SimulatedCamera final : public Camera {
  public:
   SimulatedCamera(std::shared_ptr<SimulatedWorld> world, DimensionTable markers, CameraModel model,
@@ -42,18 +53,29 @@ class SimulatedArm final : public Arm {
   explicit SimulatedArm(std::shared_ptr<SimulatedWorld> world) : world_(std::move(world)) {}
 
   Result<bool> remove(int id, const Eigen::Vector3d& approach, const StopCondition& stop) override {
-    if (!world_->scene.find(id))
+    return remove_holding(id, Hold{}, approach, stop);
+  }
+
+  int hands() const override { return 2; }
+
+  Result<bool> remove_holding(int id, const Hold& hold, const Eigen::Vector3d& approach,
+                              const StopCondition& stop) override {
+    const Scene& pile = world_->scene;
+    if (!pile.find(id))
       return Error{"the pile has no box " + std::to_string(id), ErrorCode::kNotFound};
+    if (auto why = invalid_hold_reason(pile, id, hold); !why.empty())
+      return Error{why, ErrorCode::kInvalidArgument};
     if (!approach.allFinite() || approach.norm() < 1e-9)
       return Error{"the approach direction must be a non-zero vector"};
-    if (auto blocker = sweep_blocker(world_->scene, id, approach.normalized()))
-      return Error{"the gripper cannot lift box " + std::to_string(id) +
-                       " along that approach: it would sweep through " +
-                       (*blocker > 0    ? "box " + std::to_string(*blocker)
-                        : *blocker == 0 ? std::string("the ground")
-                                        : "wall " + std::to_string(-1 - *blocker)),
-                   ErrorCode::kFailedPrecondition};
-    auto removal = remove_box(world_->scene, id, world_->physics, {}, stop);
+    if (auto blocked = swept_through(pile, id, approach.normalized()); !blocked.empty())
+      return Error{blocked, ErrorCode::kFailedPrecondition};
+    if (hold.id != 0 && !hold.release)
+      if (auto blocked = swept_through(without_box(pile, id), hold.id, Eigen::Vector3d::UnitZ());
+          !blocked.empty())
+        return Error{
+            blocked + " (the held box, lifted straight up after box " + std::to_string(id) + ")",
+            ErrorCode::kFailedPrecondition};
+    auto removal = remove_box(pile, id, hold, world_->physics, {}, stop);
     if (!removal) return Error{removal.error(), ErrorCode::kInternal};
     if (removal->stopped)
       return Error{"the removal was stopped before the pile settled", ErrorCode::kUnavailable};

@@ -143,9 +143,9 @@ Result<TaskOutcome> run_task(Pile& pile, Planner& planner, const PlannerTraits& 
     if (!plan.safe && o.stop_when_unsafe) return end(plan.note, left);
     // A refused approach is retried straight up once (the arm's other way in).
     const Eigen::Vector3d approach = plan.direction.value_or(Eigen::Vector3d::UnitZ());
-    auto removal = pile.remove(*plan.choice, approach, stop, {});
+    auto removal = pile.remove(*plan.choice, Hold{}, approach, stop, {});
     if (!removal && removal.code() == ErrorCode::kFailedPrecondition && plan.direction)
-      removal = pile.remove(*plan.choice, Eigen::Vector3d::UnitZ(), stop, {});
+      removal = pile.remove(*plan.choice, Hold{}, Eigen::Vector3d::UnitZ(), stop, {});
     if (!removal) {
       if (stop.should_stop()) out.stopped = true;
       return end(out.stopped ? "stopped"

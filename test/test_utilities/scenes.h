@@ -128,6 +128,25 @@ inline Scene fig2_scene() {
   return s;
 }
 
+/// The paper's Fig. 5b, built by hand: a support (1, 0.4 m cube on the ground) and a board (2,
+/// 0.05 x 0.3 x 0.4 m) standing on its lower inner edge at 25 deg from the vertical, its upper
+/// inner edge leaning on the support's +x face at height 0.4 cos 25 = 0.3625 m. The support's
+/// contact with the board is sideways, so KBA ranks it free; without it the board tips about its
+/// lower edge and falls (ground friction 0.6 holds it: a frictionless wall needs tan 25 / 2).
+inline Scene fig5b_scene() {
+  const double tilt = deg(25), thickness = 0.05, length = 0.4;
+  Scene s;
+  s.boxes.push_back(aligned_box(1, Eigen::Vector3d::Constant(0.4), 0, 0, 0));
+  Box board;
+  board.id = 2;
+  board.size = {thickness, 0.3, length};
+  board.orientation = about_y(-tilt);  // its long axis (local z) leans towards -x
+  board.position = {0.2 + 0.5 * thickness * std::cos(tilt) + 0.5 * length * std::sin(tilt), 0,
+                    0.5 * thickness * std::sin(tilt) + 0.5 * length * std::cos(tilt)};
+  s.boxes.push_back(board);
+  return s;
+}
+
 /// A plank held out by a counterweight, which a one-handed robot cannot take apart gently: a
 /// support (1, 0.4 m cube on the ground, top at z 0.4 over x in [-0.2, 0.2]); a plank (2, 1.0 x
 /// 0.3 x 0.1 m, 69 kg) on it over x in [-0.2, 0.8], its centroid at x 0.3 beyond the support's
