@@ -94,6 +94,8 @@ add_library(adom
   contacts/contacts.cc
   statics/equilibrium.cc
   statics/unheld_load.cc
+  statics/glpk_problem.cc
+  statics/free_twist.cc
   statics/input_check.cc
   metrics/disturbance.cc
   metrics/pile_statistics.cc
@@ -130,6 +132,7 @@ add_library(adom
   selectors/cha.cc
   selectors/dba.cc
   selectors/kba.cc
+  selectors/kbar.cc
   selectors/sea.cc
   planners/planner_registry.cc
   planners/support_graph.cc

@@ -33,6 +33,7 @@ add_executable(adom_tests
   task_test.cc
   lookahead_test.cc
   two_hands_test.cc
+  kbar_test.cc
 )
 target_link_libraries(adom_tests PRIVATE adom GTest::gtest_main nlohmann_json::nlohmann_json
                       TinyGLTF::TinyGLTF)
@@ -84,7 +85,7 @@ add_executable(adom_server_tests server_test.cc server_engines_test.cc server_ha
                server_recordings_test.cc server_untrusted_test.cc server_events_test.cc
                server_streams_test.cc server_perception_test.cc server_tasks_test.cc
                lift_attempts_test.cc client_input_check_test.cc
-               exit_codes_test.cc client_transport_test.cc)
+               exit_codes_test.cc client_transport_test.cc server_two_hands_test.cc)
 target_link_libraries(adom_server_tests PRIVATE adom_server_lib adom_health_proto adom_client_policy
                       GTest::gtest_main)
 target_include_directories(adom_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})

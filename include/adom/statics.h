@@ -88,6 +88,24 @@ class UnheldLoadProblem {
   void* lp_;                     // glp_prob; GLPK's header stays in the one file that uses it
 };
 
+/// A point where a body touches another, for first-order motion: `away` (unit) is the direction
+/// the body's point may move without pushing into the other (the contact normal, from the other
+/// body towards this one).
+struct TwistContact {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // m, world
+  Eigen::Vector3d away = Eigen::Vector3d::UnitZ();
+};
+
+/// The fastest a rigid body can lower its centroid at first order without moving into any of
+/// its contacts: the largest -v_z over twists (v, the centroid's velocity, and w) with every
+/// |v_k| <= 1 m/s and |w_k| <= 1 / scale rad/s, where each contact point's velocity
+/// u = v + w x (p - centroid) satisfies, for sticking contacts (`slip` false: friction holds)
+/// u = s away with s >= 0 (it may only lift off), for sliding ones (`slip`: frictionless)
+/// u . away >= 0. 0 when the contacts hold the body, rotations included. A small linear program
+/// (GLPK); docs/selectors.md ("kbar").
+double free_descent(const Eigen::Vector3d& centroid, double scale,
+                    const std::vector<TwistContact>& contacts, bool slip);
+
 /// The statics problem of a scene at rest: its boxes, and their contacts (each box-box contact
 /// once) from find_contacts within `options.contact_tolerance`.
 void static_problem(const Scene& scene, const StaticsOptions& options,

@@ -10,15 +10,11 @@
 
 #include "adom/contacts.h"
 #include "adom/statics.h"
+#include "statics/glpk_problem.h"
 #include "statics/pyramid.h"
 
 namespace adom {
 namespace {
-
-// GLPK keeps an environment per thread (thread-local in Debian's build) and frees it only when
-// asked, which frees every problem of the thread: it is asked when the thread's last problem goes
-// (server threads come and go; their environments must not leak).
-thread_local int live_problems = 0;
 
 struct Column {
   std::vector<int> rows;  // 1-based
@@ -58,7 +54,7 @@ UnheldLoadProblem::UnheldLoadProblem(const std::vector<StaticBody>& bodies,
     : bodies_(static_cast<int>(bodies.size())),
       sides_(std::max(3, cone_sides)),
       contacts_(contacts),
-      lp_((++live_problems, glp_create_prob())) {
+      lp_(statics::new_problem()) {
   auto add = [](Column& col, int body, const StaticBody& b, const Eigen::Vector3d& p,
                 const Eigen::Vector3d& f) {
     const Eigen::Vector3d t = (p - b.centroid).cross(f) / b.scale;
@@ -108,10 +104,7 @@ UnheldLoadProblem::UnheldLoadProblem(const std::vector<StaticBody>& bodies,
   glp_load_matrix(lp, static_cast<int>(ia.size()) - 1, ia.data(), ja.data(), ar.data());
 }
 
-UnheldLoadProblem::~UnheldLoadProblem() {
-  glp_delete_prob(static_cast<glp_prob*>(lp_));
-  if (--live_problems == 0) glp_free_env();
-}
+UnheldLoadProblem::~UnheldLoadProblem() { statics::delete_problem(static_cast<glp_prob*>(lp_)); }
 
 double UnheldLoadProblem::optimise() {
   glp_prob* lp = static_cast<glp_prob*>(lp_);
