@@ -170,6 +170,10 @@ int main(int argc, char** argv) {
     cmd->add_option("--planner-param", o.planner_params,
                     "the planner's parameter key=value (repeatable; --param sets its selector's)");
     cmd->add_option("--views", o.views, "views at most per step")->capture_default_str();
+    cmd->add_option("--hands", o.hands,
+                    "2: a two-handed planner may hold a box while it lifts another "
+                    "(docs/two-hands.md)")
+        ->capture_default_str();
     cmd->add_option("--step-seconds", o.step_seconds,
                     "a step's time at most, s (0: the call's --timeout only)");
     cmd->add_flag("--stop-when-unsafe", o.stop_when_unsafe,

@@ -30,6 +30,7 @@ struct Options {
   double depth_noise = 0.0;
   uint64_t seed = 1;
   int objects = 0, object = 0, max_steps = 1000;
+  int hands = 1;     // tasks: 2 lets a two-handed planner hold a box
   int attempts = 4;  // clear: lifts tried per step (1: stop at the first refusal)
   double max_du = 1.0;
   std::optional<int> hold;           // remove: the box a second hand holds meanwhile

@@ -27,6 +27,7 @@ v1::RunTaskRequest task_request(const Options& o, const std::string& session, bo
   req.set_views(o.views);
   req.set_stop_when_unsafe(o.stop_when_unsafe);
   req.set_step_seconds(o.step_seconds);
+  req.set_hands(o.hands);
   return req;
 }
 
@@ -44,10 +45,11 @@ int run_on(Connection& c, const Options& o, const std::string& session, bool ret
     if (update.has_result()) result = update.result();
     if (!update.has_step()) continue;
     const v1::TaskStep& s = update.step();
+    const std::string held = s.has_held() ? " holding box " + std::to_string(s.held()) : "";
     std::printf(
-        "step %d: removed box %d (%s%s; planned in %.3g s): max dU %.4g J, sum dU %.4g "
+        "step %d: removed box %d%s (%s%s; planned in %.3g s): max dU %.4g J, sum dU %.4g "
         "J%s, %d left\n",
-        s.step(), s.removed(), s.note().c_str(), s.safe() ? "" : ", judged unsafe",
+        s.step(), s.removed(), held.c_str(), s.note().c_str(), s.safe() ? "" : ", judged unsafe",
         s.plan_seconds(), s.max_du(), s.sum_du(), s.collapse() ? " (a collapse)" : "",
         s.boxes_left());
     std::fflush(stdout);

@@ -29,6 +29,7 @@ Status read_options(const v1::RunTaskRequest& req, TaskOptions& o) {
   o.views = req.views() == 0 ? 1 : req.views();
   o.max_steps = req.max_steps() == 0 ? 200 : req.max_steps();
   o.stop_when_unsafe = req.stop_when_unsafe();
+  o.hands = req.hands() == 0 ? 1 : req.hands();
   if (!(req.step_seconds() >= 0.0 && req.step_seconds() <= 86400.0))
     return invalid("step_seconds must be in [0, 86400]");
   return Status::OK;

@@ -41,10 +41,11 @@ class PlannerConformance : public ::testing::TestWithParam<std::string> {
   const PlannerTraits& traits() const {
     return default_planner_registry().find(GetParam())->traits;
   }
-  TaskOutcome clear(const Scene& scene, const StopCondition& stop = {}) const {
+  TaskOutcome clear(const Scene& scene, const StopCondition& stop = {}, int hands = 1) const {
     auto pile = simulated_pile(scene, mujoco());
     auto planner = make();
     TaskOptions options;
+    options.hands = hands;
     auto out = run_task(*pile, *planner, traits(), options, stop);
     EXPECT_TRUE(out) << out.error();
     return std::move(out).value();
@@ -153,6 +154,26 @@ TEST(PlannerConformanceSuite, CoversThePluginPlanners) {
   const auto names = registered();
   EXPECT_NE(std::find(names.begin(), names.end(), "highest"), names.end());
   EXPECT_NE(std::find(names.begin(), names.end(), "oracle"), names.end());
+}
+
+// A task with two hands: a planner whose traits say one hand never holds; one with two clears
+// the counterweighted plank, which no lift-only order takes apart, without a collapse.
+TEST_P(PlannerConformance, HoldsOnlyWithTwoHandsAndThenClearsTheCounterweightedPlank) {
+  const TaskOutcome out = clear(testing::counterweighted_plank(), {}, 2);
+  EXPECT_TRUE(out.cleared) << out.stop_reason;
+  int held = 0;
+  for (const TaskStep& t : out.steps) held += t.held != 0;
+  if (traits().hands < 2) {
+    EXPECT_EQ(held, 0);
+    EXPECT_GT(out.collapses(), 0);  // the floor of one hand
+    return;
+  }
+  EXPECT_EQ(out.collapses(), 0) << out.steps.size() << " steps, " << out.max_dU() << " J at most";
+  EXPECT_GE(held, 1);
+  // With one hand the same planner cannot avoid the collapse, and holds nothing.
+  const TaskOutcome one = clear(testing::counterweighted_plank(), {}, 1);
+  EXPECT_GT(one.collapses(), 0);
+  for (const TaskStep& t : one.steps) EXPECT_EQ(t.held, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryPlanner, PlannerConformance, ::testing::ValuesIn(registered()),

@@ -327,9 +327,9 @@ TEST(TaskRows, RoundTripThroughCsv) {
   a.pile = 3, a.seed = 77, a.objects = 9, a.planner = "lookahead:osea";
   a.knowledge = Knowledge::kPerceived, a.target = 4, a.step = 2, a.removed = 5, a.safe = false;
   a.collapse_free = true, a.seconds = 0.125, a.states = 13, a.views = 2, a.max_dU = 1.0 / 3;
-  a.sum_dU = 0.7, a.sum_dS = 1e-17, a.boxes_left = 7, a.rest = false;
+  a.sum_dU = 0.7, a.sum_dS = 1e-17, a.boxes_left = 7, a.rest = false, a.held = 6;
   TaskRow end = a;
-  end.removed.reset(), end.collapse_free.reset(), end.target.reset();
+  end.removed.reset(), end.collapse_free.reset(), end.target.reset(), end.held.reset();
   end.step = 3, end.cleared = true, end.stop_reason = "no order, none found";
   const auto rows = *task_rows_from_csv(task_rows_to_csv({a, end}));
   ASSERT_EQ(rows.size(), 2u);
@@ -338,7 +338,14 @@ TEST(TaskRows, RoundTripThroughCsv) {
   EXPECT_EQ(rows[0].collapse_free, true);
   EXPECT_FALSE(rows[1].removed);
   EXPECT_EQ(rows[1].stop_reason, "no order; none found");
+  EXPECT_EQ(rows[0].held, 6);
+  EXPECT_FALSE(rows[1].held);
   EXPECT_FALSE(task_rows_from_csv("1,2,3\n"));
+  // A file from before the second hand (no `held` column) reads as one hand.
+  const auto old = task_rows_from_csv("1,11,2,oracle,full,,1,5,1,1,2,3,1,0.5,0.5,0,1,1,0,0,\n");
+  ASSERT_TRUE(old) << old.error();
+  EXPECT_EQ((*old)[0].removed, 5);
+  EXPECT_FALSE((*old)[0].held);
 }
 
 TEST(TaskCli, ClearsAndRetrievesWithJsonSteps) {

@@ -40,6 +40,7 @@ struct ExperimentSpec {
   std::optional<Task> task;
   std::vector<PlannerChoice> planners;
   int max_steps = 200;       // a task's removals at most
+  int hands = 1;             // a task's hands: 2 lets two-handed planners hold a box
   double depth_noise = 0.0;  // perceived knowledge: the rendered depth's noise (render.h)
   // perceived knowledge: PerceptionOptions::uncertainty_pixels (0: poses taken as exact, the
   // reading before 2026-12-16)
@@ -77,6 +78,7 @@ struct TaskRow {
   std::optional<int> target;  // retrieve
   int step = 0;               // 1-based; the end row: the steps taken + 1
   std::optional<int> removed;
+  std::optional<int> held;  // held by the second hand while `removed` was lifted, then lifted
   bool safe = true;
   std::optional<bool> collapse_free;  // what a searching planner found at this step
   double seconds = 0.0;               // planning wall time

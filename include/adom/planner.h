@@ -42,17 +42,22 @@ struct PlannerTraits {
   bool simulates = false;      // runs physics (rollouts) on what it plans with
   bool uses_selector = false;  // ranks with a selector (PlannerChoice::selector)
   bool searches = false;       // looks more than one removal ahead
+  int hands = 1;  // 2: may hold one box with a second hand while lifting another (removal.h)
 };
 
 struct PlanInput {
   const Observation& observation;
   Goal goal;
   const Scene* truth = nullptr;  // only for planners whose traits say uses_truth
+  int hands = 1;                 // the task's: 2 lets a two-handed planner hold a box
 };
 
 /// One step's answer.
 struct Plan {
-  std::optional<int> choice;                 // empty only when stopped or when no box can be chosen
+  std::optional<int> choice;  // empty only when stopped or when no box can be chosen
+  // With two hands: a second hand holds this box where it is while `choice` is lifted, then
+  // lifts it too (0: one hand). docs/two-hands.md.
+  int hold = 0;
   std::optional<Eigen::Vector3d> direction;  // suggested removal direction, when it has one
   std::vector<Rank> ranks;  // what it chose by: its selector's ranks or its own scores
   // False: no option it judged safe, and `choice` is the least bad (see `note`).

@@ -23,6 +23,7 @@ struct TaskOptions {
   ObserveOptions observe;  // the knowledge mode and its views, as for one selection
   int views = 1;           // views at most per step: second looks while the choice is unsure
   int max_steps = 200;
+  int hands = 1;  // 2: a two-handed planner may hold a box while lifting another
   // true: stop when the planner finds no safe option (the old clear loop); false: take the least
   // bad option it names and go on, since a stop is not an answer while boxes remain.
   bool stop_when_unsafe = false;
@@ -31,6 +32,7 @@ struct TaskOptions {
 struct TaskStep {
   int step = 0;  // 1-based
   int removed = 0;
+  int held = 0;  // the box the second hand held and lifted after it (0: none)
   Plan plan;
   int views = 1;                      // views the plan was made on
   double max_dU = 0.0, sum_dU = 0.0;  // J, over the other boxes (truth where there is one)

@@ -81,6 +81,7 @@ ExperimentSpec spec_from(const ExperimentCommand& c) {
   spec.refine_poses = c.refine_poses;
   spec.piles_from = c.piles_from;
   spec.max_steps = c.max_steps;
+  spec.hands = c.hands;
   spec.depth_noise = c.depth_noise;
   spec.uncertainty_pixels = c.uncertainty_pixels;
   spec.physics = physics_from(c.physics);
@@ -145,6 +146,10 @@ void add_experiment_command(CLI::App& app, ExperimentCommand& c) {
       ->delimiter(',')
       ->capture_default_str();
   c.run->add_option("--max-steps", c.max_steps, "clear and retrieve: removals at most")
+      ->capture_default_str();
+  c.run
+      ->add_option("--hands", c.hands,
+                   "clear and retrieve: 2 lets two-handed planners hold a box (docs/two-hands.md)")
       ->capture_default_str();
   c.run
       ->add_option("--depth-noise", c.depth_noise,

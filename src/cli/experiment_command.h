@@ -27,6 +27,7 @@ struct ExperimentCommand {
   std::string task = "select";
   std::vector<std::string> planners{"greedy:kba", "lookahead", "oracle"};
   int max_steps = 200;
+  int hands = 1;
   double depth_noise = 0.0;
   double uncertainty_pixels = kDefaultUncertaintyPixels;
   std::vector<std::string> merge_dirs;

@@ -38,6 +38,10 @@ void add_task_options(CLI::App* app, TaskCommands& c, PhysicsOptions& physics) {
                   "perceived knowledge: depth noise k in sigma = k z^2, 1/m (1.425e-3: Kinect)")
       ->capture_default_str();
   app->add_option("--max-steps", c.max_steps, "removals at most")->capture_default_str();
+  app->add_option("--hands", c.hands,
+                  "2: a two-handed planner (adom planners) may hold a box while it lifts another "
+                  "(docs/two-hands.md)")
+      ->capture_default_str();
   app->add_flag("--stop-when-unsafe", c.stop_when_unsafe,
                 "stop when the planner finds no safe option (default: take the least bad, go on)");
   app->add_flag("--scenes", c.scenes, "include the pile after every step in the JSON");
@@ -55,10 +59,11 @@ PlannerChoice planner_choice(const TaskCommands& c) {
 // A step as it happens, on stderr: a clearing can take minutes.
 bool log_step(const TaskStep& t) {
   spdlog::info(
-      "step {}: removed box {} ({}{}; planned in {:.3g} s): max dU {:.4g} J, sum dU {:.4g} "
+      "step {}: removed box {}{} ({}{}; planned in {:.3g} s): max dU {:.4g} J, sum dU {:.4g} "
       "J{}, {} left",
-      t.step, t.removed, t.plan.note, t.plan.safe ? "" : ", judged unsafe", t.plan.seconds,
-      t.max_dU, t.sum_dU, t.collapse() ? " (a collapse)" : "", t.boxes_left);
+      t.step, t.removed, t.held ? " holding box " + std::to_string(t.held) : "", t.plan.note,
+      t.plan.safe ? "" : ", judged unsafe", t.plan.seconds, t.max_dU, t.sum_dU,
+      t.collapse() ? " (a collapse)" : "", t.boxes_left);
   return true;
 }
 
@@ -99,6 +104,7 @@ int run_task_command(const TaskCommands& c, const PhysicsParams& physics) {
   options.views = c.views;
   options.max_steps = c.max_steps;
   options.stop_when_unsafe = c.stop_when_unsafe;
+  options.hands = c.hands;
   auto pile = simulated_pile(scene, physics);
   if (auto e = invalid_task_reason(*pile, options); !e.empty()) throw BadInput{e};
   const bool at_rest = accept_input(check_input(scene, physics), c.strict);

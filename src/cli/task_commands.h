@@ -19,7 +19,7 @@ struct TaskCommands {
   std::string scene, planner = "greedy:kba", knowledge = "full", out;
   std::vector<std::string> params, selector_params;
   std::vector<double> viewpoint;
-  int target = 0, views = 1, max_steps = 200;
+  int target = 0, views = 1, max_steps = 200, hands = 1;
   double depth_noise = 0.0;
   bool stop_when_unsafe = false, scenes = false;
   bool strict = false;  // the global --strict

@@ -92,6 +92,7 @@ v1::ExperimentManifest manifest_of(const ExperimentSpec& spec) {
         m.add_planner_params(p.label() + "." + key_value(key, value));
     }
     m.set_max_steps(spec.max_steps);
+    if (spec.hands != 1) m.set_hands(spec.hands);  // absent: one hand, as every earlier run
   }
   return m;
 }
@@ -147,6 +148,7 @@ ExperimentSpec spec_of(const v1::ExperimentManifest& m) {
     for (const std::string& label : m.planners())
       spec.planners.push_back(planner_choice_from_string(label).value());
     spec.max_steps = m.max_steps();
+    spec.hands = m.hands() == 0 ? 1 : m.hands();
   }
   return spec;
 }

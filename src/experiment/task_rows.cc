@@ -14,8 +14,9 @@ using csv::text_of;
 
 constexpr const char* kHeader =
     "pile,seed,objects,planner,knowledge,target,step,removed,safe,collapse_free,seconds,states,"
-    "views,max_dU,sum_dU,sum_dS,boxes_left,rest,cleared,target_removed,stop_reason";
-constexpr size_t kFields = 21;
+    "views,max_dU,sum_dU,sum_dS,boxes_left,rest,cleared,target_removed,stop_reason,held";
+// Files written before the second hand have no `held` column.
+constexpr size_t kOldFields = 21, kFields = 22;
 
 bool parse_flag(std::string_view s, bool& out) {
   if (s != "0" && s != "1") return false;
@@ -50,6 +51,7 @@ Result<TaskRow> row_from(const std::vector<std::string_view>& f) {
   r.planner = std::string(f[3]);
   r.knowledge = *knowledge;
   r.stop_reason = std::string(f[20]);
+  if (f.size() > kOldFields && !parse_optional(f[21], r.held)) return Error{"malformed fields"};
   return r;
 }
 
@@ -71,13 +73,13 @@ std::string task_rows_to_csv(const std::vector<TaskRow>& rows, bool header) {
            text_of(r.states) + "," + text_of(r.views) + "," + text_of(r.max_dU) + "," +
            text_of(r.sum_dU) + "," + text_of(r.sum_dS) + "," + text_of(r.boxes_left) + "," +
            flag(r.rest) + "," + flag(r.cleared) + "," + flag(r.target_removed) + "," +
-           without_commas(r.stop_reason) + "\n";
+           without_commas(r.stop_reason) + "," + (r.held ? text_of(*r.held) : "") + "\n";
   }
   return out;
 }
 
 Result<std::vector<TaskRow>> task_rows_from_csv(std::string_view csv) {
-  return csv::read_lines<TaskRow>(csv, "steps", {kFields}, row_from);
+  return csv::read_lines<TaskRow>(csv, "steps", {kOldFields, kFields}, row_from);
 }
 
 }  // namespace adom

@@ -13,6 +13,7 @@ void add_rows(const TaskOutcome& outcome, const TaskRow& base, std::vector<TaskR
     TaskRow r = base;
     r.step = t.step;
     r.removed = t.removed;
+    if (t.held) r.held = t.held;
     r.safe = t.plan.safe;
     r.collapse_free = t.plan.collapse_free;
     r.seconds = t.plan.seconds;
@@ -43,6 +44,7 @@ Result<std::vector<TaskRow>> run_task_trials(const Scene& pile, int pile_index,
   if (options.goal.task == Task::kRetrieve) options.goal.target = draw_target(pile);
   options.views = spec.views;
   options.max_steps = spec.max_steps;
+  options.hands = spec.hands;
   options.observe.hidden_contacts_known = spec.hidden_contacts_known;
   options.observe.perception.refine_poses = spec.refine_poses;
   options.observe.perception.uncertainty_pixels = spec.uncertainty_pixels;

@@ -40,6 +40,7 @@ std::string ExperimentSpec::invalid_reason() const {
     for (const PlannerChoice& p : planners)
       if (auto made = default_planner_registry().create(p, {physics}); !made) return made.error();
     if (max_steps < 1 || max_steps > 10000) return "the step limit must be in [1, 10000]";
+    if (hands != 1 && hands != 2) return "hands must be 1 or 2";
   } else {
     if (selectors.empty()) return "name at least one selector";
     for (const SelectorChoice& s : selectors)

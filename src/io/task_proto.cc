@@ -11,6 +11,7 @@ v1::PlannerTraits to_proto(const PlannerTraits& t) {
   m.set_simulates(t.simulates);
   m.set_uses_selector(t.uses_selector);
   m.set_searches(t.searches);
+  m.set_hands(t.hands);
   return m;
 }
 
@@ -39,6 +40,7 @@ v1::TaskStep to_proto(const TaskStep& t) {
   v1::TaskStep m;
   m.set_step(t.step);
   m.set_removed(t.removed);
+  if (t.held) m.set_held(t.held);
   m.set_safe(t.plan.safe);
   m.set_note(t.plan.note);
   for (const Rank& r : t.plan.ranks) *m.add_ranks() = to_proto(r);

@@ -9,6 +9,9 @@
 // from which no order exists are remembered; without, every state is the pile the rollouts
 // actually left (plain re-simulation, exponentially slower; the test compares their verdicts).
 // Retrieval searches only the boxes resting on the target, and the target once nothing does.
+// With two hands (the task's `hands` 2), a state where no lift is safe also tries holds: each
+// candidate lifted while a box it touches is held (highest first), then that box lifted too
+// (docs/two-hands.md); states with a safe lift are searched as with one hand.
 // When no order is found (none exists, or not within `seconds` or `rollouts`), the step takes the
 // removal whose rollout moves the other boxes least. A wall-clock budget depends on the machine;
 // a budget of rollouts does not, so with it the oracle's answers repeat bit for bit.
@@ -18,6 +21,7 @@
 #include <chrono>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "adom/observation.h"
 #include "adom/planner.h"
@@ -37,6 +41,12 @@ struct OracleParams {
 };
 
 enum class Found { kYes, kNo, kUndecided };
+
+// One step of an order: lift `id`, with `hold` held meanwhile and lifted after it (0: none).
+struct Action {
+  int id = 0;
+  int hold = 0;
+};
 
 class Oracle final : public Planner {
  public:
@@ -58,9 +68,13 @@ class Oracle final : public Planner {
                               std::chrono::duration<double>(p_.seconds));
     const StopCondition search(deadline, [&] { return stop.should_stop(); });
     goal_ = in.goal;
+    if (hands_ != in.hands) {  // what was dead with one hand may live with two
+      hands_ = in.hands;
+      dead_.clear();
+    }
     states_ = 0;
     rollouts_run_ = 0;
-    std::vector<int> path;
+    std::vector<Action> path;
     const Found found = dfs(removed_from(truth), truth, path, search);
     plan.states = states_;
     if (stop.should_stop()) {
@@ -68,9 +82,11 @@ class Oracle final : public Planner {
       return plan;
     }
     if (found == Found::kYes) {
-      plan.choice = path.front();
+      plan.choice = path.front().id;
+      plan.hold = path.front().hold;
       plan.collapse_free = true;
       plan.note = "an order of " + std::to_string(path.size()) + " removals without a collapse";
+      if (plan.hold) plan.note += ", holding box " + std::to_string(plan.hold) + " first";
       return plan;
     }
     if (found == Found::kNo) plan.collapse_free = false;
@@ -138,62 +154,105 @@ class Oracle final : public Planner {
   }
 
   // A rollout of the search, counted against its budget: none left is a stop, as time out is.
-  Rollout searched_rollout(const Scene& state, int id, const StopCondition& stop) {
+  Rollout searched_rollout(const Scene& state, Action a, const StopCondition& stop) {
     if (p_.rollouts > 0 && rollouts_run_ >= p_.rollouts) return {false, true, 0.0, {}};
     ++rollouts_run_;
-    return rollout(state, id, p_.early_stop, stop);
+    return rollout(state, a, p_.early_stop, stop);
   }
 
-  Rollout rollout(const Scene& state, int id, bool early_stop, const StopCondition& stop) const {
+  Rollout rollout(const Scene& state, Action a, bool early_stop, const StopCondition& stop) const {
+    const double bound = early_stop ? kCollapseDU : INFINITY;
     planning::RemovalRollout r =
-        planning::removal_rollout(state, id, physics_, early_stop ? kCollapseDU : INFINITY, stop);
+        a.hold ? planning::held_rollout(state, a.id, a.hold, physics_, bound, stop)
+               : planning::removal_rollout(state, a.id, physics_, bound, stop);
     return {!r.stopped && r.peak <= kCollapseDU, r.stopped, r.peak, std::move(r.after)};
   }
 
-  Found dfs(const std::vector<int>& removed, const Scene& state, std::vector<int>& path,
+  // The boxes a second hand could hold while `id` is lifted: those it touches, highest first.
+  std::vector<int> holds_for(const Scene& state, int id) const {
+    auto observed = observe(state, ObserveOptions{});
+    std::vector<int> ids;
+    if (!observed || !observed->find(id)) return ids;
+    for (const Contact& c : observed->find(id)->contacts)
+      if (c.other > 0 && std::find(ids.begin(), ids.end(), c.other) == ids.end())
+        ids.push_back(c.other);
+    std::sort(ids.begin(), ids.end(), [&](int a, int b) {
+      const double za = state.find(a)->position.z(), zb = state.find(b)->position.z();
+      return za != zb ? za > zb : a < b;
+    });
+    return ids;
+  }
+
+  // This step's actions at a state: the lifts, then (two hands, where no lift is safe) holds.
+  std::vector<Action> holds(const Scene& state, const std::vector<int>& lifts) const {
+    std::vector<Action> out;
+    for (int id : lifts)
+      for (int hold : holds_for(state, id)) out.push_back({id, hold});
+    return out;
+  }
+
+  Found dfs(const std::vector<int>& removed, const Scene& state, std::vector<Action>& path,
             const StopCondition& stop) {
     if (goal_met(removed)) return Found::kYes;
     if (p_.subset_states && dead_.count(removed)) return Found::kNo;
     ++states_;
-    bool undecided = false;
-    for (int id : candidates(state, stop)) {
+    bool undecided = false, any_safe = false;
+    const std::vector<int> lifts = candidates(state, stop);
+    std::vector<Action> actions;
+    for (int id : lifts) actions.push_back({id, 0});
+    for (size_t k = 0; k < actions.size(); ++k) {
+      const Action a = actions[k];
       if (stop.should_stop()) return Found::kUndecided;
-      std::vector<int> next = removed;
-      next.insert(std::upper_bound(next.begin(), next.end(), id), id);
+      std::vector<int> next = with_removed(removed, a);
       bool safe = false;
       Scene after;
       if (p_.subset_states) {
-        auto it = rollouts_.find({removed, id});
+        const auto key = std::make_tuple(removed, a.id, a.hold);
+        auto it = rollouts_.find(key);
         if (it == rollouts_.end()) {
-          const Rollout r = searched_rollout(state, id, stop);
+          const Rollout r = searched_rollout(state, a, stop);
           if (r.stopped) return Found::kUndecided;
-          it = rollouts_.emplace(std::make_pair(removed, id), r.safe).first;
+          it = rollouts_.emplace(key, r.safe).first;
         }
         safe = it->second;
         if (safe) after = subset(next);
       } else {
-        Rollout r = searched_rollout(state, id, stop);
+        Rollout r = searched_rollout(state, a, stop);
         if (r.stopped) return Found::kUndecided;
         safe = r.safe;
         after = std::move(r.after);
       }
-      if (!safe) continue;
-      const Found f = dfs(next, after, path, stop);
-      if (f == Found::kYes) {
-        path.insert(path.begin(), id);
-        return f;
+      any_safe |= safe;
+      if (safe) {
+        const Found f = dfs(next, after, path, stop);
+        if (f == Found::kYes) {
+          path.insert(path.begin(), a);
+          return f;
+        }
+        undecided |= f == Found::kUndecided;
       }
-      undecided |= f == Found::kUndecided;
+      // Two hands: once every lift was tried and none was safe, the holds follow.
+      if (k + 1 == lifts.size() && hands_ == 2 && !any_safe) {
+        const std::vector<Action> held = holds(state, lifts);
+        actions.insert(actions.end(), held.begin(), held.end());
+      }
     }
     if (undecided) return Found::kUndecided;
     if (p_.subset_states) dead_.insert(removed);
     return Found::kNo;
   }
 
+  static std::vector<int> with_removed(std::vector<int> removed, Action a) {
+    for (int id : {a.id, a.hold})
+      if (id) removed.insert(std::upper_bound(removed.begin(), removed.end(), id), id);
+    return removed;
+  }
+
   Plan least_bad(const Scene& truth, Plan plan, Found found, const StopCondition& stop) const {
     double best = INFINITY;
-    for (int id : candidates(truth, stop)) {
-      const Rollout r = rollout(truth, id, false, stop);
+    const std::vector<int> lifts = candidates(truth, stop);
+    for (int id : lifts) {
+      const Rollout r = rollout(truth, {id, 0}, false, stop);
       if (r.stopped) {
         plan.stopped = true;
         plan.choice.reset();
@@ -203,11 +262,24 @@ class Oracle final : public Planner {
       if (r.peak < best || (r.peak == best && plan.choice && id < *plan.choice))
         best = r.peak, plan.choice = id;
     }
+    // Two hands: a hold that is gentler still, each rollout ended once it is no better.
+    if (hands_ == 2 && best > kCollapseDU)
+      for (const Action a : holds(truth, lifts)) {
+        const planning::RemovalRollout r =
+            planning::held_rollout(truth, a.id, a.hold, physics_, best, stop);
+        if (r.stopped && stop.should_stop()) {
+          plan.stopped = true;
+          plan.choice.reset();
+          return plan;
+        }
+        if (r.peak < best) best = r.peak, plan.choice = a.id, plan.hold = a.hold;
+      }
     plan.safe = best <= kCollapseDU;
     plan.note =
         std::string(found == Found::kNo ? "no order without a collapse exists"
                                         : "no order without a collapse found within its budget") +
         "; took the removal that moves the others least";
+    if (plan.hold) plan.note += ", holding box " + std::to_string(plan.hold);
     return plan;
   }
 
@@ -218,8 +290,9 @@ class Oracle final : public Planner {
   int states_ = 0;
   int rollouts_run_ = 0;       // of this step's search
   std::optional<Scene> base_;  // the truth the states are subsets of
-  std::map<std::pair<std::vector<int>, int>, bool> rollouts_;  // (state, removal) -> safe
-  std::set<std::vector<int>> dead_;                            // states from which no order exists
+  int hands_ = 1;
+  std::map<std::tuple<std::vector<int>, int, int>, bool> rollouts_;  // (state, lift, hold): safe
+  std::set<std::vector<int>> dead_;  // states from which no order exists
 };
 
 }  // namespace
@@ -229,6 +302,7 @@ void register_oracle(PlannerRegistry& registry) {
   traits.uses_truth = true;
   traits.simulates = true;
   traits.searches = true;
+  traits.hands = 2;
   (void)registry.add(
       {"oracle",
        "reads the truth: depth-first search, in the truth engine, for an order in which no "

@@ -21,4 +21,11 @@ RemovalRollout removal_rollout(const Scene& scene, int id, const PhysicsParams& 
                                double bound = std::numeric_limits<double>::infinity(),
                                const StopCondition& stop = {});
 
+/// The same with a second hand: `hold` fixed where it is while box `id` leaves and the rest
+/// settle, then lifted too and the rest settle again (removal.h's Hold); the peak over both,
+/// of the boxes left, measured from `scene`.
+RemovalRollout held_rollout(const Scene& scene, int id, int hold, const PhysicsParams& physics,
+                            double bound = std::numeric_limits<double>::infinity(),
+                            const StopCondition& stop = {});
+
 }  // namespace adom::planning

@@ -26,7 +26,7 @@ Result<Looked> look_and_plan(Pile& pile, Planner& planner, const PlannerTraits& 
   double seconds = 0.0;
   auto plan_on = [&](const Observation& obs) {
     const auto start = std::chrono::steady_clock::now();
-    Plan p = planner.next({obs, o.goal, truth ? &*truth : nullptr}, stop);
+    Plan p = planner.next({obs, o.goal, truth ? &*truth : nullptr, o.hands}, stop);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     p.seconds = seconds;
     return p;
@@ -86,6 +86,7 @@ int TaskOutcome::collapses() const {
 std::string invalid_task_reason(const Pile& pile, const TaskOptions& o) {
   if (o.max_steps < 1 || o.max_steps > 10000) return "the step limit must be in [1, 10000]";
   if (o.views < 1 || o.views > 64) return "views must be in [1, 64]";
+  if (o.hands != 1 && o.hands != 2) return "hands must be 1 or 2";
   if (o.goal.task == Task::kClear && o.goal.target)
     return "a target is for the retrieve task; clear removes every box";
   if (o.goal.task == Task::kRetrieve) {
@@ -141,11 +142,14 @@ Result<TaskOutcome> run_task(Pile& pile, Planner& planner, const PlannerTraits& 
     }
     if (!plan.choice) return end(plan.note.empty() ? "the planner chose nothing" : plan.note, left);
     if (!plan.safe && o.stop_when_unsafe) return end(plan.note, left);
+    if (plan.hold != 0 && o.hands < 2)
+      return Error{"the planner held a box on a one-handed task", ErrorCode::kInternal};
+    const Hold hold{plan.hold};
     // A refused approach is retried straight up once (the arm's other way in).
     const Eigen::Vector3d approach = plan.direction.value_or(Eigen::Vector3d::UnitZ());
-    auto removal = pile.remove(*plan.choice, Hold{}, approach, stop, {});
+    auto removal = pile.remove(*plan.choice, hold, approach, stop, {});
     if (!removal && removal.code() == ErrorCode::kFailedPrecondition && plan.direction)
-      removal = pile.remove(*plan.choice, Hold{}, Eigen::Vector3d::UnitZ(), stop, {});
+      removal = pile.remove(*plan.choice, hold, Eigen::Vector3d::UnitZ(), stop, {});
     if (!removal) {
       if (stop.should_stop()) out.stopped = true;
       return end(out.stopped ? "stopped"
@@ -156,6 +160,7 @@ Result<TaskOutcome> run_task(Pile& pile, Planner& planner, const PlannerTraits& 
     TaskStep t;
     t.step = step;
     t.removed = *plan.choice;
+    t.held = removal->held != 0 && !removal->released ? removal->held : 0;
     t.views = 1 + static_cast<int>(obs.more_viewpoints.size());
     t.plan = std::move(plan);
     const Disturbance* d = nullptr;
@@ -168,10 +173,11 @@ Result<TaskOutcome> run_task(Pile& pile, Planner& planner, const PlannerTraits& 
       t.measured = false;
     }
     if (d) t.max_dU = d->max_dU, t.sum_dU = d->sum_dU, t.sum_dS = d->sum_dS;
-    t.boxes_left = left - 1;
+    t.boxes_left = left - (t.held ? 2 : 1);
     out.steps.push_back(t);
     if (sink && !sink(out.steps.back())) return end("cancelled", t.boxes_left);
-    if (o.goal.task == Task::kRetrieve && t.removed == *o.goal.target) {
+    if (o.goal.task == Task::kRetrieve &&
+        (t.removed == *o.goal.target || t.held == *o.goal.target)) {
       out.target_removed = true;
       return end("", t.boxes_left);
     }
