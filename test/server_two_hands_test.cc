@@ -201,5 +201,55 @@ TEST(ServerTwoHands, TheSimulatedRigsSecondArmHolds) {
   EXPECT_EQ(res.scene().objects_size(), 1);
 }
 
+// RunTask with two hands: the oracle holds the plank where no lift is safe and clears the pile
+// without a collapse; the stream, the result and adom-client say which box was held. Three hands
+// is refused with run_task's sentence, nothing removed.
+TEST(ServerTwoHands, RunTaskWithTwoHandsHoldsWhereNoLiftIsSafe) {
+  TestServer t(mujoco_server());
+  const std::string id = testing::create_session(*t.stub, testing::counterweighted_plank());
+  v1::RunTaskRequest req;
+  req.set_session_id(id);
+  req.set_planner("oracle");
+  req.set_hands(3);
+  grpc::ClientContext bad_ctx;
+  auto bad = t.stub->RunTask(&bad_ctx, req);
+  v1::RunTaskResponse m;
+  while (bad->Read(&m)) {
+  }
+  const grpc::Status refused = bad->Finish();
+  EXPECT_EQ(refused.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(refused.error_message().find("hands must be 1 or 2"), std::string::npos)
+      << refused.error_message();
+  EXPECT_EQ(scene_of(t, id).removed_size(), 0);
+
+  req.set_hands(2);
+  grpc::ClientContext ctx;
+  auto reader = t.stub->RunTask(&ctx, req);
+  std::vector<v1::TaskStep> steps;
+  std::optional<v1::TaskResult> result;
+  while (reader->Read(&m)) {
+    if (m.has_step()) steps.push_back(m.step());
+    if (m.has_result()) result = m.result();
+  }
+  ASSERT_TRUE(reader->Finish().ok());
+  ASSERT_TRUE(result);
+  EXPECT_TRUE(result->cleared());
+  EXPECT_EQ(result->collapses(), 0);
+  ASSERT_FALSE(steps.empty());
+  EXPECT_EQ(steps[0].removed(), 3);
+  EXPECT_EQ(steps[0].held(), 2);
+  EXPECT_EQ(result->steps(0).held(), 2);
+
+  const std::string client =
+      std::string(ADOM_CLIENT) + " --server 127.0.0.1:" + std::to_string(t.server->port());
+  const std::string file = (testing::scratch() / "plank3.json").string();
+  ASSERT_TRUE(write_text_file(file, scene_to_json(testing::counterweighted_plank())));
+  const auto cleared =
+      testing::run(client + " clear --scene " + file + " --planner oracle --hands 2");
+  EXPECT_EQ(cleared.code, 0) << cleared.err;
+  EXPECT_NE(cleared.out.find("removed box 3 holding box 2"), std::string::npos) << cleared.out;
+  EXPECT_NE(cleared.out.find("0 collapses"), std::string::npos) << cleared.out;
+}
+
 }  // namespace
 }  // namespace adom

@@ -16,7 +16,11 @@
 // rollout finds unsafe is marked so and the search runs again on the same scores, until the best
 // order's moves all verify. The first move of the best order is the choice, unless (`now`, with
 // rollouts) the order puts off an unsafe removal that moves the others `now` times less if made
-// at once; the task asks again after it, on the new observation. docs/planners.md.
+// at once; the task asks again after it, on the new observation. With two hands (the task's
+// `hands` 2) and rollouts, where no first move is safe even simulated, held removals are
+// simulated (the lifted box in the selector's preference, each box it touches held, highest
+// first; `holds` of them at most) and the first that moves no box 1 J is taken (docs/two-hands.md).
+// docs/planners.md.
 
 #include <algorithm>
 #include <map>
@@ -37,6 +41,7 @@ struct LookaheadParams {
   double safe_rank = 1.0;
   int verify = 1;   // 0: never, 1: where the observed poses are measured exactly, 2: always
   double now = 10;  // with rollouts: take now a deferred unsafe removal this many times gentler
+  int holds = 16;   // two hands: held removals simulated at most a step
 };
 
 using Ids = std::vector<int>;
@@ -129,6 +134,16 @@ class Lookahead final : public Planner {
       if (stop.should_stop()) return stopped(plan);
     }
     if (best->done && best->unsafe == 0) plan.collapse_free = true;
+    if (in.hands == 2 && simulate && !plan.safe) {
+      if (const auto held = safe_hold(stop)) {
+        plan.choice = held->first;
+        plan.hold = held->second;
+        plan.safe = true;
+        plan.note = "no safe lift, simulated: holding box " + std::to_string(plan.hold) +
+                    " while it comes off moves no box 1 J";
+      }
+      if (stop.should_stop()) return stopped(plan);
+    }
     return plan;
   }
 
@@ -224,6 +239,25 @@ class Lookahead final : public Planner {
         return std::pair{id, now};
       }
       removed = with(removed, id);
+    }
+    return std::nullopt;
+  }
+
+  // The first held removal from the first state whose rollout (the box held, the other lifted,
+  // then the held one lifted) moves no box more than kCollapseDU: (lifted, held).
+  std::optional<std::pair<int, int>> safe_hold(const StopCondition& stop) const {
+    const State& root = states_.at({});
+    const Scene scene = root.observation.as_scene();
+    int tried = 0;
+    for (int id : preference_of(root)) {
+      if (!relevant(root, id)) continue;
+      for (int hold : planning::touching(root.observation, id)) {
+        if (tried++ >= p_.holds) return std::nullopt;
+        const double peak =
+            planning::held_rollout(scene, id, hold, physics_, kCollapseDU, stop).peak;
+        if (stop.should_stop()) return std::nullopt;
+        if (peak <= kCollapseDU) return std::pair{id, hold};
+      }
     }
     return std::nullopt;
   }
@@ -351,6 +385,7 @@ void register_lookahead(PlannerRegistry& registry) {
   traits.uses_selector = true;
   traits.searches = true;
   traits.simulates = true;
+  traits.hands = 2;
   (void)registry.add(
       {"lookahead",
        "beam search over removal orders on the observed boxes, each state scored by the selector "
@@ -369,7 +404,11 @@ void register_lookahead(PlannerRegistry& registry) {
          "with rollouts, when the best order defers an unsafe removal behind safe ones, simulate "
          "that removal now and where the order puts it, and take it now if it moves the others "
          "this many times less (0: never)",
-         10, 0, 1e6}},
+         10, 0, 1e6},
+        {"holds",
+         "with two hands (a task's hands 2) and rollouts, held removals simulated at most a step "
+         "where no lift is safe",
+         16, 0, 1000, ParamType::kInteger}},
        "osea",
        [](const ParamValues& p, const SelectorChoice& choice,
           const PlannerContext& context) -> Result<std::unique_ptr<Planner>> {
@@ -391,7 +430,8 @@ void register_lookahead(PlannerRegistry& registry) {
          return std::unique_ptr<Planner>(std::make_unique<Lookahead>(
              std::move(made).value(),
              LookaheadParams{static_cast<int>(p.at("depth")), static_cast<int>(p.at("width")),
-                             p.at("safe_rank"), static_cast<int>(p.at("verify")), p.at("now")},
+                             p.at("safe_rank"), static_cast<int>(p.at("verify")), p.at("now"),
+                             static_cast<int>(p.at("holds"))},
              context.physics));
        }});
 }

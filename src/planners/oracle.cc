@@ -168,26 +168,13 @@ class Oracle final : public Planner {
     return {!r.stopped && r.peak <= kCollapseDU, r.stopped, r.peak, std::move(r.after)};
   }
 
-  // The boxes a second hand could hold while `id` is lifted: those it touches, highest first.
-  std::vector<int> holds_for(const Scene& state, int id) const {
-    auto observed = observe(state, ObserveOptions{});
-    std::vector<int> ids;
-    if (!observed || !observed->find(id)) return ids;
-    for (const Contact& c : observed->find(id)->contacts)
-      if (c.other > 0 && std::find(ids.begin(), ids.end(), c.other) == ids.end())
-        ids.push_back(c.other);
-    std::sort(ids.begin(), ids.end(), [&](int a, int b) {
-      const double za = state.find(a)->position.z(), zb = state.find(b)->position.z();
-      return za != zb ? za > zb : a < b;
-    });
-    return ids;
-  }
-
   // This step's actions at a state: the lifts, then (two hands, where no lift is safe) holds.
   std::vector<Action> holds(const Scene& state, const std::vector<int>& lifts) const {
     std::vector<Action> out;
+    auto observed = observe(state, ObserveOptions{});
+    if (!observed) return out;
     for (int id : lifts)
-      for (int hold : holds_for(state, id)) out.push_back({id, hold});
+      for (int hold : planning::touching(*observed, id)) out.push_back({id, hold});
     return out;
   }
 

@@ -74,6 +74,22 @@ int least_loaded(const Observation& observation, const std::vector<int>& candida
   return best->id;
 }
 
+std::vector<int> touching(const Observation& observation, int id) {
+  std::vector<int> ids;
+  const ObservedBox* box = observation.find(id);
+  if (!box) return ids;
+  for (const Contact& c : box->contacts)
+    if (c.other > 0 && observation.find(c.other) &&
+        std::find(ids.begin(), ids.end(), c.other) == ids.end())
+      ids.push_back(c.other);
+  std::sort(ids.begin(), ids.end(), [&](int a, int b) {
+    const double za = observation.find(a)->box.position.z(),
+                 zb = observation.find(b)->box.position.z();
+    return za != zb ? za > zb : a < b;
+  });
+  return ids;
+}
+
 std::vector<int> observed_ids(const Observation& observation) {
   std::vector<int> ids;
   for (const ObservedBox& b : observation.boxes) ids.push_back(b.box.id);

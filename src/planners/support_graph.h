@@ -24,6 +24,10 @@ double mass_resting_on(const Observation& observation, int id, double up_toleran
 /// then the highest top, then the lowest id. Candidates must be observed boxes; not empty.
 int least_loaded(const Observation& observation, const std::vector<int>& candidates);
 
+/// The observed boxes box `id` touches, the boxes a second hand could hold while it is lifted:
+/// highest centroid first (the likeliest to fall), then the lowest id.
+std::vector<int> touching(const Observation& observation, int id);
+
 /// Every observed box's id, in observation order.
 std::vector<int> observed_ids(const Observation& observation);
 
