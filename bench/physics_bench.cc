@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 
 #include "adom/removal.h"
 #include "adom/selector_registry.h"
@@ -96,23 +97,45 @@ int main(int argc, char** argv) {
     adom::PhysicsParams params;
     params.engine = engine;
     const adom::Scene pile15 = adom::bench::cached_pile(cache, 15, first_seed, params);
-    std::vector<double> wall;
-    for (int k = 0; k < removals && k < static_cast<int>(pile15.boxes.size()); ++k) {
-      const int id = pile15.boxes[k].id;
+    const adom::Observation obs = *adom::observe(pile15, {});
+    // Each lift, then the same lift with a second hand holding the highest box it touches
+    // (docs/two-hands.md): what a hold costs against the lift alone.
+    std::vector<double> wall, wall_ratio, sim_ratio;
+    const auto timed = [&](int id, adom::Hold hold) -> std::optional<std::pair<double, double>> {
       const auto t0 = std::chrono::steady_clock::now();
-      const auto r = adom::remove_box(pile15, id, params);
+      const auto r = adom::remove_box(pile15, id, hold, params);
       if (!r) {
         std::fprintf(stderr, "%s: removing box %d failed: %s\n", engine.c_str(), id,
                      r.error().c_str());
-        continue;
+        return std::nullopt;
       }
-      wall.push_back(seconds_since(t0));
-      std::printf("%8s %8d %10.3f %10.2f %10.3f %8s\n", engine.c_str(), id, wall.back(),
+      const double s = seconds_since(t0);
+      const std::string what = std::to_string(id) + (hold.id ? " hold " + std::to_string(hold.id) : "");
+      std::printf("%8s %8s %10.3f %10.2f %10.3f %8s\n", engine.c_str(), what.c_str(), s,
                   r->settle_time, r->disturbance.max_dU, r->rest ? "yes" : "no");
+      return std::pair{s, r->settle_time};
+    };
+    for (int k = 0; k < removals && k < static_cast<int>(pile15.boxes.size()); ++k) {
+      const int id = pile15.boxes[k].id;
+      const auto lift = timed(id, {});
+      if (!lift) continue;
+      wall.push_back(lift->first);
+      int hold = 0;
+      for (const adom::Contact& c : obs.boxes[k].contacts)
+        if (c.other > 0 &&
+            (!hold || pile15.find(c.other)->position.z() > pile15.find(hold)->position.z()))
+          hold = c.other;
+      if (!hold) continue;
+      if (const auto held = timed(id, {hold})) {
+        wall_ratio.push_back(held->first / lift->first);
+        sim_ratio.push_back(held->second / lift->second);
+      }
     }
     if (!wall.empty())  // --removals 0 times DBA alone
-      std::printf("%8s median remove+resettle+certify: %.3f s\n", engine.c_str(), median(wall));
-    const adom::Observation obs = *adom::observe(pile15, {});
+      std::printf(
+          "%8s median remove+resettle+certify: %.3f s; held / lifted: %.2fx wall, %.2fx "
+          "simulated (median)\n",
+          engine.c_str(), median(wall), median(wall_ratio), median(sim_ratio));
     double serial = 0.0;
     for (int threads : {1, 2}) {
       const auto dba = adom::default_registry().create("dba", {{"threads", threads}}, {params});
