@@ -31,3 +31,6 @@ target_link_libraries(adom_bench_simbody_stepper PRIVATE adom ${Simbody_LIBRARIE
 
 add_executable(adom_bench_planners planner_bench.cc)
 target_link_libraries(adom_bench_planners PRIVATE adom CLI11::CLI11)
+
+add_executable(adom_bench_lift_direction lift_direction.cc)
+target_link_libraries(adom_bench_lift_direction PRIVATE adom CLI11::CLI11)
