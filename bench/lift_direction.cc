@@ -27,8 +27,8 @@ int main(int argc, char** argv) {
   app.add_flag("--list", list, "name every pick whose lift straight up is blocked, and by what");
   CLI11_PARSE(app, argc, argv);
 
-  std::printf("%9s %9s %6s %8s %14s %14s %10s %14s\n", "selector", "knowledge", "picks",
-              "tilted", "blocked up", "blocked along", "both", "mean tilt deg");
+  std::printf("%9s %9s %6s %8s %14s %14s %10s %14s\n", "selector", "knowledge", "picks", "tilted",
+              "blocked up", "blocked along", "both", "mean tilt deg");
   for (const std::string& name : selectors)
     for (const std::string& mode : modes) {
       const auto selector = adom::default_registry().create(name);
@@ -56,7 +56,8 @@ int main(int argc, char** argv) {
         if (list && up)
           std::printf("  pile %d: %s's pick %d is blocked straight up by %d\n", k, name.c_str(),
                       *s.selected, *blocker);
-        const bool along = adom::sweep_blocker(*scene, *s.selected, s.direction->normalized()).has_value();
+        const bool along =
+            adom::sweep_blocker(*scene, *s.selected, s.direction->normalized()).has_value();
         up_blocked += up, along_blocked += along, both += up && along;
       }
       std::printf("%9s %9s %6d %8d %14d %14d %10d %14.1f\n", name.c_str(), mode.c_str(), picks,

@@ -110,7 +110,8 @@ int main(int argc, char** argv) {
         return std::nullopt;
       }
       const double s = seconds_since(t0);
-      const std::string what = std::to_string(id) + (hold.id ? " hold " + std::to_string(hold.id) : "");
+      const std::string what =
+          std::to_string(id) + (hold.id ? " hold " + std::to_string(hold.id) : "");
       std::printf("%8s %8s %10.3f %10.2f %10.3f %8s\n", engine.c_str(), what.c_str(), s,
                   r->settle_time, r->disturbance.max_dU, r->rest ? "yes" : "no");
       return std::pair{s, r->settle_time};

@@ -37,6 +37,18 @@ run('clear', '--engine', 'mujoco', '--scene', join(work, 'pile.json'), '--scenes
     join(work, 'clear.json'));
 run('view', '--task', join(work, 'clear.json'), '--out', join(work, 'clear.html'));
 const clearing = JSON.parse(readFileSync(join(work, 'clear.json'), 'utf8'));
+// A clearing with two hands (docs/two-hands.md): the counterweighted plank, its counterweight
+// (3) lifted while the plank (2) is held, then the plank, on the support (1).
+const aligned = (id, [x, y, z], cx, bottom) => ({
+  id, density: 2300, size: { x, y, z },
+  pose: { position: { x: cx, y: 0, z: bottom + z / 2 }, orientation: { w: 1, x: 0, y: 0, z: 0 } },
+});
+writeFileSync(join(work, 'plank.json'), JSON.stringify({ objects: [
+  aligned(1, [0.4, 0.4, 0.4], 0, 0), aligned(2, [1.0, 0.3, 0.1], 0.3, 0.4),
+  aligned(3, [0.2, 0.3, 0.4], -0.1, 0.5)] }));
+run('clear', '--engine', 'mujoco', '--scene', join(work, 'plank.json'), '--planner', 'oracle',
+    '--hands', '2', '--scenes', '--out', join(work, 'held.json'));
+run('view', '--task', join(work, 'held.json'), '--out', join(work, 'held.html'));
 const hostileName = '%ADOM_DATA%<img src=x onerror="window.pwned=2">%ADOM_IMPORTMAP%%ADOM_TITLE%.json';
 writeFileSync(join(work, hostileName), JSON.stringify(scene));
 run('--plugin-dir', pluginDir, 'view', '--scene', join(work, hostileName), '--selector', 'hostile',
@@ -126,6 +138,20 @@ try {
   const atEnd = await played.evaluate(() => Object.keys(window.adom.positions()));
   if (atEnd.length) fail(`boxes ${atEnd} are still shown after the clearing`);
   console.log(`view page: a clearing of ${clearing.steps.length} steps plays back box by box`);
+
+  // The held step: after it the lifted box and the held one are gone, and the label says so.
+  const held = await browser.newPage();
+  held.on('pageerror', (e) => errors.push(String(e)));
+  await held.goto('file://' + join(work, 'held.html'));
+  await held.waitForFunction('window.adom && window.adom.ready', { timeout: 30000 });
+  if (errors.length) fail(errors.join('; '));
+  await held.evaluate(() => window.adom.seek(1e-3));
+  const afterHold = await held.evaluate(() => ({ shown: Object.keys(window.adom.positions()),
+    label: document.getElementById('clock').textContent }));
+  if (afterHold.shown.join() !== '1') fail(`after the held step the page shows ${afterHold.shown}`);
+  if (!afterHold.label.includes('removed box 3 holding box 2'))
+    fail(`the held step is labelled '${afterHold.label}'`);
+  console.log('view page: a held step shows both boxes gone and names the held one');
 
   // A box the selector did not see is grey, neither a palette colour nor on the rank ramp.
   const unseen = await browser.newPage();

@@ -47,13 +47,15 @@ void add_clearing(const std::string& path, PageContent& page) {
       throw BadInput{"--task: " + path + " has no pile after step " + std::to_string(s.step()) +
                      " (write it with adom clear --scenes)"};
     gone.push_back(s.removed());
+    if (s.has_held()) gone.push_back(s.held());  // the second hand lifted it after
     PoseFrame f;
     f.sim_time = s.step() - 1;
     f.boxes = need(io::from_proto(s.after())).boxes;
     f.gone = gone;
-    char label[160];
-    std::snprintf(label, sizeof label, "step %d: removed box %d, max dU %.3g J, %d left", s.step(),
-                  s.removed(), s.max_du(), s.boxes_left());
+    const std::string held = s.has_held() ? " holding box " + std::to_string(s.held()) : "";
+    char label[200];
+    std::snprintf(label, sizeof label, "step %d: removed box %d%s, max dU %.3g J, %d left",
+                  s.step(), s.removed(), held.c_str(), s.max_du(), s.boxes_left());
     f.label = label;
     page.frames.push_back(std::move(f));
   }
