@@ -42,12 +42,7 @@ class Kba final : public Selector {
       s.ranks.push_back(r);
       directions.push_back(free.centroid);
     }
-    const std::optional<int> best = best_of(s.ranks, /*higher_is_better=*/true, o_.tie_sr);
-    for (size_t i = 0; i < s.ranks.size(); ++i)
-      if (best && s.ranks[i].id == *best && s.ranks[i].rank > 0.0) {
-        s.selected = best;
-        s.direction = directions[i];
-      }
+    kba::choose_free(s, directions, o_.tie_sr);
     return s;
   }
 
@@ -56,14 +51,7 @@ class Kba final : public Selector {
 };
 
 std::vector<ParamSpec> kba_params(bool occlusion) {
-  std::vector<ParamSpec> params{
-      {"up_tolerance",
-       "a contact normal with z above this means the box carries something (rank 0)", 0.05, 0.0,
-       1.0},
-      {"assume_support",
-       "1: a box with no known downward contact (its support hidden) is taken to rest on one "
-       "below; 0: no",
-       1, 0, 1, ParamType::kBoolean}};
+  std::vector<ParamSpec> params = kba::free_direction_params();
   if (occlusion)
     params.push_back({"tie_sr",
                       "areas closer than this (sr) are tied; the tie goes to the box that could "
@@ -104,6 +92,26 @@ FreeDirections box_free_directions(const ObservedBox& b, double up_tolerance, bo
   // A box at rest rests on something: with every support hidden, assume one below it.
   if (assume_support && !supported) normals.push_back(-Eigen::Vector3d::UnitZ());
   return carries ? FreeDirections{} : free_directions(normals);
+}
+
+std::vector<ParamSpec> free_direction_params() {
+  return {{"up_tolerance",
+           "a contact normal with z above this means the box carries something (rank 0)", 0.05, 0.0,
+           1.0},
+          {"assume_support",
+           "1: a box with no known downward contact (its support hidden) is taken to rest on one "
+           "below; 0: no",
+           1, 0, 1, ParamType::kBoolean}};
+}
+
+void choose_free(Selection& s, const std::vector<std::optional<Eigen::Vector3d>>& directions,
+                 double resolution) {
+  const std::optional<int> best = best_of(s.ranks, /*higher_is_better=*/true, resolution);
+  for (size_t i = 0; i < s.ranks.size(); ++i)
+    if (best && s.ranks[i].id == *best && s.ranks[i].rank > 0.0) {
+      s.selected = best;
+      s.direction = directions[i];
+    }
 }
 
 double tie_area(double area) { return std::round(area * 1e6) * 1e-6; }

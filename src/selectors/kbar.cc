@@ -46,12 +46,7 @@ class Kbar final : public Selector {
       s.ranks.push_back({b.box.id, free.area, true});
       directions.push_back(free.centroid);
     }
-    const std::optional<int> best = best_of(s.ranks, /*higher_is_better=*/true);
-    for (size_t i = 0; i < s.ranks.size(); ++i)
-      if (best && s.ranks[i].id == *best && s.ranks[i].rank > 0.0) {
-        s.selected = best;
-        s.direction = directions[i];
-      }
+    kba::choose_free(s, directions);
     return s;
   }
 
@@ -94,21 +89,19 @@ void register_kbar(SelectorRegistry& registry) {
       {"kbar",
        "KBA with rotations: KBA's rank, 0 for a box whose removal lets a box it touches go down "
        "by a first-order twist, rotations included (docs/selectors.md)",
-       {{"up_tolerance",
-         "a contact normal with z above this means the box carries something (rank 0)", 0.05, 0.0,
-         1.0},
-        {"assume_support",
-         "1: a box with no known downward contact (its support hidden) is taken to rest on one "
-         "below; 0: no",
-         1, 0, 1, ParamType::kBoolean},
-        {"slip",
-         "0: a neighbour's contacts stick (friction holds; it can only tip or lift off them); 1: "
-         "they may slide too (frictionless)",
-         0, 0, 1, ParamType::kBoolean},
-        {"descent_tolerance",
-         "m/s a neighbour's centroid may sink at first order (per unit twist) and still count as "
-         "held",
-         1e-6, 0.0, 1.0}},
+       [] {
+         std::vector<ParamSpec> params = kba::free_direction_params();
+         params.push_back(
+             {"slip",
+              "0: a neighbour's contacts stick (friction holds; it can only tip or lift off "
+              "them); 1: they may slide too (frictionless)",
+              0, 0, 1, ParamType::kBoolean});
+         params.push_back({"descent_tolerance",
+                           "m/s a neighbour's centroid may sink at first order (per unit twist) "
+                           "and still count as held",
+                           1e-6, 0.0, 1.0});
+         return params;
+       }(),
        [](const ParamValues& p, const SelectorContext&) -> std::unique_ptr<Selector> {
          KbarOptions o;
          o.up_tolerance = p.at("up_tolerance");
@@ -117,8 +110,7 @@ void register_kbar(SelectorRegistry& registry) {
          o.tolerance = p.at("descent_tolerance");
          return std::make_unique<Kbar>(o);
        },
-       true,
-       "sr"});
+       true, "sr"});
 }
 
 }  // namespace adom

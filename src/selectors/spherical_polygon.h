@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "adom/observation.h"
+#include "adom/params.h"
+#include "adom/selector.h"
 
 namespace adom::kba {
 
@@ -26,6 +28,15 @@ FreeDirections free_directions(const std::vector<Eigen::Vector3d>& normals);
 /// normal points down.
 FreeDirections box_free_directions(const ObservedBox& box, double up_tolerance, bool assume_support,
                                    bool hidden_supports);
+
+/// The parameters every KBA-family selector reads box_free_directions with: up_tolerance and
+/// assume_support.
+std::vector<ParamSpec> free_direction_params();
+
+/// KBA's choice from its ranks (areas, sr) and each box's centroid direction: the best of
+/// best_of (higher wins, within `resolution`) when its area is positive, else none.
+void choose_free(Selection& s, const std::vector<std::optional<Eigen::Vector3d>>& directions,
+                 double resolution = 0.0);
 
 /// `area` rounded to 1e-6 sr: equal areas computed from different normals differ in their last
 /// bits, and a tie-break must see them as equal.
