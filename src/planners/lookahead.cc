@@ -17,9 +17,10 @@
 // order's moves all verify. The first move of the best order is the choice, unless (`now`, with
 // rollouts) the order puts off an unsafe removal that moves the others `now` times less if made
 // at once; the task asks again after it, on the new observation. With two hands (the task's
-// `hands` 2) and rollouts, where no first move is safe even simulated, held removals are
-// simulated (the lifted box in the selector's preference, each box it touches held, highest
-// first; `holds` of them at most) and the first that moves no box 1 J is taken (docs/two-hands.md).
+// `hands` 2), where no first move is safe (simulated, where rollouts run), held removals are
+// simulated on the observed boxes (the lifted box in the selector's preference, each box it
+// touches held, highest first; `holds` of them at most) and the first that moves no box 1 J is
+// taken (docs/two-hands.md).
 // docs/planners.md.
 
 #include <algorithm>
@@ -134,7 +135,9 @@ class Lookahead final : public Planner {
       if (stop.should_stop()) return stopped(plan);
     }
     if (best->done && best->unsafe == 0) plan.collapse_free = true;
-    if (in.hands == 2 && simulate && !plan.safe) {
+    // A hold is simulated on perceived poses too: they may spring apart and make a hold look
+    // unsafe (then the lift goes ahead as with one hand), not make an unsafe one look safe.
+    if (in.hands == 2 && !plan.safe) {
       if (const auto held = safe_hold(stop)) {
         plan.choice = held->first;
         plan.hold = held->second;
@@ -406,8 +409,8 @@ void register_lookahead(PlannerRegistry& registry) {
          "this many times less (0: never)",
          10, 0, 1e6},
         {"holds",
-         "with two hands (a task's hands 2) and rollouts, held removals simulated at most a step "
-         "where no lift is safe",
+         "with two hands (a task's hands 2), held removals simulated at most a step where no "
+         "lift is safe",
          16, 0, 1000, ParamType::kInteger}},
        "osea",
        [](const ParamValues& p, const SelectorChoice& choice,
