@@ -49,7 +49,7 @@ grep -q 'SelectObject failed: NOT_FOUND' "$work/err.txt" || { cat "$work/err.txt
 if "$client" --server "127.0.0.1:$port" clear --seed 1 --objects 10 --selector nope 2>"$work/err.txt"; then
   echo "adom-client clear accepted an unknown selector"; exit 1
 fi
-grep -q "no selector named 'nope' (known: cha, dba, kba, okba, sea, osea, top; plug-ins" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
+grep -q "no selector named 'nope' (known: cha, dba, kba, okba, kbar, sea, osea, top; plug-ins" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
 sessions=$("$client" --server "127.0.0.1:$port" sessions)
 if grep -q sessionId <<<"$sessions"; then echo "a failed run left a session: $sessions"; exit 1; fi
 # A negative seed is bad input (exit 2), in both examples.
