@@ -58,6 +58,17 @@ with Client(sys.argv[1]) as client:
             raise SystemExit("a bad planner was accepted")
         except CallFailed as e:
             assert e.code.name == "INVALID_ARGUMENT" and "no planner named 'nope'" in e.details
+        # A second hand (docs/two-hands.md): holding the lifted box is refused with the
+        # library's sentence; holding another box lifts both, and the result says which.
+        try:
+            session.remove(1, hold=1)
+            raise SystemExit("holding the lifted box was accepted")
+        except CallFailed as e:
+            assert e.code.name == "INVALID_ARGUMENT" and "cannot hold box 1" in e.details, e
+        lift, held = next((o.box.id, c.other) for o in session.observe().objects
+                          for c in o.contacts if c.other > 0)
+        answer = session.remove(lift, hold=held)
+        assert answer.result.held == held and len(answer.scene.objects) == 4, answer
 PY
 # --help is whole: the docstring's last sentence is in it.
 grep -q 'needs --system-site-packages to see them' <<<"$("$work/venv/bin/python" clear_pile.py --help)" ||

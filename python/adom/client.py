@@ -106,9 +106,14 @@ class Session:
             session_id=self.id, selector=selector,
             knowledge=knowledge_mode(knowledge))).result
 
-    def remove(self, object_id, approach=None):
-        """The RemoveObjectResponse; `approach` (a Vec3, e.g. KBA's direction) or straight up."""
-        request = api.RemoveObjectRequest(session_id=self.id, object_id=object_id)
+    def remove(self, object_id, approach=None, hold=None, release=False):
+        """The RemoveObjectResponse; `approach` (a Vec3, e.g. KBA's direction) or straight up.
+        `hold`: a box a second hand holds where it is meanwhile, then lifts too (or, with
+        `release`, lets go); docs/two-hands.md."""
+        request = api.RemoveObjectRequest(session_id=self.id, object_id=object_id,
+                                          release_held=release)
+        if hold is not None:
+            request.hold_object_id = hold
         if approach is not None and approach.ByteSize():
             request.approach.CopyFrom(approach)
         return self.client.call("RemoveObject", request)
@@ -118,7 +123,7 @@ class Session:
         """A whole task on the server (RunTask): `task` is "clear" or "retrieve" (with `target`,
         a box id). `on_step(step)` hears each TaskStep as it is made; the TaskResult is returned.
         `options` are RunTaskRequest fields (max_steps, views, stop_when_unsafe, step_seconds,
-        params, selector_params)."""
+        params, selector_params, hands)."""
         if task not in ("clear", "retrieve"):
             raise ValueError(f"task is clear or retrieve, not {task!r:.40}")
         request = api.RunTaskRequest(
