@@ -130,6 +130,23 @@ TEST_P(TwoHands, AHoldThatChangesNothingGivesTheLiftsResult) {
   EXPECT_EQ(one->rest, two->rest);
 }
 
+// A held part that does not come to rest (here: no time to) is where the removal ends: the second
+// hand does not let go of a pile still moving, so the held box stays in the pile, not at rest.
+TEST_P(TwoHands, AHeldPartStillMovingEndsTheRemovalWithTheBoxStillHeldInPlace) {
+  PhysicsParams p = params();
+  ASSERT_TRUE(set_physics_param(p, "max_time", 0.05));
+  const Scene s = support_and_lone_box();
+  const auto r = remove_box(s, 1, Hold{3}, p);
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_FALSE(r->rest);
+  ASSERT_NE(r->after.find(3), nullptr);
+  EXPECT_EQ(r->after.find(3)->position, s.find(3)->position);
+  EXPECT_TRUE(r->after.held.empty());
+  std::vector<std::string> names;
+  for (const PhysicsPhase& ph : r->phases) names.push_back(ph.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"held collapse", "held settle"}));
+}
+
 INSTANTIATE_TEST_SUITE_P(AllEngines, TwoHands, ::testing::ValuesIn([] {
                            std::vector<std::string> names;
                            for (const PhysicsEngine& e : engine_registry().list())

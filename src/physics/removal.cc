@@ -58,34 +58,28 @@ Result<Removal> remove_box(const Scene& pile, int id, const Hold& hold, const Ph
   Removal r;
   r.removed = id;
   r.held = hold.id;
-  Scene lifted = without_box(pile, id);
-  Part part;
+  Scene after = without_box(pile, id);
+  if (hold.id != 0) after.held.push_back(hold.id);
+  Part part = settle_and_certify(after, params, monitor, stop, hold.id ? "held " : "", r.phases);
+  r.settle_time = part.settled.time;
+  after = part.settled.scene;
   if (hold.id != 0) {
-    lifted.held.push_back(hold.id);
-    const Part held = settle_and_certify(lifted, params, monitor, stop, "held ", r.phases);
-    r.settle_time += held.settled.time;
-    lifted = held.settled.scene;
-    std::erase(lifted.held, hold.id);
-    part = held;
+    std::erase(after.held, hold.id);
     // Only a held part at rest goes on: the second hand does not let go of a pile still moving.
-    if (held.rest() && !held.stopped()) {
-      if (!hold.release) lifted = without_box(lifted, hold.id);
+    if (part.rest()) {
+      if (!hold.release) after = without_box(after, hold.id);
       r.released = hold.release;
-      part = settle_and_certify(lifted, params, monitor, stop, "", r.phases);
+      part = settle_and_certify(after, params, monitor, stop, "", r.phases);
       r.settle_time += part.settled.time;
-      lifted = part.settled.scene;
+      after = part.settled.scene;
     }
-  } else {
-    part = settle_and_certify(lifted, params, monitor, stop, "", r.phases);
-    r.settle_time = part.settled.time;
-    lifted = part.settled.scene;
   }
   for (PhysicsPhase& p : r.phases) p.engine = params.engine;
   r.certificate = part.certificate;
   r.rest = part.rest();
   r.stopped = part.stopped();
-  r.disturbance = measure_disturbance(pile, lifted);
-  r.after = std::move(lifted);
+  r.disturbance = measure_disturbance(pile, after);
+  r.after = std::move(after);
   return r;
 }
 
