@@ -359,12 +359,7 @@ TEST_P(Engine, AStopConditionThatNeverFiresChangesNoTrajectory) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllEngines, Engine, ::testing::ValuesIn([] {
-                           std::vector<std::string> names;
-                           for (const PhysicsEngine& e : engine_registry().list())
-                             names.push_back(e.name);
-                           return names;
-                         }()),
+INSTANTIATE_TEST_SUITE_P(AllEngines, Engine, ::testing::ValuesIn(testing::engine_names()),
                          [](const auto& info) { return info.param; });
 
 // Not engine-specific: the criteria and the parameter plumbing.

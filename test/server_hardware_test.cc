@@ -248,14 +248,8 @@ TEST(ServerHardware, ADriverPluginsCameraServesASession) {
   server::ServerOptions o = mujoco_server();
   o.plugin_dir = ADOM_PLUGIN_DIR;
   TestServer t(o);
-  v1::CreateSessionRequest req;
-  req.set_backend(v1::BACKEND_HARDWARE);
+  v1::CreateSessionRequest req = testing::one_box_replay_request();
   v1::DriverRig* rig = req.mutable_rig()->mutable_driver();
-  rig->set_camera("one_box");
-  rig->set_arm("replay");
-  DimensionTable table;
-  table.codes.push_back({1, palette_colour(0), {0.4, 0.3, 0.2}, 2300.0, 0});
-  *rig->mutable_table() = io::to_proto(table);
   v1::CreateSessionResponse created;
   grpc::Status st = rpc(*t.stub, &Stub::CreateSession, req, created);
   ASSERT_TRUE(st.ok()) << st.error_message();

@@ -163,16 +163,8 @@ TEST(ServerTwoHands, TheCliHoldsAndReleases) {
 
 TEST(ServerTwoHands, AnArmWithOneHandRefusesAHold) {
   TestServer t(mujoco_server());
-  v1::CreateSessionRequest req;
-  req.set_backend(v1::BACKEND_HARDWARE);
-  v1::DriverRig* rig = req.mutable_rig()->mutable_driver();
-  rig->set_camera("one_box");
-  rig->set_arm("replay");
-  DimensionTable table;
-  table.codes.push_back({1, palette_colour(0), {0.4, 0.3, 0.2}, 2300.0, 0});
-  *rig->mutable_table() = io::to_proto(table);
   v1::CreateSessionResponse created;
-  ASSERT_TRUE(rpc(*t.stub, &Stub::CreateSession, req, created).ok());
+  ASSERT_TRUE(rpc(*t.stub, &Stub::CreateSession, testing::one_box_replay_request(), created).ok());
   v1::RemoveObjectResponse res;
   const grpc::Status s =
       rpc(*t.stub, &Stub::RemoveObject, hold_request(created.session_id(), 1, 2), res);

@@ -147,12 +147,7 @@ TEST_P(TwoHands, AHeldPartStillMovingEndsTheRemovalWithTheBoxStillHeldInPlace) {
   EXPECT_EQ(names, (std::vector<std::string>{"held collapse", "held settle"}));
 }
 
-INSTANTIATE_TEST_SUITE_P(AllEngines, TwoHands, ::testing::ValuesIn([] {
-                           std::vector<std::string> names;
-                           for (const PhysicsEngine& e : engine_registry().list())
-                             names.push_back(e.name);
-                           return names;
-                         }()),
+INSTANTIATE_TEST_SUITE_P(AllEngines, TwoHands, ::testing::ValuesIn(testing::engine_names()),
                          [](const auto& info) { return info.param; });
 
 TEST(Hold, BadHoldsAreRefusedWithOneSentenceAndNoSimulation) {

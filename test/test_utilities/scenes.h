@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "adom/physics.h"
 #include "adom/scene.h"
@@ -16,6 +17,13 @@ namespace adom::testing {
 inline constexpr double kPi = 3.14159265358979323846;
 
 inline double deg(double d) { return d * kPi / 180.0; }
+
+/// Every registered engine's name, for suites run over every engine.
+inline std::vector<std::string> engine_names() {
+  std::vector<std::string> names;
+  for (const PhysicsEngine& e : engine_registry().list()) names.push_back(e.name);
+  return names;
+}
 
 /// The engine tests of whole tasks run on: the fastest of the three, defaults otherwise.
 inline PhysicsParams mujoco_physics() {

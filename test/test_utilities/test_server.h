@@ -8,6 +8,8 @@
 #include <spdlog/spdlog.h>
 
 #include "adom/io/proto.h"
+#include "adom/io/rig_files.h"
+#include "adom/markers.h"
 #include "adom/v1/pile_service.grpc.pb.h"
 #include "server.h"
 #include "test_utilities/scenes.h"
@@ -75,6 +77,20 @@ inline v1::SelectObjectRequest select_request(const std::string& session,
   v1::SelectObjectRequest req;
   req.set_session_id(session);
   req.set_selector(selector);
+  return req;
+}
+
+/// A hardware session's request on the example plug-in's camera (one box, id 1, at (0, 0, 0.1))
+/// and the replay arm, which has one hand and moves nothing.
+inline v1::CreateSessionRequest one_box_replay_request() {
+  v1::CreateSessionRequest req;
+  req.set_backend(v1::BACKEND_HARDWARE);
+  v1::DriverRig* rig = req.mutable_rig()->mutable_driver();
+  rig->set_camera("one_box");
+  rig->set_arm("replay");
+  DimensionTable table;
+  table.codes.push_back({1, palette_colour(0), {0.4, 0.3, 0.2}, 2300.0, 0});
+  *rig->mutable_table() = io::to_proto(table);
   return req;
 }
 
