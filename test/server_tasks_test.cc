@@ -14,11 +14,7 @@ using testing::rpc;
 using testing::TestServer;
 using Stub = v1::PileService::Stub;
 
-server::ServerOptions on_mujoco() {
-  server::ServerOptions o;
-  o.physics.engine = "mujoco";
-  return o;
-}
+using testing::on_mujoco;
 
 v1::RunTaskRequest task(const std::string& session, const std::string& planner) {
   v1::RunTaskRequest req;

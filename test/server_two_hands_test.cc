@@ -22,8 +22,7 @@ using testing::TestServer;
 using Stub = v1::PileService::Stub;
 
 server::ServerOptions mujoco_server() {
-  server::ServerOptions o;
-  o.physics.engine = "mujoco";
+  server::ServerOptions o = testing::on_mujoco();
   o.plugin_dir = ADOM_PLUGIN_DIR;
   return o;
 }

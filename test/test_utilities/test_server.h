@@ -80,6 +80,13 @@ inline v1::SelectObjectRequest select_request(const std::string& session,
   return req;
 }
 
+/// Server options whose sessions default to mujoco: removals settle in a fraction of a second.
+inline server::ServerOptions on_mujoco() {
+  server::ServerOptions o;
+  o.physics.engine = "mujoco";
+  return o;
+}
+
 /// A hardware session's request on the example plug-in's camera (one box, id 1, at (0, 0, 0.1))
 /// and the replay arm, which has one hand and moves nothing.
 inline v1::CreateSessionRequest one_box_replay_request() {
